@@ -1,0 +1,184 @@
+"""The biped plant: loading the MJCF with the project's parameters, and named indices.
+
+The robot is ``mjcf/biped.xml`` inside ``mjcf/scene.xml``.  :class:`ModelParams` holds every
+parameter that a scenario may change (foot size and mass, timestep, contact parameters); they are
+applied to the MJCF through :class:`mujoco.MjSpec`, so the XML stays the single source of the
+robot's geometry.
+
+Coordinates (see README.md, "Coordinates"): MuJoCo's ``qpos`` is the pelvis free joint (7) and
+the 11 hinges in the order of :data:`HINGES`; ``qvel`` has 6 base dofs and the 11 hinge dofs in
+the same order; ``ctrl`` drives the 11 hinges in that order (so ``B = [0_{6x11}; I_11]``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from .errors import ConfigError
+
+MJCF_DIR = Path(__file__).resolve().parent / "mjcf"
+if not MJCF_DIR.exists():  # editable install / source checkout: mjcf/ at the repository top
+    MJCF_DIR = Path(__file__).resolve().parents[2] / "mjcf"
+SCENE_XML = MJCF_DIR / "scene.xml"
+
+SIDES = ("L", "R")
+LEG_JOINTS = ("hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
+HINGES = ("trunk",) + tuple(f"{j}_{s}" for s in SIDES for j in LEG_JOINTS)
+
+# Paper parameters (Sec. VI): masses in kg, lengths in m.
+PAPER = dict(m1=3.0, m2=6.0, mT=20.0, l1=0.4, l2=0.4, l3=0.8, w=0.3)
+
+
+def other(side: str) -> str:
+    """The other leg: 'L' -> 'R', 'R' -> 'L'."""
+    return "R" if side == "L" else "L"
+
+
+@dataclass(frozen=True)
+class ModelParams:
+    """Plant parameters a scenario may set.  Lengths in m, masses in kg, times in s."""
+
+    foot_length: float = 0.22  # sole length along the foot's x axis
+    foot_width: float = 0.12  # sole width along the foot's y axis
+    foot_thickness: float = 0.02  # ankle joint height above the sole
+    foot_inset: float = 0.0  # lateral shift of the sole's centre towards the midline
+    foot_mass: float = 0.3
+    timestep: float = 0.0005
+    contact_solref: tuple[float, float] = (0.005, 1.0)  # (timeconst s, dampratio) or (-k, -b)
+    contact_solimp: tuple[float, ...] = (0.99, 0.999, 0.0005, 0.5, 2.0)
+    friction: float = 0.8  # sliding friction coefficient mu of feet and floor
+    weld_solref: tuple[float, float] = (0.005, 1.0)
+    weld_solimp: tuple[float, ...] = (0.9999, 0.9999, 0.001, 0.5, 2.0)
+    mass_scale: float = 1.0  # scales the paper's link masses (plant/model mismatch studies)
+    gravity: float = 9.81
+
+    def replace(self, **kw) -> "ModelParams":
+        return dataclasses.replace(self, **kw)
+
+    def validate(self, source: str | None = None) -> None:
+        for name in ("foot_length", "foot_width", "foot_thickness", "foot_mass", "timestep",
+                     "friction", "mass_scale"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
+                raise ConfigError(source, f"model.{name}", f"expected a positive number, got {v!r}")
+        if self.timestep > 0.005:
+            raise ConfigError(source, "model.timestep", f"expected at most 0.005 s, got {self.timestep}")
+        if not (0 <= self.foot_inset < 0.5 * PAPER["w"] + 0.5 * self.foot_width):
+            raise ConfigError(source, "model.foot_inset", "expected 0 <= inset < w/2 + foot_width/2")
+        for name in ("contact_solref", "weld_solref"):
+            v = getattr(self, name)
+            if len(v) != 2 or not all(np.isfinite(v)):
+                raise ConfigError(source, f"model.{name}", "expected two finite numbers")
+            if v[0] > 0 and v[0] < 2 * self.timestep:
+                raise ConfigError(source, f"model.{name}",
+                                  f"timeconst {v[0]} must be at least twice the timestep {self.timestep}")
+        for name in ("contact_solimp", "weld_solimp"):
+            v = getattr(self, name)
+            if len(v) not in (3, 5) or not (0 < v[0] < 1 and 0 < v[1] < 1 and v[2] > 0):
+                raise ConfigError(source, f"model.{name}",
+                                  "expected (dmin, dmax, width[, midpoint, power]) with 0 < d < 1")
+
+    def as_dict(self) -> dict:
+        d = dataclasses.asdict(self)
+        return {k: (list(v) if isinstance(v, tuple) else v) for k, v in d.items()}
+
+
+def build_spec(params: ModelParams) -> mujoco.MjSpec:
+    """The scene's MjSpec with ``params`` applied."""
+    spec = mujoco.MjSpec.from_file(str(SCENE_XML))
+    p = params
+    spec.option.timestep = p.timestep
+    spec.option.gravity = [0.0, 0.0, -p.gravity]
+    for side, sgn in (("L", 1.0), ("R", -1.0)):
+        g = spec.geom(f"foot_{side}")
+        g.size = [p.foot_length / 2, p.foot_width / 2, p.foot_thickness / 2]
+        g.pos = [0.0, -sgn * p.foot_inset, -p.foot_thickness / 2]
+        g.friction = [p.friction, 0.02, 0.001]
+        g.solref = list(p.contact_solref)
+        g.solimp = list(p.contact_solimp)
+        b = spec.body(f"foot_{side}")
+        b.mass = p.foot_mass
+        b.ipos = [0.0, -sgn * p.foot_inset, -p.foot_thickness / 2]
+        # solid-box inertia of the foot about its centre
+        a, bw, c = p.foot_length, p.foot_width, p.foot_thickness
+        b.inertia = [p.foot_mass / 12 * (bw**2 + c**2), p.foot_mass / 12 * (a**2 + c**2),
+                     p.foot_mass / 12 * (a**2 + bw**2)]
+        spec.site(f"sole_{side}").pos = [0.0, 0.0, -p.foot_thickness]
+        spec.body(f"anchor_{side}").pos = [0.0, sgn * PAPER["w"] / 2, p.foot_thickness]
+        eq = spec.equality(f"hold_{side}")
+        eq.solref = list(p.weld_solref)
+        eq.solimp = list(p.weld_solimp)
+        for link in ("thigh", "shin"):
+            bb = spec.body(f"{link}_{side}")
+            bb.mass = bb.mass * p.mass_scale
+    spec.body("trunk").mass = spec.body("trunk").mass * p.mass_scale
+    floor = spec.geom("floor")
+    floor.friction = [p.friction, 0.02, 0.001]
+    floor.solref = list(p.contact_solref)
+    floor.solimp = list(p.contact_solimp)
+    return spec
+
+
+@dataclass
+class Biped:
+    """A compiled biped model with named indices.
+
+    Attributes are MuJoCo ids and addresses; ``dof[name]`` is the qvel index of hinge ``name``,
+    ``qadr[name]`` its qpos index.  ``sole[s]``/``foot[s]``/``hip_site[s]`` per side ``s``.
+    """
+
+    params: ModelParams = field(default_factory=ModelParams)
+    model: mujoco.MjModel = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.params.validate()
+        try:
+            self.model = build_spec(self.params).compile()
+        except Exception as exc:  # a malformed MJCF
+            raise ConfigError(str(SCENE_XML), None, f"MJCF does not compile: {exc}") from None
+        m = self.model
+        jid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)  # noqa: E731
+        self.dof = {n: int(m.jnt_dofadr[jid(n)]) for n in HINGES}
+        self.qadr = {n: int(m.jnt_qposadr[jid(n)]) for n in HINGES}
+        self.act = {n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in HINGES}
+        assert [self.dof[n] for n in HINGES] == list(range(6, 17)), "hinge dofs must follow the base"
+        assert [self.act[n] for n in HINGES] == list(range(11)), "actuators must follow HINGES"
+        site = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, n)  # noqa: E731
+        body = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n)  # noqa: E731
+        self.site_hip = site("hip")
+        self.site_trunk_top = site("trunk_top")
+        self.hip_site = {s: site(f"hip_{s}") for s in SIDES}
+        self.sole = {s: site(f"sole_{s}") for s in SIDES}
+        self.foot = {s: body(f"foot_{s}") for s in SIDES}
+        self.foot_geom = {s: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"foot_{s}") for s in SIDES}
+        self.floor_geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
+        self.pelvis = body("pelvis")
+        self.anchor_mocap = {s: int(m.body_mocapid[body(f"anchor_{s}")]) for s in SIDES}
+        self.weld = {s: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, f"hold_{s}") for s in SIDES}
+        self.nv = m.nv
+        self.nu = m.nu
+
+    @property
+    def total_mass(self) -> float:
+        return float(self.model.body_subtreemass[self.pelvis])
+
+    def make_data(self) -> mujoco.MjData:
+        return mujoco.MjData(self.model)
+
+    def hash(self) -> str:
+        """A short hash of what the dynamics depend on: robot file and parameters.
+
+        A gait records it; a gait made for another robot is refused on load.  Contact and
+        solver parameters and the timestep are excluded: they do not change the rigid model.
+        """
+        p = dataclasses.asdict(self.params)
+        keep = {k: p[k] for k in ("foot_length", "foot_width", "foot_thickness", "foot_inset",
+                                  "foot_mass", "mass_scale", "gravity")}
+        text = (MJCF_DIR / "biped.xml").read_text() + repr(sorted(keep.items()))
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
