@@ -1,0 +1,49 @@
+"""The interface between the simulation loop and a controller.
+
+The loop (contourwalk.sim) knows nothing of a controller's inside: it calls
+``reset`` once, ``set_stance`` at every touchdown that MuJoCo reports, and ``compute`` at the
+control rate (zero-order hold in between), and reads the diagnostics named in ``Diagnostics``
+for its log.  A second controller (a baseline) drops in by implementing the same methods.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+
+@dataclass
+class Diagnostics:
+    """What the last ``compute`` saw and commanded (for logs and tests)."""
+
+    y: np.ndarray = field(default_factory=lambda: np.zeros(11))  # outputs (m, rad, -)
+    ydot: np.ndarray = field(default_factory=lambda: np.zeros(11))
+    v: np.ndarray = field(default_factory=lambda: np.zeros(11))  # commanded ÿ
+    drift: np.ndarray = field(default_factory=lambda: np.zeros(11))
+    J: np.ndarray | None = None  # output Jacobian (11, nv)
+    qacc: np.ndarray | None = None  # predicted q̈ (rad/s², m/s²)
+    wrench: np.ndarray = field(default_factory=lambda: np.zeros(6))  # predicted stance wrench
+    theta: float = 0.0  # phase (m)
+    theta_dot: float = 0.0
+    condition: float = 0.0  # condition number of [J_st; J_y] when checked, else 0
+
+
+class Controller:
+    """Base class: a controller maps (t, MuJoCo state) to the 11 hinge torques (N·m)."""
+
+    name = "controller"
+    output_names: tuple[str, ...] = ()
+
+    def reset(self, data: mujoco.MjData, stance: str, x_st: float, y_st: float, t: float) -> None:
+        self.set_stance(stance, x_st, y_st, t)
+
+    def set_stance(self, stance: str, x_st: float, y_st: float, t: float) -> None:
+        """A new step begins: stance leg and the stance foot's position (x_st, y_st) in m (eq. 11)."""
+        self.stance, self.x_st, self.y_st = stance, x_st, y_st
+
+    def compute(self, t: float, data: mujoco.MjData) -> np.ndarray:
+        raise NotImplementedError
+
+    diagnostics: Diagnostics

@@ -1,0 +1,95 @@
+"""The paper's contouring controller: input-output linearization of the time-dependent outputs
+of eq. (11) with PD output feedback (eq. 12-13).
+
+    y = [x_h - s_d(t), y_h, h_c(q) - phi(theta), n_x,sw, n_y,sw]
+    v = -Kp y - Kd ẏ,   u such that ÿ = v  with the stance foot in full static contact
+
+The inertia comes from ``mj_fullM``, the bias forces from ``qfrc_bias``, the output Jacobians and
+drifts from site/body Jacobians and ``mj_jacDot`` (contourwalk.outputs), and the stance foot's
+constraint enters as in contourwalk.dynamics.StanceSolver.  The two swing-foot tilt outputs are
+MuJoCo's addition (the paper's swing foot is massless and unactuated): they keep the swing
+foot level so that it lands flat.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from contourwalk.dynamics import StanceSolver
+from contourwalk.errors import ConfigError
+from contourwalk.gait import Gait
+from contourwalk.kinematics import Kinematics
+from contourwalk.model import Biped
+from contourwalk.outputs import OUTPUT_NAMES, OutputFunction
+from contourwalk.trajectory import Trajectory
+
+from .base import Controller, Diagnostics
+
+KP_PAPER = 841.0  # 1/s², Sec. VI.B
+KD_PAPER = 58.0  # 1/s: double pole at -29 rad/s
+
+
+def check_gains(kp: np.ndarray, kd: np.ndarray, source: str | None = None) -> None:
+    """Gains must be positive and A = [[0, I], [-Kp, -Kd]] of eq. (13) Hurwitz."""
+    if np.any(~np.isfinite(kp)) or np.any(kp <= 0):
+        raise ConfigError(source, "controller.kp", "expected positive gains")
+    if np.any(~np.isfinite(kd)) or np.any(kd <= 0):
+        raise ConfigError(source, "controller.kd", "expected positive gains")
+    n = len(kp)
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.diag(kp), -np.diag(kd)]])
+    if np.max(np.linalg.eigvals(A).real) >= 0:
+        raise ConfigError(source, "controller", "A of eq. (13) is not Hurwitz")
+
+
+class ContouringController(Controller):
+    """Input-output linearizing contouring controller (eq. 12) for 11 outputs.
+
+    Parameters
+    ----------
+    biped : the plant model (the controller's own copy may differ from the plant: mismatch studies)
+    gait : the walking pattern phi(theta)
+    s_d : the desired position along the contour, s_d(t) (m)
+    kp, kd : scalars or 11 per-output gains (defaults: the paper's 841, 58)
+    check_condition_every : evaluate cond([J_st; J_y]) every this many calls (0: never)
+    """
+
+    name = "contouring"
+    output_names = OUTPUT_NAMES
+
+    def __init__(self, biped: Biped, gait: Gait, s_d: Trajectory, kp=KP_PAPER, kd=KD_PAPER,
+                 check_condition_every: int = 0):
+        self.biped = biped
+        self.gait = gait
+        self.s_d = s_d
+        self.kp = np.broadcast_to(np.asarray(kp, dtype=float), (11,)).copy()
+        self.kd = np.broadcast_to(np.asarray(kd, dtype=float), (11,)).copy()
+        check_gains(self.kp, self.kd)
+        self.kin = Kinematics(biped)
+        self.outputs = OutputFunction(biped, gait.phis())
+        self.solver = StanceSolver(biped)
+        self.diagnostics = Diagnostics()
+        self.check_condition_every = check_condition_every
+        self._calls = 0
+        self._bound = None
+        self.stance, self.x_st, self.y_st = "L", 0.0, 0.0
+
+    def output_targets(self, t: float):
+        """(s, ṡ, s̈) of the first output's reference; the baseline overrides the first two rows."""
+        return self.s_d(t)
+
+    def compute(self, t: float, data) -> np.ndarray:
+        if self._bound is not data:
+            self.outputs.bind(data)
+            self._bound = data
+        kin = self.kin.update(data)
+        y, yd, J, drift = self.outputs.evaluate(kin, self.stance, self.x_st, t, self.output_targets(t))
+        v = -self.kp * y - self.kd * yd  # eq. (13)
+        qacc, u, wrench = self.solver.solve(data, kin, self.stance, J, v - drift)  # eq. (12)
+        dg = self.diagnostics
+        dg.y, dg.ydot, dg.v, dg.drift, dg.J = y, yd, v, drift, J
+        dg.qacc, dg.wrench = qacc, wrench
+        dg.theta, dg.theta_dot = self.outputs.theta, self.outputs.theta_dot
+        self._calls += 1
+        if self.check_condition_every and self._calls % self.check_condition_every == 0:
+            dg.condition = self.solver.decoupling_condition()
+        return u

@@ -1,0 +1,297 @@
+"""The closed loop: MuJoCo's physics with a controller as its brain (the hybrid system of eq. 4).
+
+One physics step is ``mj_step1`` (position and velocity stages: kinematics, inertia, bias forces),
+the controller (at the control rate, zero-order hold in between), ``mj_step2`` (constraints and
+integration).  MuJoCo's contacts produce the touchdown; the loop detects it from the swing foot's
+contact force and then switches the stance (``Controller.set_stance``) and, with ``support: held``,
+the stance weld.  The paper's switching surface (z_sw = 0, ż_sw < 0, eq. 3) is logged beside it.
+
+Everything is logged into preallocated arrays; a fault (fall, divergence, MuJoCo warning,
+near-singular decoupling matrix, an exception) ends the run with a ``stop_reason`` and keeps the
+log up to that point.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from .errors import SimulationFault
+from .impact import rigid_impact, switching_surface
+from .kinematics import Kinematics
+from .model import Biped, other
+from .support import Support
+
+STANCE_CODE = {"L": 0, "R": 1}
+
+
+@dataclass
+class SimOptions:
+    duration: float = 15.0  # s
+    support: str = "held"
+    control_dt: float | None = None  # s; None: every physics step
+    touchdown_force: float = 1.0  # N of normal contact force on the swing foot that counts as touchdown
+    min_step_fraction: float = 0.5  # touchdown counts only past this fraction of the step's phase
+    settle_max: float = 0.03  # s: the weld goes on at the landing foot's slowest moment, at most this late
+    fall_height: float = 0.45  # m: pelvis below this is a fall
+    fall_tilt: float = 1.0  # rad: trunk tilt beyond this is a fall
+    max_speed: float = 50.0  # rad/s or m/s: any |qvel| beyond this is divergence
+    condition_max: float = 1e8  # cond([J_st; J_y]) beyond this stops the run
+    condition_every: int = 50  # check the condition number every N control calls
+    push: dict | None = None  # {"force": [Fx, Fy, Fz] N, "start": s, "duration": s} on the trunk
+    noise_q: float = 0.0  # std of sensor noise on q (rad, m)
+    noise_qd: float = 0.0  # std of sensor noise on q̇
+    seed: int = 0
+
+
+@dataclass
+class Impact:
+    """One touchdown: MuJoCo's impact against the analytic rigid map."""
+
+    t: float
+    landing: str
+    qvel_pre: np.ndarray
+    qvel_post_mujoco: np.ndarray | None = None
+    qvel_post_analytic: np.ndarray | None = None
+    impulse_analytic: np.ndarray | None = None
+    impulse_mujoco: np.ndarray | None = None
+    assumptions_hold: bool = False
+    violations: list = field(default_factory=list)
+    t_settled: float | None = None
+    surface_time: float | None = None  # when z_sw <= 0 with ż_sw < 0 first held in this step
+
+    @property
+    def velocity_rel_error(self) -> float | None:
+        if self.qvel_post_mujoco is None:
+            return None
+        den = np.linalg.norm(self.qvel_post_analytic - self.qvel_pre)
+        return float(np.linalg.norm(self.qvel_post_mujoco - self.qvel_post_analytic) / max(den, 1e-12))
+
+
+class Log:
+    """Preallocated per-step arrays (one row per physics step)."""
+
+    def __init__(self, n: int, nq: int, nv: int, nu: int, ny: int):
+        self.n = 0
+        self.t = np.zeros(n)
+        self.qpos = np.zeros((n, nq))
+        self.qvel = np.zeros((n, nv))
+        self.qacc = np.zeros((n, nv))
+        self.u = np.zeros((n, nu))
+        self.y = np.zeros((n, ny))
+        self.ydot = np.zeros((n, ny))
+        self.v = np.zeros((n, ny))
+        self.ydd = np.zeros((n, ny))  # ÿ from MuJoCo's qacc: J q̈ + drift
+        self.stance = np.zeros(n, dtype=np.int8)
+        self.theta = np.zeros(n)
+        self.s_d = np.zeros((n, 3))
+        self.wrench = np.zeros((n, 6))  # ground wrench on the stance foot [F; τ about sole point]
+        self.cop_margin = np.zeros(n)
+        self.friction_ratio = np.zeros(n)
+        self.slip = np.zeros(n)
+        self.rotation = np.zeros(n)
+        self.z_sw = np.zeros(n)
+        self.zdot_sw = np.zeros(n)
+        self.swing_force = np.zeros(n)
+        self.x_st = np.zeros((n, 2))
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        k = self.n
+        return {name: val[:k] for name, val in vars(self).items() if isinstance(val, np.ndarray)}
+
+
+class Simulation:
+    """Runs a controller against MuJoCo from an initial state.
+
+    ``plant`` is the biped that MuJoCo integrates; the controller may hold a different model.
+    """
+
+    def __init__(self, plant: Biped, controller, qpos0: np.ndarray, qvel0: np.ndarray,
+                 stance: str, s_d, opts: SimOptions):
+        self.plant = plant
+        self.m = plant.model
+        self.d = mujoco.MjData(self.m)
+        self.ctrl = controller
+        self.s_d = s_d
+        self.opts = opts
+        self.stance = stance
+        self.d.qpos[:] = qpos0
+        self.d.qvel[:] = qvel0
+        mujoco.mj_forward(self.m, self.d)
+        self.support = Support(plant, opts.support)
+        self.kin = Kinematics(plant)
+        self.impacts: list[Impact] = []
+        self.rng = np.random.default_rng(opts.seed)
+        nsteps = int(round(opts.duration / self.m.opt.timestep)) + 1
+        self.log = Log(nsteps, self.m.nq, self.m.nv, self.m.nu, 11)
+        self.stop_reason = "completed"
+        self.stop_message = ""
+        self.wall_time = 0.0
+        self._trunk_body = mujoco.mj_name2id(self.m, mujoco.mjtObj.mjOBJ_BODY, "trunk")
+        sole = self.d.site_xpos[plant.sole[stance]]
+        self.x_st, self.y_st = float(sole[0]), float(sole[1])
+        self.support.hold(self.d, stance)
+        self.ctrl.reset(self.d, stance, self.x_st, self.y_st, 0.0)
+        self._sensor = mujoco.MjData(self.m) if (opts.noise_q or opts.noise_qd) else None
+        if opts.push:
+            self._push_force = np.asarray(opts.push.get("force", [0, 0, 0]), float)
+            self._push_t0 = float(opts.push.get("start", 0.0))
+            self._push_t1 = self._push_t0 + float(opts.push.get("duration", 0.0))
+
+    # ------------------------------------------------------------------ helpers
+    def _controller_data(self):
+        """The state the controller sees: the plant's, or a noisy copy (sensor noise)."""
+        if self._sensor is None:
+            return self.d
+        s, o = self._sensor, self.opts
+        s.qpos[:] = self.d.qpos
+        s.qvel[:] = self.d.qvel
+        s.qpos[7:] += self.rng.normal(0.0, o.noise_q, self.m.nq - 7)
+        s.qvel[6:] += self.rng.normal(0.0, o.noise_qd, self.m.nv - 6)
+        s.time = self.d.time
+        s.eq_active[:] = self.d.eq_active
+        mujoco.mj_forward(self.m, s)
+        return s
+
+    def _check_faults(self) -> None:
+        d, o = self.d, self.opts
+        if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel)) and np.all(np.isfinite(d.qacc))):
+            raise SimulationFault("diverged", "state or acceleration is not finite")
+        if np.max(np.abs(d.qvel)) > o.max_speed:
+            raise SimulationFault("diverged", f"|q̇| reached {np.max(np.abs(d.qvel)):.1f} > {o.max_speed}")
+        for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
+                  mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_CNSTRFULL,
+                  mujoco.mjtWarning.mjWARN_CONTACTFULL):
+            if d.warning[int(w)].number > 0:
+                raise SimulationFault("mujoco_warning", f"MuJoCo warning {w.name}")
+        if d.xpos[self.plant.pelvis][2] < o.fall_height:
+            raise SimulationFault("fell", f"pelvis height {d.xpos[self.plant.pelvis][2]:.3f} m < {o.fall_height}")
+        z = d.xmat[self._trunk_body].reshape(3, 3)[2, 2]
+        if np.arccos(np.clip(z, -1, 1)) > o.fall_tilt:
+            raise SimulationFault("fell", f"trunk tilt {np.degrees(np.arccos(z)):.0f} deg")
+        for s in ("L", "R"):
+            if d.site_xpos[self.plant.hip_site[s]][2] < 0.3:
+                raise SimulationFault("fell", "a hip reached the ground")
+
+    # ------------------------------------------------------------------ loop
+    def run(self, progress=None) -> "Simulation":
+        m, d, o, log = self.m, self.d, self.opts, self.log
+        dt = m.opt.timestep
+        n_total = log.t.shape[0] - 1
+        ctrl_every = 1 if not o.control_dt else max(1, int(round(o.control_dt / dt)))
+        qvel_prev = np.zeros(m.nv)
+        qpos_prev = np.zeros(m.nq)
+        lifted = False
+        settling: Impact | None = None
+        settle_speed = np.inf
+        surface_time = None
+        t0 = time.perf_counter()
+        step = 0
+        try:
+            for step in range(n_total):
+                t = d.time
+                mujoco.mj_step1(m, d)
+                if step % ctrl_every == 0:
+                    u = self.ctrl.compute(t, self._controller_data())
+                    d.ctrl[:] = u
+                    dg = self.ctrl.diagnostics
+                    if dg.condition > o.condition_max:
+                        raise SimulationFault("singular_decoupling",
+                                              f"cond([J_st; J_y]) = {dg.condition:.3g} > {o.condition_max:g}")
+                if o.push and self._push_t0 <= t < self._push_t1:
+                    d.xfrc_applied[self._trunk_body, :3] = self._push_force
+                else:
+                    d.xfrc_applied[self._trunk_body, :3] = 0.0
+                qvel_prev[:] = d.qvel
+                qpos_prev[:] = d.qpos
+                kin = self.kin.update(d)
+                z_sw, zd_sw = switching_surface(kin, other(self.stance))
+                mujoco.mj_step2(m, d)
+                # ---- log the step (state at its start, accelerations MuJoCo applied)
+                i = log.n
+                dg = self.ctrl.diagnostics
+                log.t[i] = t
+                log.qpos[i] = qpos_prev  # every row: the state at the start of the step
+                log.qvel[i] = qvel_prev
+                log.qacc[i] = d.qacc
+                log.u[i] = d.ctrl
+                log.y[i], log.ydot[i], log.v[i] = dg.y, dg.ydot, dg.v
+                log.ydd[i] = dg.J @ d.qacc + dg.drift if dg.J is not None else 0.0
+                log.stance[i] = STANCE_CODE[self.stance]
+                log.theta[i] = dg.theta
+                log.s_d[i] = self.s_d(t)
+                log.z_sw[i], log.zdot_sw[i] = z_sw, zd_sw
+                meas = self.support.measure(d, self.stance)
+                log.wrench[i] = self.support.wrench
+                log.cop_margin[i] = meas["cop_margin"]
+                log.friction_ratio[i] = meas["friction_ratio"]
+                log.slip[i], log.rotation[i] = meas["slip"], meas["rotation"]
+                log.x_st[i] = (self.x_st, self.y_st)
+                swing = other(self.stance)
+                fsw = self.support.foot_contact_normal(d, swing)
+                log.swing_force[i] = fsw
+                log.n = i + 1
+                self._check_faults()
+                # ---- contact transient of the last touchdown: weld at the slowest moment
+                if settling is not None:
+                    fb = self.plant.foot[self.stance]
+                    vel = np.zeros(6)
+                    mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, fb, vel, 0)
+                    speed = float(np.linalg.norm(vel[3:]) + 0.5 * self.plant.params.foot_length
+                                  * np.linalg.norm(vel[:3]))
+                    if speed > settle_speed or d.time - settling.t >= o.settle_max:
+                        settling.qvel_post_mujoco = qvel_prev.copy()  # the slowest state seen
+                        settling.t_settled = d.time - dt
+                        self.support.hold(d, self.stance)
+                        settling = None
+                    else:
+                        settle_speed = speed
+                # ---- touchdown detection (MuJoCo's contact force on the swing foot)
+                theta = dg.theta
+                gait = getattr(self.ctrl, "gait", None)
+                frac = 1.0 if gait is None else (theta - gait.theta0) / gait.step_length
+                if not lifted and fsw == 0.0 and z_sw > 0.002:
+                    lifted = True
+                if lifted and surface_time is None and z_sw <= 0.0 and zd_sw < 0.0:
+                    surface_time = t
+                if lifted and fsw > o.touchdown_force and frac > o.min_step_fraction:
+                    settling = self._touchdown(t, qvel_prev, surface_time)
+                    settle_speed = np.inf
+                    lifted = False
+                    surface_time = None
+                if progress is not None and step % 200 == 0:
+                    progress(d.time, o.duration, len(self.impacts))
+        except SimulationFault as f:
+            self.stop_reason, self.stop_message = f.reason, str(f)
+        except KeyboardInterrupt:
+            self.stop_reason, self.stop_message = "interrupted", "interrupted by the user"
+        except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
+            self.stop_reason, self.stop_message = "controller_error", f"{type(exc).__name__}: {exc}"
+        self.wall_time = time.perf_counter() - t0
+        if progress is not None:
+            progress(d.time, o.duration, len(self.impacts), done=True)
+        return self
+
+    def _touchdown(self, t: float, qvel_pre: np.ndarray, surface_time) -> Impact:
+        """The swing foot touched down in the step that just ended: compare with the analytic map,
+        switch the stance."""
+        new = other(self.stance)
+        scratch = mujoco.MjData(self.m)
+        scratch.qpos[:] = self.log.qpos[self.log.n - 1]
+        scratch.qvel[:] = qvel_pre
+        mujoco.mj_forward(self.m, scratch)
+        res = rigid_impact(self.plant, scratch, landing=new)
+        imp = Impact(t=t, landing=new, qvel_pre=qvel_pre.copy(), qvel_post_analytic=res.qvel_post,
+                     impulse_analytic=res.impulse, assumptions_hold=res.assumptions_hold,
+                     violations=list(res.violations), surface_time=surface_time)
+        self.impacts.append(imp)
+        self.support.release(self.d, self.stance)
+        self.stance = new
+        sole = self.d.site_xpos[self.plant.sole[new]]
+        self.x_st, self.y_st = float(sole[0]), float(sole[1])
+        self.support.mark_landing(self.d, new)
+        self.ctrl.set_stance(new, self.x_st, self.y_st, self.d.time)
+        return imp
