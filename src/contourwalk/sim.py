@@ -110,7 +110,7 @@ class Simulation:
     """
 
     def __init__(self, plant: Biped, controller, qpos0: np.ndarray, qvel0: np.ndarray,
-                 stance: str, s_d, opts: SimOptions):
+                 stance: str, s_d, opts: SimOptions, controller_model: mujoco.MjModel | None = None):
         self.plant = plant
         self.m = plant.model
         self.d = mujoco.MjData(self.m)
@@ -135,7 +135,11 @@ class Simulation:
         self.x_st, self.y_st = float(sole[0]), float(sole[1])
         self.support.hold(self.d, stance)
         self.ctrl.reset(self.d, stance, self.x_st, self.y_st, 0.0)
-        self._sensor = mujoco.MjData(self.m) if (opts.noise_q or opts.noise_qd) else None
+        # the controller sees the plant's data, or its own copy: with sensor noise, or when its model
+        # differs from the plant's (model mismatch: its inertia and bias forces come from its model)
+        own = controller_model is not None and controller_model is not self.m
+        self._ctrl_model = controller_model if own else self.m
+        self._sensor = mujoco.MjData(self._ctrl_model) if (own or opts.noise_q or opts.noise_qd) else None
         if opts.push:
             self._push_force = np.asarray(opts.push.get("force", [0, 0, 0]), float)
             self._push_t0 = float(opts.push.get("start", 0.0))
@@ -149,11 +153,13 @@ class Simulation:
         s, o = self._sensor, self.opts
         s.qpos[:] = self.d.qpos
         s.qvel[:] = self.d.qvel
-        s.qpos[7:] += self.rng.normal(0.0, o.noise_q, self.m.nq - 7)
-        s.qvel[6:] += self.rng.normal(0.0, o.noise_qd, self.m.nv - 6)
+        if o.noise_q:
+            s.qpos[7:] += self.rng.normal(0.0, o.noise_q, self.m.nq - 7)
+        if o.noise_qd:
+            s.qvel[6:] += self.rng.normal(0.0, o.noise_qd, self.m.nv - 6)
         s.time = self.d.time
-        s.eq_active[:] = self.d.eq_active
-        mujoco.mj_forward(self.m, s)
+        mujoco.mj_fwdPosition(self._ctrl_model, s)
+        mujoco.mj_fwdVelocity(self._ctrl_model, s)
         return s
 
     def _check_faults(self) -> None:

@@ -1,0 +1,107 @@
+"""What a run's log says, against what the paper's analysis predicts (the summary.json numbers)."""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+from scipy.optimize import least_squares
+
+
+def lyapunov_W(kp: np.ndarray, kd: np.ndarray) -> np.ndarray:
+    """W > 0 with Aᵀ W + W A = -I for A of eq. (13): V(x) = xᵀ W x (eq. 15), x = [y; ẏ] ordered
+    output by output as in the log: x = [y_1..y_n, ẏ_1..ẏ_n]."""
+    n = len(kp)
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.diag(kp), -np.diag(kd)]])
+    return sla.solve_continuous_lyapunov(A.T, -np.eye(2 * n))
+
+
+def fit_decay_rate(t: np.ndarray, ynorm: np.ndarray) -> float:
+    """λ (1/s) fitted to ‖y(t)‖ ≈ ‖y(0)‖ (1 + λ t) e^(-λ t), the critically damped response of a
+    double pole at -λ from rest (ẏ(0) = 0), by least squares on the log of the ratio."""
+    y0 = ynorm[0]
+    if y0 <= 0:
+        return float("nan")
+    keep = ynorm > 1e-3 * y0  # beyond this the floor (impacts, soft contact) dominates
+    tt, r = t[keep], ynorm[keep] / y0
+
+    def resid(lam):
+        return np.log(np.maximum((1 + lam[0] * tt) * np.exp(-lam[0] * tt), 1e-300)) - np.log(r)
+
+    sol = least_squares(resid, x0=[20.0], bounds=([0.1], [1e3]))
+    return float(sol.x[0])
+
+
+def step_starts(stance: np.ndarray) -> np.ndarray:
+    """Indices where a new step begins (row 0 and each stance change)."""
+    return np.concatenate([[0], np.nonzero(np.diff(stance.astype(int)) != 0)[0] + 1])
+
+
+def summarize(log: dict, impacts: list, *, scenario: str, support: str, stop_reason: str,
+              stop_message: str, wall_time: float, kp: np.ndarray, kd: np.ndarray,
+              impact_guard: float = 0.1) -> dict:
+    t = log["t"]
+    y, yd = log["y"], log["ydot"]
+    n = len(t)
+    out: dict = {"scenario": scenario, "support": support}
+    out["sim_time"] = float(t[-1] + (t[1] - t[0]) if n > 1 else 0.0)
+    out["wall_time"] = float(wall_time)
+    out["real_time_factor"] = out["sim_time"] / wall_time if wall_time > 0 else None
+    out["steps"] = len(impacts)
+    out["fell"] = stop_reason == "fell"
+    out["stop_reason"] = stop_reason
+    out["stop_message"] = stop_message
+    if n == 0:
+        return out
+    last = t >= (t[-1] - 5.0)
+    imp_t = np.array([im.t for im in impacts])
+    near_impact = np.zeros(n, bool)
+    for ti in imp_t:
+        near_impact |= (t >= ti) & (t < ti + impact_guard)
+    out["contour_error_initial"] = float(abs(y[0, 1]))
+    out["contour_error_max_last_5s"] = float(np.max(np.abs(y[last, 1])))
+    out["position_error_initial"] = float(abs(y[0, 0]))
+    out["position_error_max_last_5s"] = float(np.max(np.abs(y[last, 0])))
+    pat = last & ~near_impact
+    out["pattern_error_max_last_5s"] = float(np.max(np.abs(y[pat, 2:9]))) if pat.any() else None
+    out["pattern_error_max_last_5s_all"] = float(np.max(np.abs(y[last, 2:9])))
+    # convergence within 1 s to 1 % of the initial errors
+    for key, col in (("contour", 1), ("position", 0)):
+        e0 = abs(y[0, col])
+        below = np.abs(y[:, col]) < 0.01 * e0 if e0 > 0 else np.ones(n, bool)
+        # first time after which the error stays below 1 % until the first impact
+        first_imp = int(np.searchsorted(t, imp_t[0])) if len(imp_t) else n
+        idx = np.nonzero(~below[:first_imp])[0]
+        t1 = float(t[idx[-1] + 1]) if len(idx) and idx[-1] + 1 < n else (0.0 if not len(idx) else None)
+        out[f"{key}_error_time_to_1pct"] = t1
+    # decay rate: the first step (until the first impact)
+    end = int(np.searchsorted(t, imp_t[0])) if len(imp_t) else n
+    ynorm = np.linalg.norm(y[:end], axis=1)
+    out["output_decay_rate"] = fit_decay_rate(t[:end] - t[0], ynorm) if end > 10 else None
+    out["designed_pole"] = float(-kd[0] / 2) if np.allclose(kd**2, 4 * kp) else None
+    # V = xᵀ W x at each step's start (eq. 15), just after the switch
+    W = lyapunov_W(kp, kd)
+    starts = step_starts(log["stance"])
+    x = np.hstack([y, yd])
+    out["lyapunov_post_impact"] = [float(x[i] @ W @ x[i]) for i in starts]
+    # linearization: ‖ÿ - v‖ / max(‖v‖, 1) in continuous phases (away from impacts)
+    ydd, v = log["ydd"], log["v"]
+    cont = ~near_impact
+    res = np.linalg.norm(ydd - v, axis=1) / np.maximum(np.linalg.norm(v, axis=1), 1.0)
+    out["linearization_residual_median"] = float(np.median(res[cont])) if cont.any() else None
+    out["linearization_residual_p95"] = float(np.percentile(res[cont], 95)) if cont.any() else None
+    errs = [im.velocity_rel_error for im in impacts]
+    out["impact_velocity_rel_error"] = [None if e is None else float(e) for e in errs]
+    out["impact_assumptions_hold"] = [bool(im.assumptions_hold) for im in impacts]
+    out["impact_times"] = [float(im.t) for im in impacts]
+    out["switching_surface_times"] = [None if im.surface_time is None else float(im.surface_time)
+                                      for im in impacts]
+    out["stance_slip_max"] = float(np.max(log["slip"]))
+    out["stance_rotation_max"] = float(np.max(log["rotation"]))
+    cm = log["cop_margin"][np.isfinite(log["cop_margin"])]
+    out["cop_margin_min"] = float(np.min(cm)) if len(cm) else None
+    out["cop_outside_fraction"] = float(np.mean(log["cop_margin"] < 0))
+    fr = log["friction_ratio"][np.isfinite(log["friction_ratio"])]
+    out["friction_ratio_max"] = float(np.max(fr)) if len(fr) else None
+    out["friction_ratio_p99"] = float(np.percentile(fr, 99)) if len(fr) else None
+    out["torque_max"] = float(np.max(np.abs(log["u"])))
+    return out

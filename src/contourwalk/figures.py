@@ -1,0 +1,107 @@
+"""Figures like the paper's Figs. 2-4, from a run's log."""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .outputs import PATTERN_NAMES  # noqa: E402
+from .yamlio import atomic_write_bytes  # noqa: E402
+
+PATTERN_LABELS = {"q9": r"$q_9$ (rad)", "theta_rh": r"$\theta_{r,h}$ (rad)", "theta_ph": r"$\theta_{p,h}$ (rad)",
+                  "x_h2sw": r"$x_{h2sw}$ (m)", "y_h2sw": r"$y_{h2sw}$ (m)", "z_sw": r"$z_{sw}$ (m)",
+                  "z_h": r"$z_h$ (m)"}
+
+
+def _save(fig, path: Path) -> None:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=120)
+    plt.close(fig)
+    atomic_write_bytes(path, buf.getvalue())
+
+
+def _impact_lines(ax, impacts_t):
+    for ti in impacts_t:
+        ax.axvline(ti, color="0.85", lw=0.6, zorder=0)
+
+
+def contour_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
+    """Fig. 2: the hip path (x_h, y_h) against the desired contour (X_w axis), and y_h(t)."""
+    t, y = log["t"], log["y"]
+    hip = log["qpos"][:, :2]  # pelvis position = hip H
+    fig, ax = plt.subplots(2, 1, figsize=(8, 6.5))
+    ax[0].axhline(0.0, color="k", lw=1.2, label=r"desired contour $\Gamma_d$ ($X_w$ axis)")
+    ax[0].plot(hip[:, 0], hip[:, 1] * 1e3, color="C0", lw=1.4, label=r"hip path $(x_h, y_h)$")
+    ax[0].set_xlabel(r"$x_h$ (m)")
+    ax[0].set_ylabel(r"$y_h$ (mm)")
+    ax[0].legend(loc="upper right", fontsize=9)
+    ax[0].grid(alpha=0.3)
+    ax[0].set_title(title or "Contour tracking (cf. paper Fig. 2)")
+    ax[1].plot(t, y[:, 1] * 1e3, color="C0", lw=1.2)
+    _impact_lines(ax[1], impacts_t)
+    ax[1].axhline(0.0, color="k", lw=0.8)
+    ax[1].set_xlabel("t (s)")
+    ax[1].set_ylabel(r"contour error $y_h$ (mm)")
+    ax[1].grid(alpha=0.3)
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def position_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
+    """Fig. 3: x_h(t) against s_d(t), and the position error x_h - s_d."""
+    t, y = log["t"], log["y"]
+    fig, ax = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
+    ax[0].plot(t, log["s_d"][:, 0], "k--", lw=1.4, label=r"desired $s_d(t)$")
+    ax[0].plot(t, log["qpos"][:, 0], color="C1", lw=1.2, label=r"hip $x_h(t)$")
+    ax[0].set_ylabel("position along the contour (m)")
+    ax[0].legend(loc="upper left", fontsize=9)
+    ax[0].grid(alpha=0.3)
+    ax[0].set_title(title or "Position tracking along the contour (cf. paper Fig. 3)")
+    ax[1].plot(t, y[:, 0] * 1e3, color="C1", lw=1.2)
+    _impact_lines(ax[1], impacts_t)
+    ax[1].axhline(0.0, color="k", lw=0.8)
+    ax[1].set_xlabel("t (s)")
+    ax[1].set_ylabel(r"$x_h - s_d$ (mm)")
+    ax[1].grid(alpha=0.3)
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def pattern_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
+    """Fig. 4: the seven walking-pattern errors h_c(q) - phi(theta)."""
+    t, y = log["t"], log["y"]
+    fig, axs = plt.subplots(4, 2, figsize=(10, 9), sharex=True)
+    for i, name in enumerate(PATTERN_NAMES):
+        ax = axs.flat[i]
+        ax.plot(t, y[:, 2 + i], color=f"C{i}", lw=1.0)
+        _impact_lines(ax, impacts_t)
+        ax.axhline(0.0, color="k", lw=0.6)
+        ax.set_ylabel(PATTERN_LABELS[name], fontsize=9)
+        ax.grid(alpha=0.3)
+    ax = axs.flat[7]
+    ax.plot(t, y[:, 9], lw=1.0, label=r"$n_x$")
+    ax.plot(t, y[:, 10], lw=1.0, label=r"$n_y$")
+    _impact_lines(ax, impacts_t)
+    ax.set_ylabel("swing-foot tilt (-)", fontsize=9)
+    ax.legend(fontsize=8, loc="upper right")
+    ax.grid(alpha=0.3)
+    for ax in axs[-1]:
+        ax.set_xlabel("t (s)")
+    fig.suptitle(title or r"Walking-pattern errors $h_c(q) - \phi(\theta)$ (cf. paper Fig. 4); grey: touchdowns")
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def write_figures(log: dict, impacts_t, out_dir: Path, name: str) -> list[Path]:
+    out_dir = Path(out_dir)
+    paths = [out_dir / "contour.png", out_dir / "position.png", out_dir / "pattern.png"]
+    contour_figure(log, impacts_t, paths[0], f"{name}: contour tracking (cf. paper Fig. 2)")
+    position_figure(log, impacts_t, paths[1], f"{name}: position tracking along the contour (cf. Fig. 3)")
+    pattern_figure(log, impacts_t, paths[2])
+    return paths
