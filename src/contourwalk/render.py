@@ -38,15 +38,19 @@ HOW_TO_GET_RENDERING = (
 
 # Colours (RGBA) and sizes of the decorations, in m.
 CONTOUR_RGBA = (0.85, 0.12, 0.10, 1.0)  # the desired contour: the X_w axis, y = 0
-CONTOUR_HALF_WIDTH = 0.008
+CONTOUR_HALF_WIDTH = 0.01
 MARKER_RGBA = (0.10, 0.45, 0.95, 1.0)  # s_d(t) on the contour
-MARKER_RADIUS = 0.05  # flat disc on the floor
-MARKER_POLE_RADIUS = 0.008
-MARKER_POLE_HEIGHT = 0.5
+MARKER_TICK_HALF_LENGTH = 0.4  # a bar across the contour on the floor, longer than the stance width
+MARKER_TICK_HALF_WIDTH = 0.012
+MARKER_POLE_RADIUS = 0.01
+MARKER_POLE_HEIGHT = 1.9  # a vertical pole with a ball on top, above the trunk (1.64 m) so always seen
+MARKER_BALL_RADIUS = 0.035
 LINE_MARGIN = 20.0  # the contour is drawn this far beyond the run's extent in x
 
-# Free camera used when the model has no camera of the requested name (or camera="free").
-FREE_CAMERA = dict(distance=3.6, azimuth=110.0, elevation=-14.0)
+# The "follow" camera: a free camera looking at (x_com, 0, FOLLOW_LOOKAT_Z) from the robot's right,
+# slightly ahead and above; it moves along X_w only, so the robot's sway off the contour shows.
+FOLLOW_CAMERA = {"distance": 3.4, "azimuth": 105.0, "elevation": -12.0}
+FOLLOW_LOOKAT_Z = 0.8
 
 
 class RenderingUnavailable(ContourwalkError):
@@ -120,12 +124,12 @@ def frame_indices(times: np.ndarray, fps: float) -> np.ndarray:
         raise ValueError("times must be a non-empty 1-D array")
     if np.any(np.diff(t) < 0) or not np.all(np.isfinite(t)):
         raise ValueError("times must be finite and nondecreasing")
-    n = int(math.floor((t[-1] - t[0]) * fps + 1e-6)) + 1
-    target = t[0] + np.arange(n) / fps
-    hi = np.clip(np.searchsorted(t, target), 1, max(t.size - 1, 1))
-    lo = hi - 1
+    n = math.floor((t[-1] - t[0]) * fps + 1e-6) + 1
     if t.size == 1:
         return np.zeros(n, dtype=int)
+    target = t[0] + np.arange(n) / fps
+    hi = np.clip(np.searchsorted(t, target), 1, t.size - 1)
+    lo = hi - 1
     return np.where(np.abs(t[lo] - target) <= np.abs(t[hi] - target), lo, hi)
 
 
@@ -159,9 +163,12 @@ def _add_decorations(scene: mujoco.MjvScene, x_range: tuple[float, float], s_d: 
     _add_geom(scene, box, [0.5 * (x1 - x0), CONTOUR_HALF_WIDTH, 0.002], [0.5 * (x0 + x1), 0.0, 0.002],
               CONTOUR_RGBA)
     if s_d is not None and np.isfinite(s_d):
-        _add_geom(scene, cyl, [MARKER_RADIUS, 0.004, 0.0], [s_d, 0.0, 0.004], MARKER_RGBA)
+        _add_geom(scene, box, [MARKER_TICK_HALF_WIDTH, MARKER_TICK_HALF_LENGTH, 0.003], [s_d, 0.0, 0.003],
+                  MARKER_RGBA)
         _add_geom(scene, cyl, [MARKER_POLE_RADIUS, 0.5 * MARKER_POLE_HEIGHT, 0.0],
                   [s_d, 0.0, 0.5 * MARKER_POLE_HEIGHT], MARKER_RGBA)
+        _add_geom(scene, mujoco.mjtGeom.mjGEOM_SPHERE, [MARKER_BALL_RADIUS] * 3,
+                  [s_d, 0.0, MARKER_POLE_HEIGHT], MARKER_RGBA)
 
 
 def _open_renderer(model: mujoco.MjModel, width: int, height: int):
@@ -171,7 +178,7 @@ def _open_renderer(model: mujoco.MjModel, width: int, height: int):
         return mujoco.Renderer(model, height=height, width=width)
     except ValueError:  # image larger than the model's offscreen buffer: the caller's mistake
         raise
-    except Exception as exc:  # noqa: BLE001 - any GL failure means: no rendering here
+    except Exception as exc:  # any GL failure means: no rendering here
         gl = os.environ.get("MUJOCO_GL") or "unset"
         raise RenderingUnavailable(
             f"offscreen rendering failed (MUJOCO_GL={gl}, {type(exc).__name__}: "
@@ -180,16 +187,19 @@ def _open_renderer(model: mujoco.MjModel, width: int, height: int):
 
 def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | os.PathLike, *,
                  s_d_values: np.ndarray | None = None, fps: float = 30, width: int = 640,
-                 height: int = 480, camera: str | None = "track") -> dict:
+                 height: int = 480, camera: str = "follow") -> dict:
     """Render a recorded run to an mp4 at ``path`` and return what was done.
 
     ``model``: a ``mujoco.MjModel`` (or anything with a ``.model``, e.g. a ``Biped``).
     ``qpos_frames``: (N, nq) logged configurations at ``times`` (N,) s; frames are picked from
     them at ``fps`` by :func:`frame_indices`.  ``s_d_values``: (N,) desired position along X_w
     in m, drawn as a blue marker at (s_d, 0, 0); None draws no marker.  The desired contour
-    (y = 0 on the floor) is always drawn, as a red strip.  ``camera``: a camera of the model
-    (the scene's "track" camera follows the centre of mass), or "free"/None for a free camera
-    that follows it.  The file appears only when complete (written to a temporary file first).
+    (y = 0 on the floor) is always drawn, as a red strip.  ``camera``: "follow" (default) is a
+    free camera beside the contour that moves along X_w with the centre of mass, at a fixed
+    height and distance from the contour; any other name is a camera of the model, e.g. the
+    scene's "track" (mode trackcom).  Shadows and floor reflections are off (Mesa's software
+    shadow maps are speckled and reflections cost a second pass).  The file appears only when
+    complete (written to a temporary file first, then renamed).
 
     Returns ``{"path", "frames", "backend", "seconds", "fps", "render_fps", "width", "height"}``:
     ``seconds`` is the wall time taken, ``render_fps`` frames rendered and encoded per second.
@@ -221,16 +231,14 @@ def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | 
     x_range = (min(xs) - LINE_MARGIN, max(xs) + LINE_MARGIN)
 
     cam: str | mujoco.MjvCamera
-    free = camera in (None, "free")
-    if not free and mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera) < 0:
-        if camera != "track":
-            raise ValueError(f"the model has no camera named {camera!r}")
-        free = True  # a model without the scene's tracking camera: follow it with a free camera
-    if free:
+    follow = camera == "follow"
+    if follow:
         cam = mujoco.MjvCamera()
         mujoco.mjv_defaultFreeCamera(m, cam)
-        for k, v in FREE_CAMERA.items():
+        for k, v in FOLLOW_CAMERA.items():
             setattr(cam, k, v)
+    elif mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera) < 0:
+        raise ValueError(f"the model has no camera named {camera!r} (and it is not 'follow')")
     else:
         cam = camera
     opt = mujoco.MjvOption()
@@ -241,6 +249,7 @@ def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | 
     _ensure_ffmpeg()
     fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.stem}.", suffix=out.suffix or ".mp4")
     os.close(fd)
+    os.chmod(tmp, 0o644)  # mkstemp makes it private; a video is an ordinary output file
     start = time.perf_counter()
     try:
         d = mujoco.MjData(m)
@@ -250,9 +259,11 @@ def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | 
                 for i in idx:
                     d.qpos[:] = qpos[i]
                     mujoco.mj_forward(m, d)
-                    if free:
-                        cam.lookat[:] = d.subtree_com[0]
+                    if follow:
+                        cam.lookat[:] = (d.subtree_com[0][0], 0.0, FOLLOW_LOOKAT_Z)
                     renderer.update_scene(d, camera=cam, scene_option=opt)
+                    renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
+                    renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
                     _add_decorations(renderer.scene, x_range, None if s_d is None else float(s_d[i]))
                     writer.add_image(renderer.render())
         os.replace(tmp, out)

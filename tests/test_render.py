@@ -1,0 +1,111 @@
+"""Offscreen video rendering: a scripted 1 s motion of the biped becomes an mp4 that decodes,
+has one frame per 1/30 s, shows something, changes over time and shows the contour and s_d."""
+
+import os
+import subprocess
+import sys
+
+import mediapy
+import numpy as np
+import pytest
+
+from contourwalk.model import Biped
+from contourwalk.render import RenderingUnavailable, frame_indices, probe_gl, render_video
+
+DURATION = 1.0  # s
+LOG_RATE = 500  # Hz, like a simulation log
+FPS = 30
+
+
+def scripted_run(b: Biped):
+    """(qpos (N, nq), times (N,), s_d (N,)): the pelvis slides 0.5 m along x, a knee bends."""
+    t = np.arange(int(DURATION * LOG_RATE) + 1) / LOG_RATE
+    q = np.tile(b.model.qpos0, (t.size, 1))
+    q[:, 0] = 0.5 * t
+    q[:, b.qadr["hip_pitch_L"]] = -0.6 * t
+    q[:, b.qadr["knee_L"]] = 1.0 * t
+    return q, t, 0.5 * t + 0.1
+
+
+def render_or_skip(*args, **kw):
+    try:
+        return render_video(*args, **kw)
+    except RenderingUnavailable as exc:
+        if os.environ.get("CI"):  # .ci/run installs EGL and OSMesa: rendering must work there
+            raise
+        pytest.skip(str(exc))
+
+
+def test_frame_indices_one_frame_per_period():
+    t = np.arange(1001) / 1000.0
+    idx = frame_indices(t, 30)
+    assert idx.size == 31
+    np.testing.assert_allclose(t[idx], np.arange(31) / 30, atol=0.5e-3)
+    t30 = np.arange(91) / 30.0  # a log already at 30 fps is kept as it is
+    np.testing.assert_array_equal(frame_indices(t30, 30), np.arange(91))
+    assert frame_indices(np.array([2.0]), 30).tolist() == [0]
+    with pytest.raises(ValueError):
+        frame_indices(np.array([0.0, 1.0, 0.5]), 30)
+
+
+def test_render_video_writes_a_moving_nonblank_mp4(tmp_path):
+    b = Biped()
+    q, t, s_d = scripted_run(b)
+    path = tmp_path / "videos" / "run.mp4"
+    info = render_or_skip(b.model, q, t, path, s_d_values=s_d, fps=FPS)  # 640 x 480
+
+    assert info["frames"] == int(DURATION * FPS) + 1
+    assert info["backend"] in ("egl", "osmesa")
+    assert [p.name for p in path.parent.iterdir()] == ["run.mp4"]  # no temporary file left
+    video = np.asarray(mediapy.read_video(path)).astype(float)
+    assert video.shape == (info["frames"], 480, 640, 3)
+
+    assert video.std(axis=(1, 2, 3)).min() > 10, "a blank frame"
+    step = np.abs(np.diff(video, axis=0)).mean(axis=(1, 2, 3))
+    assert step.min() > 0.1, "consecutive frames are identical"
+    assert np.abs(video[-1] - video[0]).mean() > 3, "the video hardly changes"
+
+    r, g, bl = video[..., 0], video[..., 1], video[..., 2]
+    red = ((r > 150) & (g < 90) & (bl < 90)).sum(axis=(1, 2))
+    blue = ((bl > 150) & (r < 90)).sum(axis=(1, 2))
+    assert red.min() > 300, "the desired contour (red strip) is not visible"
+    assert blue.min() > 400, "the s_d marker (blue) is not visible"
+
+
+def test_render_video_rejects_bad_shapes(tmp_path):
+    b = Biped()
+    q, t, _ = scripted_run(b)
+    with pytest.raises(ValueError):
+        render_video(b.model, q[:, :-1], t, tmp_path / "x.mp4")
+    with pytest.raises(ValueError):
+        render_video(b.model, q, t[:-1], tmp_path / "x.mp4")
+    assert not list(tmp_path.iterdir())
+
+
+def test_probe_finds_a_backend():
+    gl = probe_gl()
+    if gl is None and not os.environ.get("CI"):
+        pytest.skip("no OpenGL back-end on this machine")
+    assert gl in ("egl", "osmesa")
+
+
+def test_no_backend_gives_a_one_line_hint():
+    # glfw needs a display; without one, rendering must fail with RenderingUnavailable
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    env.update(MUJOCO_GL="glfw")
+    env.pop("PYOPENGL_PLATFORM", None)
+    code = (
+        "import numpy as np\n"
+        "from contourwalk.model import Biped\n"
+        "from contourwalk.render import RenderingUnavailable, render_video\n"
+        "b = Biped()\n"
+        "try:\n"
+        "    render_video(b.model, b.model.qpos0[None], np.zeros(1), 'never.mp4')\n"
+        "except RenderingUnavailable as exc:\n"
+        "    print(exc)\n"
+    )
+    res = subprocess.run([sys.executable, "-c", code], env=env, cwd=os.fspath(os.getcwd()),
+                         capture_output=True, text=True, timeout=120, check=False)
+    lines = res.stdout.strip().splitlines()
+    assert len(lines) == 1, res.stdout + res.stderr
+    assert "apt-get install" in lines[0] and "MUJOCO_GL" in lines[0]
