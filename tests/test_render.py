@@ -2,6 +2,7 @@
 has one frame per 1/30 s, shows something, changes over time and shows the contour and s_d."""
 
 import os
+import shutil
 import subprocess
 import sys
 
@@ -25,6 +26,18 @@ def scripted_run(b: Biped):
     q[:, b.qadr["hip_pitch_L"]] = -0.6 * t
     q[:, b.qadr["knee_L"]] = 1.0 * t
     return q, t, 0.5 * t + 0.1
+
+
+def decode(path) -> np.ndarray:
+    """(frames, H, W, 3) uint8.  mediapy 1.2.7 reads with ffmpeg's -vsync option, which the
+    ffmpeg 9 of the imageio-ffmpeg wheel no longer has; without Debian's ffmpeg, read with that."""
+    if shutil.which("ffmpeg"):
+        return np.asarray(mediapy.read_video(path))
+    import imageio_ffmpeg
+
+    frames = imageio_ffmpeg.read_frames(str(path))
+    w, h = next(frames)["size"]
+    return np.stack([np.frombuffer(f, np.uint8).reshape(h, w, 3) for f in frames])
 
 
 def render_or_skip(*args, **kw):
@@ -57,7 +70,7 @@ def test_render_video_writes_a_moving_nonblank_mp4(tmp_path):
     assert info["frames"] == int(DURATION * FPS) + 1
     assert info["backend"] in ("egl", "osmesa")
     assert [p.name for p in path.parent.iterdir()] == ["run.mp4"]  # no temporary file left
-    video = np.asarray(mediapy.read_video(path)).astype(float)
+    video = decode(path).astype(float)
     assert video.shape == (info["frames"], 480, 640, 3)
 
     assert video.std(axis=(1, 2, 3)).min() > 10, "a blank frame"
