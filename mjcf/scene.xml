@@ -1,10 +1,10 @@
 <!-- The world around the biped: floor, light, a tracking camera.  Contact and solver
      parameters are the project's defaults, chosen from `contourwalk impact-check`
-     (see README.md); contourwalk.model can override them at load time. -->
+     (see docs/impact.md); contourwalk.model can override them at load time. -->
 <mujoco model="contourwalk_scene">
   <include file="biped.xml"/>
 
-  <option timestep="0.0005" integrator="implicitfast" cone="elliptic" solver="Newton"
+  <option timestep="0.001" integrator="implicitfast" cone="elliptic" solver="Newton"
           impratio="1" iterations="50" tolerance="1e-10"/>
 
   <visual>
@@ -23,7 +23,7 @@
   <worldbody>
     <light name="sun" pos="0 0 5" dir="0.2 0.3 -1" directional="true" diffuse="0.7 0.7 0.7"/>
     <geom name="floor" type="plane" size="0 0 0.05" material="grid" contype="0" conaffinity="1"
-          condim="6" friction="0.8 0.02 0.001" solref="0.005 1" solimp="0.99 0.999 0.0005 0.5 2"/>
+          condim="6" friction="0.8 0.02 0.001" solref="0.002 2.5" solimp="0.99 0.999 0.0005 0.5 2"/>
     <camera name="track" mode="trackcom" pos="1.2 -3.2 1.3" xyaxes="0.94 0.34 0 -0.1 0.28 0.95"/>
   </worldbody>
 </mujoco>

@@ -49,8 +49,9 @@ class ModelParams:
     foot_thickness: float = 0.02  # ankle joint height above the sole
     foot_inset: float = 0.0  # lateral shift of the sole's centre towards the midline
     foot_mass: float = 0.3
-    timestep: float = 0.0005
-    contact_solref: tuple[float, float] = (0.005, 1.0)  # (timeconst s, dampratio) or (-k, -b)
+    # timestep and contact parameters: chosen from `contourwalk impact-check` (docs/impact.md)
+    timestep: float = 0.001
+    contact_solref: tuple[float, float] = (0.002, 2.5)  # (timeconst s, dampratio) or (-k, -b)
     contact_solimp: tuple[float, ...] = (0.99, 0.999, 0.0005, 0.5, 2.0)
     friction: float = 0.8  # sliding friction coefficient mu of feet and floor
     weld_solref: tuple[float, float] = (0.005, 1.0)
@@ -78,6 +79,11 @@ class ModelParams:
             if v[0] > 0 and v[0] < 2 * self.timestep:
                 raise ConfigError(source, f"model.{name}",
                                   f"timeconst {v[0]} must be at least twice the timestep {self.timestep}")
+            if v[0] < 0 and -v[1] * self.timestep >= 2.0:
+                # direct form: one step scales the constraint velocity by (1 - b dt); at b dt >= 2 the
+                # contact is elastic or unstable (docs/impact.md)
+                raise ConfigError(source, f"model.{name}",
+                                  f"damping {-v[1]} x timestep {self.timestep} must be below 2")
         for name in ("contact_solimp", "weld_solimp"):
             v = getattr(self, name)
             if len(v) not in (3, 5) or not (0 < v[0] < 1 and 0 < v[1] < 1 and v[2] > 0):
