@@ -37,7 +37,9 @@
     <!-- pelvis = the hip link H_L H_R of Fig. 1; massless in the paper -->
     <body name="pelvis" pos="0 0 0.84" childclass="biped">
       <freejoint name="root"/>
-      <inertial pos="0 0 0" mass="0.01" diaginertia="1e-5 1e-5 1e-5"/>
+      <!-- massless in the paper; a massless hip link makes M singular (pelvis pitch with counter-rotating
+           trunk and hip-pitch joints moves no mass), so it gets a small, realistic inertia -->
+      <inertial pos="0 0 0" mass="0.1" diaginertia="1e-3 1e-3 1e-3"/>
       <geom class="visual" fromto="0 -0.15 0 0 0.15 0" size="0.03" rgba="0.8 0.5 0.2 1"/>
       <site name="hip" pos="0 0 0" size="0.02"/>
       <site name="hip_L" pos="0 0.15 0" size="0.015"/>

@@ -19,14 +19,14 @@ robot:
   foot_thickness: 0.02
   foot_inset: 0.0
   foot_mass: 0.3
-  timestep: 0.0005
-  contact_solref: [0.005, 1.0]
+  timestep: 0.001
+  contact_solref: [0.002, 2.5]
   contact_solimp: [0.99, 0.999, 0.0005, 0.5, 2.0]
   friction: 0.8
   weld_solref: [0.005, 1.0]
   weld_solimp: [0.9999, 0.9999, 0.001, 0.5, 2.0]
   mass_scale: 1.0
   gravity: 9.81
-model_hash: f772774db43d3bc5
+model_hash: 8497686a15b371a5
 margins: {}
 notes: hand-made starting gait (A1 only)

@@ -99,7 +99,10 @@ def summarize(log: dict, impacts: list, *, scenario: str, support: str, stop_rea
     out["stance_rotation_max"] = float(np.max(log["rotation"]))
     cm = log["cop_margin"][np.isfinite(log["cop_margin"])]
     out["cop_margin_min"] = float(np.min(cm)) if len(cm) else None
-    out["cop_outside_fraction"] = float(np.mean(log["cop_margin"] < 0))
+    out["cop_outside_fraction"] = float(np.mean(log["cop_margin"][np.isfinite(log["cop_margin"])] < 0)) if len(cm) else None
+    fz = log["wrench"][:, 2]
+    out["stance_normal_force_min"] = float(np.min(fz))  # N; negative: the foot would have lifted off
+    out["stance_unloaded_fraction"] = float(np.mean(~np.isfinite(log["cop_margin"])))
     fr = log["friction_ratio"][np.isfinite(log["friction_ratio"])]
     out["friction_ratio_max"] = float(np.max(fr)) if len(fr) else None
     out["friction_ratio_p99"] = float(np.percentile(fr, 99)) if len(fr) else None

@@ -38,6 +38,9 @@ class Support:
         self.landing_quat = {s: np.array([1.0, 0, 0, 0]) for s in SIDES}
         self.wrench = np.zeros(6)  # [F; τ about the sole point], world axes
         self._contact_force = np.zeros(6)
+        # below this normal force (N) the centre of pressure and friction ratio are undefined
+        # (reported as NaN); the normal force itself is logged, a negative one means lift-off
+        self.min_normal = 0.02 * biped.total_mass * biped.params.gravity
 
     # -------------------------------------------------------------- held foot
     def hold(self, data: mujoco.MjData, side: str) -> None:
@@ -90,11 +93,11 @@ class Support:
         rot = _quat_angle(data.xquat[fb], self.landing_quat[side])
         R = data.xmat[fb].reshape(3, 3)
         Fl, Tl = R.T @ F, R.T @ tau
-        if Fl[2] > 1e-9:
+        if Fl[2] > self.min_normal:
             cop = np.array([-Tl[1] / Fl[2], Tl[0] / Fl[2]])
             margin = cop_margin(b, side, cop)
             fr = float(np.hypot(Fl[0], Fl[1]) / Fl[2])
         else:
-            cop, margin, fr = np.array([np.nan, np.nan]), -np.inf, np.inf
+            cop, margin, fr = np.array([np.nan, np.nan]), np.nan, np.nan
         return {"slip": slip, "rotation": rot, "cop": cop, "cop_margin": margin, "friction_ratio": fr,
                 "normal_force": float(Fl[2])}
