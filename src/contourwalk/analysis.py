@@ -38,12 +38,13 @@ def step_starts(stance: np.ndarray) -> np.ndarray:
 
 def summarize(log: dict, impacts: list, *, scenario: str, support: str, stop_reason: str,
               stop_message: str, wall_time: float, kp: np.ndarray, kd: np.ndarray,
-              impact_guard: float = 0.1) -> dict:
+              impact_guard: float = 0.1, timestep: float | None = None) -> dict:
     t = log["t"]
     y, yd = log["y"], log["ydot"]
     n = len(t)
     out: dict = {"scenario": scenario, "support": support}
-    out["sim_time"] = float(t[-1] + (t[1] - t[0]) if n > 1 else 0.0)
+    dt = timestep if timestep is not None else (t[1] - t[0] if n > 1 else 0.0)
+    out["sim_time"] = float(t[-1] + dt) if n else 0.0
     out["wall_time"] = float(wall_time)
     out["real_time_factor"] = out["sim_time"] / wall_time if wall_time > 0 else None
     out["steps"] = len(impacts)

@@ -114,9 +114,12 @@ def save_log(path: Path, sim: Simulation) -> None:
     atomic_write_bytes(path, buf.getvalue())
 
 
-def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None | bool = None,
-                 duration: float | None = None, progress: bool = True, figures: bool = True) -> RunResult:
-    """Run ``scn`` and write its results.  ``video``: a path, None (default videos/<name>.mp4) or False."""
+def build_simulation(scn: Scenario, duration: float | None = None) -> Simulation:
+    """The plant, gait, controller and initial state of ``scn``, ready to ``run()``.
+
+    ``duration`` overrides the scenario's (s_d is checked over the new length).  The controller is
+    ``sim.ctrl``, the gait ``sim.ctrl.gait``.  Raises ConfigError for what the files cannot give.
+    """
     if duration is not None:
         if not duration > 0:
             raise ConfigError(None, "--duration", f"expected a positive number of seconds, got {duration}")
@@ -127,33 +130,53 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     ctrl, cbiped = make_controller(scn, plant, gait)
     qpos0, qvel0 = initial_state(scn, plant, gait)
     opts = SimOptions(duration=scn.duration, support=scn.support, control_dt=scn.controller["control_dt"],
-                      push=scn.push, noise_q=scn.noise_q, noise_qd=scn.noise_qd, seed=scn.seed)
-    sim = Simulation(plant, ctrl, qpos0, qvel0, "L", scn.s_d, opts, controller_model=cbiped.model)
+                      push=scn.pushes or None, noise_q=scn.noise_q, noise_qd=scn.noise_qd, seed=scn.noise_seed)
+    return Simulation(plant, ctrl, qpos0, qvel0, "L", scn.s_d, opts, controller_model=cbiped.model)
+
+
+def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None | bool = None,
+                 duration: float | None = None, progress: bool = True, figures: bool = True,
+                 log: bool = True) -> RunResult:
+    """Run ``scn`` and write its results.  ``video``: a path, None (default videos/<name>.mp4) or False;
+    ``log=False`` skips log.npz.
+
+    Every file is written atomically; log.npz and summary.json are written before the figures and
+    the video, so an interrupt while those render still leaves both whole.
+    """
+    sim = build_simulation(scn, duration)
+    plant, ctrl = sim.plant, sim.ctrl
     sim.run(progress=Progress(progress))
     out_dir = Path(out_dir) if out_dir is not None else Path("runs") / scn.name
     out_dir.mkdir(parents=True, exist_ok=True)
-    log = sim.log.arrays()
-    summary = summarize(log, sim.impacts, scenario=scn.name, support=scn.support, stop_reason=sim.stop_reason,
-                        stop_message=sim.stop_message, wall_time=sim.wall_time, kp=ctrl.kp, kd=ctrl.kd)
-    summary["gait"] = gait.name
+    arrays = sim.log.arrays()
+    summary = summarize(arrays, sim.impacts, scenario=scn.name, support=scn.support, stop_reason=sim.stop_reason,
+                        stop_message=sim.stop_message, wall_time=sim.wall_time, kp=ctrl.kp, kd=ctrl.kd,
+                        timestep=plant.model.opt.timestep)
+    summary["gait"] = ctrl.gait.name
     summary["controller"] = ctrl.name
     summary["timestep"] = plant.model.opt.timestep
     summary["control_dt"] = scn.controller["control_dt"] or plant.model.opt.timestep
     files = []
-    save_log(out_dir / "log.npz", sim)
-    files.append(out_dir / "log.npz")
-    if figures and len(log["t"]) > 1:
+    if log:
+        save_log(out_dir / "log.npz", sim)
+        files.append(out_dir / "log.npz")
+
+    def write_summary():
+        atomic_write_text(out_dir / "summary.json", json.dumps(_jsonable(summary), indent=2) + "\n")
+
+    write_summary()
+    files.append(out_dir / "summary.json")
+    if figures and len(arrays["t"]) > 1:
         from .figures import write_figures
 
-        files += write_figures(log, [i.t for i in sim.impacts], out_dir, scn.name)
+        files += write_figures(arrays, [i.t for i in sim.impacts], out_dir, scn.name)
     video_path = None
-    if video is not False and len(log["t"]) > 1:
+    if video is not False and len(arrays["t"]) > 1:
         video_path = Path(video) if video else Path("videos") / f"{scn.name}.mp4"
-        summary["video"] = _render(plant, log, scn, video_path)
+        summary["video"] = _render(plant, arrays, scn, video_path)
         if summary["video"].get("error"):
             video_path = None
-    atomic_write_text(out_dir / "summary.json", json.dumps(_jsonable(summary), indent=2) + "\n")
-    files.append(out_dir / "summary.json")
+        write_summary()
     return RunResult(sim, summary, out_dir, video_path, files)
 
 

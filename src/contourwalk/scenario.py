@@ -16,8 +16,9 @@ Keys (all but ``name`` optional; defaults are the paper scenario's):
       phase: 0.1                # where in the first step (fraction of theta0 -> theta*) the run starts
       errors: {position: 0.02, contour: 0.02, z_h: 0.005}    # initial output errors (m, rad)
     disturbances:
-      push: {force: [0, 60, 0], start: 5.0, duration: 0.1}   # N on the trunk, s
-      noise: {q: 0.0, qd: 0.0}
+      push: {force: [0, 60, 0], start: 5.0, duration: 0.1}   # N on the trunk (world axes), s
+      # or {magnitude: 60, direction_deg: 90, start: 5.0, duration: 0.1}; or a list of pushes
+      noise: {q: 0.0, qd: 0.0, seed: null}   # std of sensor noise on q, q̇; seed: default the scenario's
     video: {fps: 30, width: 640, height: 480}
 """
 
@@ -41,6 +42,8 @@ ERROR_KEYS = ("position", "contour", "q9", "theta_rh", "theta_ph", "x_h2sw", "y_
               "swing_nx", "swing_ny")
 _MODEL_NUMBERS = ("foot_length", "foot_width", "foot_thickness", "foot_inset", "foot_mass", "timestep",
                   "friction", "mass_scale", "gravity")
+MIN_TIMESTEP = 5e-5  # s: below this a run of seconds takes hours
+MAX_PUSH = 1e4  # N: a push beyond this is a typo, not an experiment
 _MODEL_LISTS = {"contact_solref": 2, "contact_solimp": None, "weld_solref": 2, "weld_solimp": None}
 
 
@@ -57,9 +60,10 @@ class Scenario:
     s_d: Trajectory | None = None
     phase: float = 0.1
     errors: np.ndarray = field(default_factory=lambda: np.zeros(11))
-    push: dict | None = None
+    pushes: list[dict] = field(default_factory=list)  # each {"force": [Fx, Fy, Fz] N, "start": s, "duration": s}
     noise_q: float = 0.0
     noise_qd: float = 0.0
+    noise_seed: int = 0
     video: dict = field(default_factory=lambda: {"fps": 30, "width": 640, "height": 480})
     description: str = ""
     raw: dict = field(default_factory=dict)
@@ -69,12 +73,37 @@ class Scenario:
         return Path(self.source).parent if self.source else None
 
 
+def parse_push(pk: Keys) -> dict:
+    """A push on the trunk: ``force: [Fx, Fy, Fz]`` (N, world axes) or ``magnitude`` (N) with
+    ``direction_deg`` (in the ground plane, from +X_w towards +Y_w: 0 forward, 90 to the left) and
+    ``elevation_deg`` (upwards); ``start`` and ``duration`` in s."""
+    if pk.has("force") and pk.has("magnitude"):
+        pk.fail("force", "expected either force or magnitude (+ direction_deg), not both")
+    if pk.has("force"):
+        force = pk.numbers("force", 3)
+        if max(abs(f) for f in force) > MAX_PUSH:
+            pk.fail("force", f"expected components of at most {MAX_PUSH:g} N, got {force}")
+    elif pk.has("magnitude"):
+        mag = pk.number("magnitude", nonneg=True, hi=MAX_PUSH)
+        az = np.radians(pk.number("direction_deg", 0.0, lo=-360.0, hi=360.0))
+        el = np.radians(pk.number("elevation_deg", 0.0, lo=-90.0, hi=90.0))
+        force = [float(mag * np.cos(el) * np.cos(az)), float(mag * np.cos(el) * np.sin(az)),
+                 float(mag * np.sin(el))]
+    else:
+        pk.fail(None, "expected force: [Fx, Fy, Fz] or magnitude: N with direction_deg")
+    push = {"force": force, "start": pk.number("start", nonneg=True),
+            "duration": pk.number("duration", nonneg=True, hi=3600.0)}
+    pk.done()
+    return push
+
+
 def parse_model(k: Keys, base: ModelParams | None = None) -> ModelParams:
     base = base or ModelParams()
     kw = {}
     for name in _MODEL_NUMBERS:
         if k.has(name):
-            kw[name] = k.number(name, positive=name not in ("foot_inset",), nonneg=name == "foot_inset")
+            kw[name] = k.number(name, positive=name not in ("foot_inset",), nonneg=name == "foot_inset",
+                                lo=MIN_TIMESTEP if name == "timestep" else None)
     for name, n in _MODEL_LISTS.items():
         if k.has(name):
             kw[name] = tuple(k.numbers(name, n))
@@ -108,14 +137,20 @@ def scenario_from_dict(data: dict, source: str | None = None) -> Scenario:
             arr = np.full(11, float(v))
         else:
             ck.fail(g, f"expected a number or a list of 11 numbers, got {v!r}")
-        if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
-            ck.fail(g, f"expected positive gains, got {v!r}")
+        if not np.all(np.isfinite(arr)):
+            ck.fail(g, f"expected finite gains, got {v!r}")
+        if g == "kp" and np.any(arr <= 0):
+            ck.fail(g, f"expected positive gains (Kp positive definite), got {v!r}")
         controller[g] = arr
+    # eq. (13): A = [[0, I], [-Kp, -Kd]] must be Hurwitz (with Kp > 0: every Kd entry > 0)
     A = np.block([[np.zeros((11, 11)), np.eye(11)], [-np.diag(controller["kp"]), -np.diag(controller["kd"])]])
-    if np.max(np.linalg.eigvals(A).real) >= 0:
-        ck.fail(None, "the gains make A of eq. (13) not Hurwitz")
+    re = np.max(np.linalg.eigvals(A).real)
+    if re >= -1e-9 or np.any(controller["kd"] <= 0):
+        i = int(np.argmin(controller["kd"]))
+        ck.fail("kd", f"A of eq. (13) is not Hurwitz (max Re(eig) = {max(re, 0.0):.3g} >= 0): expected positive gains, "
+                      f"got kd = {controller['kd'][i]:g} on output {ERROR_KEYS[i]}")
     controller["control_dt"] = ck.number("control_dt", None, positive=True, allow_none=True)
-    controller["model_mass_scale"] = ck.number("model_mass_scale", 1.0, positive=True)
+    controller["model_mass_scale"] = ck.number("model_mass_scale", 1.0, positive=True, hi=10.0)
     ck.done()
     if controller["control_dt"] is not None and controller["control_dt"] < model.timestep * 0.999:
         raise ConfigError(source, "controller.control_dt",
@@ -131,15 +166,17 @@ def scenario_from_dict(data: dict, source: str | None = None) -> Scenario:
     ek.done()
     ik.done()
     dk = k.sub("disturbances", {})
-    push = None
+    pushes = []
     if dk.has("push"):
-        pk = dk.sub("push")
-        push = {"force": pk.numbers("force", 3), "start": pk.number("start", nonneg=True),
-                "duration": pk.number("duration", positive=True)}
-        pk.done()
+        raw = dk.raw("push")
+        items = raw if isinstance(raw, list) else [raw]
+        for i, item in enumerate(items):
+            prefix = f"disturbances.push.{i}." if isinstance(raw, list) else "disturbances.push."
+            pushes.append(parse_push(Keys(item, source, prefix)))
     nk = dk.sub("noise", {})
-    noise_q = nk.number("q", 0.0, nonneg=True)
-    noise_qd = nk.number("qd", 0.0, nonneg=True)
+    noise_q = nk.number("q", 0.0, nonneg=True, hi=1.0)
+    noise_qd = nk.number("qd", 0.0, nonneg=True, hi=100.0)
+    noise_seed = nk.number("seed", None, integer=True, nonneg=True, allow_none=True)
     nk.done()
     dk.done()
     vk = k.sub("video", {})
@@ -149,8 +186,9 @@ def scenario_from_dict(data: dict, source: str | None = None) -> Scenario:
     vk.done()
     k.done()
     return Scenario(name=name, source=source, duration=duration, support=support, seed=seed, gait=gait,
-                    model=model, controller=controller, s_d=s_d, phase=phase, errors=errors, push=push,
-                    noise_q=noise_q, noise_qd=noise_qd, video=video, description=description, raw=data)
+                    model=model, controller=controller, s_d=s_d, phase=phase, errors=errors, pushes=pushes,
+                    noise_q=noise_q, noise_qd=noise_qd, noise_seed=seed if noise_seed is None else noise_seed,
+                    video=video, description=description, raw=data)
 
 
 def load_scenario(path: str | Path) -> Scenario:
@@ -159,3 +197,7 @@ def load_scenario(path: str | Path) -> Scenario:
 
 def default_scenario_path() -> Path:
     return SCENARIO_DIR / "paper.yaml"
+
+
+def default_compare_path() -> Path:
+    return SCENARIO_DIR / "compare.yaml"

@@ -39,9 +39,9 @@ class SimOptions:
     fall_height: float = 0.45  # m: pelvis below this is a fall
     fall_tilt: float = 1.0  # rad: trunk tilt beyond this is a fall
     max_speed: float = 50.0  # rad/s or m/s: any |qvel| beyond this is divergence
-    condition_max: float = 1e8  # cond([J_st; J_y]) beyond this stops the run
-    condition_every: int = 50  # check the condition number every N control calls
-    push: dict | None = None  # {"force": [Fx, Fy, Fz] N, "start": s, "duration": s} on the trunk
+    condition_max: float = 1e3  # cond([J_st; J_y]) beyond this stops the run (walking: 33-49; ~24/knee angle)
+    condition_every: int = 50  # check the condition number every N control calls, every call above 10 % of max
+    push: dict | list | None = None  # {"force": [Fx, Fy, Fz] N, "start": s, "duration": s} on the trunk, or a list
     noise_q: float = 0.0  # std of sensor noise on q (rad, m)
     noise_qd: float = 0.0  # std of sensor noise on q̇
     seed: int = 0
@@ -140,10 +140,15 @@ class Simulation:
         own = controller_model is not None and controller_model is not self.m
         self._ctrl_model = controller_model if own else self.m
         self._sensor = mujoco.MjData(self._ctrl_model) if (own or opts.noise_q or opts.noise_qd) else None
-        if opts.push:
-            self._push_force = np.asarray(opts.push.get("force", [0, 0, 0]), float)
-            self._push_t0 = float(opts.push.get("start", 0.0))
-            self._push_t1 = self._push_t0 + float(opts.push.get("duration", 0.0))
+        pushes = [opts.push] if isinstance(opts.push, dict) else list(opts.push or [])
+        self._pushes = [(float(p.get("start", 0.0)), float(p.get("start", 0.0)) + float(p.get("duration", 0.0)),
+                         np.asarray(p.get("force", [0, 0, 0]), float)) for p in pushes]
+        self._push_force = np.zeros(3)
+        # the robot's non-foot geoms (capsules): any of them below the floor is a fall
+        foot_geoms = set(plant.foot_geom.values()) | {plant.floor_geom}
+        self._body_geoms = np.array([g for g in range(self.m.ngeom) if g not in foot_geoms
+                                     and self.m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE
+                                     and self.m.geom_bodyid[g] != 0], dtype=int)
 
     # ------------------------------------------------------------------ helpers
     def _controller_data(self):
@@ -181,6 +186,31 @@ class Simulation:
         for s in ("L", "R"):
             if d.site_xpos[self.plant.hip_site[s]][2] < 0.3:
                 raise SimulationFault("fell", "a hip reached the ground")
+        if len(self._body_geoms):
+            g = self._body_geoms  # a link's axis (capsule: centre ± half-length along its z) below the floor
+            low = d.geom_xpos[g, 2] - np.abs(d.geom_xmat[g, 8]) * self.m.geom_size[g, 1]
+            if np.min(low) < 0.0:
+                b = self.m.geom_bodyid[g[int(np.argmin(low))]]
+                raise SimulationFault("fell", f"the {mujoco.mj_id2name(self.m, mujoco.mjtObj.mjOBJ_BODY, b)} "
+                                              "touched the ground (a contact other than the feet)")
+
+    def _watch_condition(self, cond: float) -> None:
+        """Near a singular pose the condition number grows within milliseconds (a knee snapping
+        straight): above 10 % of the threshold the controller checks it at every call."""
+        if not hasattr(self.ctrl, "check_condition_every"):
+            return
+        every = 1 if cond > 0.1 * self.opts.condition_max else self.opts.condition_every
+        if self.ctrl.check_condition_every != every:
+            self.ctrl.check_condition_every = every
+
+    def _push_at(self, t: float) -> np.ndarray:
+        """The sum of the pushes active at time t (N, world axes)."""
+        f = self._push_force
+        f[:] = 0.0
+        for t0, t1, force in self._pushes:
+            if t0 <= t < t1:
+                f += force
+        return f
 
     # ------------------------------------------------------------------ loop
     def run(self, progress=None) -> "Simulation":
@@ -207,10 +237,9 @@ class Simulation:
                     if dg.condition > o.condition_max:
                         raise SimulationFault("singular_decoupling",
                                               f"cond([J_st; J_y]) = {dg.condition:.3g} > {o.condition_max:g}")
-                if o.push and self._push_t0 <= t < self._push_t1:
-                    d.xfrc_applied[self._trunk_body, :3] = self._push_force
-                else:
-                    d.xfrc_applied[self._trunk_body, :3] = 0.0
+                    self._watch_condition(dg.condition)
+                if self._pushes:
+                    d.xfrc_applied[self._trunk_body, :3] = self._push_at(t)
                 qvel_prev[:] = d.qvel
                 qpos_prev[:] = d.qpos
                 kin = self.kin.update(d)
@@ -276,6 +305,8 @@ class Simulation:
             self.stop_reason, self.stop_message = "interrupted", "interrupted by the user"
         except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
             self.stop_reason, self.stop_message = "controller_error", f"{type(exc).__name__}: {exc}"
+        except Exception as exc:  # any other fault inside the loop: end the run, keep the log
+            self.stop_reason, self.stop_message = "error", f"{type(exc).__name__}: {exc}"
         self.wall_time = time.perf_counter() - t0
         if progress is not None:
             progress(d.time, o.duration, len(self.impacts), done=True)

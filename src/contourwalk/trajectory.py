@@ -5,10 +5,14 @@ Three forms, none of which runs user code:
 - ``paper``: s_d(t) = A e^(-b (t + c)) + v t + d, with the paper's A = 2.3 m, b = 0.3 1/s,
   c = 0.5 s, v = 0.6 m/s, d = -2.2 m (Sec. VI.B) as defaults;
 - ``constant``: s_d(t) = s0 + v t;
-- ``periodic``: ṡ_d(t) = v + a sin(2π t / T), so s_d = s0 + v t + a T/(2π) (1 - cos(2π t/T)).
+- ``periodic``: ṡ_d(t) = v + a sin(2π t / T), so s_d = s0 + v t + a T/(2π) (1 - cos(2π t/T));
+- ``piecewise``: a speed profile ``speeds: [[t_0, v_0], [t_1, v_1], ...]`` (from t_i on, ṡ_d = v_i)
+  whose changes are linear ramps of ``blend`` seconds (starting at t_i), s_d(0) = ``s0``.  With
+  ``blend: 0`` ṡ_d jumps, s_d is not C¹, and the file is refused.
 
-On load s_d is checked to be monotonically increasing and C¹ over the run (ṡ_d > 0 on a fine grid
-of [0, duration]; the closed forms are C^∞, so C¹ holds by construction).
+On load s_d is checked over the run on a fine grid of [0, duration]: finite, monotonically
+increasing (ṡ_d > 0), and C¹ (s_d and ṡ_d change between grid points by no more than their
+derivatives allow, and ṡ_d is the derivative of s_d).
 """
 
 from __future__ import annotations
@@ -41,6 +45,23 @@ class Trajectory:
             i = int(np.argmin(vals[:, 1]))
             raise ConfigError(source, key, f"s_d must be monotonically increasing: ṡ_d({ts[i]:.2f} s) = "
                                            f"{vals[i, 1]:.4g} m/s <= 0")
+        # C¹: between neighbouring grid points ṡ_d may change by at most what s̈_d allows, and the
+        # change of s_d must match the trapezoid of ṡ_d (ṡ_d is the derivative of s_d)
+        h = np.diff(ts)
+        s, v, a = vals[:, 0], vals[:, 1], vals[:, 2]
+        amax = np.maximum(np.abs(a[:-1]), np.abs(a[1:]))
+        dv = np.abs(np.diff(v))
+        jump = dv > 1.05 * amax * h + 1e-9 * (1.0 + np.abs(v[1:]))
+        if np.any(jump):
+            i = int(np.argmax(jump))
+            raise ConfigError(source, key, f"s_d must be continuously differentiable (C¹): ṡ_d jumps from "
+                                           f"{v[i]:.4g} to {v[i + 1]:.4g} m/s near t = {ts[i + 1]:.3f} s")
+        ds = np.diff(s) - 0.5 * (v[:-1] + v[1:]) * h
+        bad = np.abs(ds) > amax * h * h + 1e-9 * (1.0 + np.abs(s[1:]))
+        if np.any(bad):
+            i = int(np.argmax(bad))
+            raise ConfigError(source, key, f"s_d must be continuously differentiable (C¹): s_d and ṡ_d "
+                                           f"disagree near t = {ts[i + 1]:.3f} s")
 
 
 class PaperTrajectory(Trajectory):
@@ -85,15 +106,78 @@ class PeriodicSpeed(Trajectory):
         return {"type": "periodic", "v": self.v, "amplitude": self.a, "period": self.T, "s0": self.s0}
 
 
+class PiecewiseSpeed(Trajectory):
+    """ṡ_d(t) = v_i from t_i on, each change a linear ramp of ``blend`` s starting at t_i."""
+
+    kind = "piecewise"
+
+    def __init__(self, speeds, blend=0.5, s0=0.0):
+        self.speeds = [(float(t), float(v)) for t, v in speeds]
+        self.blend = float(blend)
+        self.s0 = float(s0)
+        # s_d at the start of each segment [t_i, t_{i+1})
+        self._s = [self.s0]
+        for i in range(1, len(self.speeds)):
+            self._s.append(self._s[-1] + self._integral(i - 1, self.speeds[i][0]))
+
+    def _ramp(self, i, tau):
+        """(∫ ṡ_d, ṡ_d, s̈_d) at tau s into segment i."""
+        vi = self.speeds[i][1]
+        vp = self.speeds[i - 1][1] if i > 0 else vi
+        b = self.blend
+        if i == 0 or b == 0.0 or vp == vi:
+            return vi * tau, vi, 0.0
+        if tau < b:
+            acc = (vi - vp) / b
+            return vp * tau + 0.5 * acc * tau * tau, vp + acc * tau, acc
+        return 0.5 * (vp + vi) * b + vi * (tau - b), vi, 0.0
+
+    def _integral(self, i, t):
+        """∫ ṡ_d from t_i to t (t_i <= t <= t_{i+1})."""
+        return self._ramp(i, t - self.speeds[i][0])[0]
+
+    def __call__(self, t):
+        i = 0
+        while i + 1 < len(self.speeds) and t >= self.speeds[i + 1][0]:
+            i += 1
+        ds, v, a = self._ramp(i, t - self.speeds[i][0])
+        return self._s[i] + ds, v, a
+
+    def params(self):
+        return {"type": "piecewise", "speeds": [list(p) for p in self.speeds], "blend": self.blend,
+                "s0": self.s0}
+
+
+def _speed_table(k: Keys) -> list:
+    v = k.raw("speeds", None)
+    ok = (isinstance(v, list) and v and all(isinstance(p, list) and len(p) == 2 and all(
+        isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in p) for p in v))
+    if not ok:
+        k.fail("speeds", f"expected a list of [t, v] pairs (s, m/s), got {v!r}")
+    ts = [p[0] for p in v]
+    if ts[0] != 0:
+        k.fail("speeds", f"expected the first pair to start at t = 0, got {ts[0]!r}")
+    if any(b <= a for a, b in zip(ts, ts[1:])):
+        k.fail("speeds", f"expected increasing times, got {ts}")
+    return v
+
+
 def trajectory_from_config(data, source: str | None, duration: float) -> Trajectory:
     """Build and check s_d from the scenario's ``s_d`` mapping."""
     k = Keys(data if data is not None else {"type": "paper"}, source, "s_d.")
-    kind = k.string("type", "paper", choices=("paper", "constant", "periodic"))
+    kind = k.string("type", "paper", choices=("paper", "constant", "periodic", "piecewise"))
     if kind == "paper":
         tr = PaperTrajectory(A=k.number("A", 2.3), b=k.number("b", 0.3, nonneg=True), c=k.number("c", 0.5),
                              v=k.number("v", 0.6), d=k.number("d", -2.2))
     elif kind == "constant":
         tr = ConstantSpeed(v=k.number("v", 0.4), s0=k.number("s0", 0.0))
+    elif kind == "piecewise":
+        speeds = _speed_table(k)
+        blend = k.number("blend", 0.5, nonneg=True)
+        gaps = [b[0] - a[0] for a, b in zip(speeds, speeds[1:])]
+        if gaps and blend > min(gaps):
+            k.fail("blend", f"expected at most the shortest segment ({min(gaps):g} s), got {blend:g}")
+        tr = PiecewiseSpeed(speeds, blend=blend, s0=k.number("s0", 0.0))
     else:
         tr = PeriodicSpeed(v=k.number("v", 0.4), amplitude=k.number("amplitude", 0.1),
                            period=k.number("period", 4.0, positive=True), s0=k.number("s0", 0.0))

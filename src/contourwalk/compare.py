@@ -1,0 +1,136 @@
+"""The paper's contouring controller beside the baseline it improves on, on one scenario.
+
+``contourwalk compare [--config FILE] [--out DIR] [--duration S]`` runs the scenario twice, with
+``controller.type: contouring`` and ``controller.type: baseline`` (velocity tracking without
+global-position feedback, controllers/baseline.py), with the same pushes, noise and initial state,
+and writes into the output folder (default runs/compare/<scenario>/):
+
+- ``contouring/`` and ``baseline/``: each run's summary.json and log.npz;
+- ``compare.png``: the hip paths (x_h, y_h) against the desired contour (the X_w axis), y_h(t), and
+  the position errors x_h - s_d(t), with the pushes marked;
+- ``compare.json``: per controller, the errors over the last ``window`` seconds (max and mean of
+  y_h and x_h - s_d) and after each push.
+
+Both controllers log the same outputs y_0 = x_h - s_d(t) and y_1 = y_h (the baseline's own
+commands differ, its logged errors do not), so the numbers compare like for like.
+"""
+
+from __future__ import annotations
+
+import copy
+import io
+import json
+from pathlib import Path
+
+import numpy as np
+
+from .scenario import default_compare_path, scenario_from_dict
+from .yamlio import atomic_write_bytes, atomic_write_text, load_yaml
+
+CONTROLLERS = ("contouring", "baseline")
+COLORS = {"contouring": "C0", "baseline": "C3"}
+
+
+def error_metrics(t: np.ndarray, y: np.ndarray, pushes: list[dict], window: float = 1.0) -> dict:
+    """Contour error y_h = y[:, 1] and position error x_h - s_d = y[:, 0] (m): over the last
+    ``window`` s of the run, and just before each push begins / the next one (or the end)."""
+    out: dict = {}
+    if len(t) == 0:
+        return out
+    last = t >= t[-1] - window
+    for name, col in (("contour", 1), ("position", 0)):
+        e = y[:, col]
+        out[f"{name}_error_max_last"] = float(np.max(np.abs(e[last])))
+        out[f"{name}_error_mean_last"] = float(np.mean(e[last]))
+    starts = sorted(p["start"] for p in pushes)
+    ends = [min(t[-1], s) for s in starts[1:]] + [t[-1]]
+    per_push = []
+    for s, e_end in zip(starts, ends):
+        seg = (t >= e_end - window) & (t <= e_end)
+        before = (t >= s - window) & (t < s)
+        item = {"start": s}
+        for name, col in (("contour", 1), ("position", 0)):
+            if before.any():
+                item[f"{name}_error_mean_before"] = float(np.mean(y[before, col]))
+            if seg.any():
+                item[f"{name}_error_mean_settled"] = float(np.mean(y[seg, col]))
+                item[f"{name}_error_max_settled"] = float(np.max(np.abs(y[seg, col])))
+        per_push.append(item)
+    out["pushes"] = per_push
+    return out
+
+
+def run_compare(config: str | Path | None = None, out_dir: str | Path | None = None,
+                duration: float | None = None, progress: bool = True, window: float = 1.0) -> dict:
+    """Run the scenario with both controllers; write the figure and compare.json; return the latter."""
+    from .runner import _jsonable, run_scenario
+
+    path = Path(config) if config else default_compare_path()
+    data = load_yaml(path)
+    base = scenario_from_dict(copy.deepcopy(data), str(path))  # validated once, as written
+    out = Path(out_dir) if out_dir is not None else Path("runs") / "compare" / base.name
+    results, logs = {}, {}
+    for ctype in CONTROLLERS:
+        d = copy.deepcopy(data)
+        d.setdefault("controller", {})
+        if d["controller"] is None:
+            d["controller"] = {}
+        d["controller"]["type"] = ctype
+        scn = scenario_from_dict(d, str(path))
+        if progress:
+            print(f"  {ctype}:", flush=True)
+        res = run_scenario(scn, out_dir=out / ctype, video=False, figures=False, progress=progress,
+                           duration=duration)
+        arrays = res.sim.log.arrays()
+        logs[ctype] = {"t": arrays["t"], "y": arrays["y"], "hip": arrays["qpos"][:, :2], "s_d": arrays["s_d"][:, 0],
+                       "impacts": [i.t for i in res.sim.impacts]}
+        s = res.summary
+        results[ctype] = {"stop_reason": s["stop_reason"], "stop_message": s["stop_message"],
+                          "sim_time": s["sim_time"], "steps": s["steps"],
+                          **error_metrics(arrays["t"], arrays["y"], scn.pushes, window)}
+    report = {"scenario": base.name, "source": str(path), "window": window,
+              "pushes": base.pushes, "controllers": results, "out_dir": str(out)}
+    write_compare_figure(out / "compare.png", logs, base.pushes, base.name)
+    atomic_write_text(out / "compare.json", json.dumps(_jsonable(report), indent=2) + "\n")
+    return report
+
+
+def write_compare_figure(path: Path, logs: dict, pushes: list[dict], title: str = "") -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(3, 1, figsize=(8.5, 9.5))
+    ax[0].axhline(0.0, color="k", lw=1.2, label=r"desired contour $\Gamma_d$ ($X_w$ axis)")
+    for name, lg in logs.items():
+        ax[0].plot(lg["hip"][:, 0], lg["hip"][:, 1] * 1e3, color=COLORS[name], lw=1.3, label=f"{name}: hip path")
+        ax[1].plot(lg["t"], lg["y"][:, 1] * 1e3, color=COLORS[name], lw=1.2, label=name)
+        ax[2].plot(lg["t"], lg["y"][:, 0] * 1e3, color=COLORS[name], lw=1.2, label=name)
+    # where and when the pushes act (on the contouring run's path)
+    ref = logs.get("contouring") or next(iter(logs.values()))
+    for p in pushes:
+        f = np.asarray(p["force"], float)
+        label = f"push {np.linalg.norm(f):.0f} N at {p['start']:g} s"
+        for a in ax[1:]:
+            a.axvspan(p["start"], p["start"] + max(p["duration"], 0.02), color="orange", alpha=0.3)
+        if len(ref["t"]):
+            i = min(int(np.searchsorted(ref["t"], p["start"])), len(ref["t"]) - 1)
+            ax[0].annotate(label, xy=(ref["hip"][i, 0], ref["hip"][i, 1] * 1e3), fontsize=8,
+                           xytext=(5, 12), textcoords="offset points", arrowprops={"arrowstyle": "->", "lw": 0.8})
+    ax[0].set_xlabel(r"$x_h$ (m)")
+    ax[0].set_ylabel(r"$y_h$ (mm)")
+    ax[0].set_title(f"{title}: hip paths against the X_w axis" if title else "hip paths")
+    ax[1].axhline(0.0, color="k", lw=0.8)
+    ax[1].set_ylabel(r"contour error $y_h$ (mm)")
+    ax[2].axhline(0.0, color="k", lw=0.8)
+    ax[2].set_ylabel(r"position error $x_h - s_d(t)$ (mm)")
+    ax[2].set_xlabel("t (s)")
+    for a in ax:
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    plt.close(fig)
+    atomic_write_bytes(path, buf.getvalue())

@@ -1,0 +1,573 @@
+"""Sweeps: many runs of one scenario over a grid or a seeded random sample of its parameters.
+
+``contourwalk sweep --config SWEEP.yaml [--workers N] [--scheduler ADDRESS] [--out DIR]``
+
+A sweep file names a base scenario and the parameters to vary, each by its dotted key path into
+the scenario mapping (``disturbances.push.magnitude``, ``controller.kp``, ``initial.errors.contour``,
+``disturbances.push.0.start`` for the first of a list of pushes, ``seed``...)::
+
+    name: push_region
+    base: paper.yaml                # scenario file, relative to this file (or a shipped scenario's name)
+    duration: 5.0                   # optional: overrides the scenario's
+    set:                            # optional: fixed changes to the base, by the same key paths
+      disturbances.push: {magnitude: 100, direction_deg: 90, start: 2.0, duration: 0.2}
+    sample: grid                    # grid: every combination | random: `samples` seeded draws
+    samples: 100                    # random only
+    seed: 0                         # random only
+    parameters:
+      disturbances.push.magnitude: {values: [0, 40, 80]}      # grid or random (a random choice)
+      disturbances.push.start: {linspace: [1.0, 4.0, 4]}      # grid: lo, hi, n
+      controller.model_mass_scale: {uniform: [0.8, 1.2]}      # random only
+      seed: {integers: [0, 1000]}                             # random only: lo <= k < hi
+    success:                        # a run succeeds when it completes and over its last `window` s
+      contour_error: 0.02           #   max |y_h| <= this (m)
+      position_error: 0.05          #   max |x_h - s_d| <= this (m)
+      window: 1.0
+    plot: {x: disturbances.push.start, y: disturbances.push.magnitude}   # default: the first two
+
+Every point becomes a plain (picklable) task dict; :func:`run_task` runs it and returns a row dict
+and never raises: a run that fails (a fault, a point the scenario rules refuse, an exception) is a
+failed row and the sweep goes on.  The runs go to local processes (default: one per core) or, with
+``--scheduler``, to a Dask distributed cluster through ``Client.get_executor()``: both are
+``concurrent.futures`` executors, so one code path serves both.
+
+Written atomically into the output folder: ``results.csv`` (one row per run, rewritten as runs
+finish so that an interrupted sweep keeps what it did), ``summary.json`` and ``success.png``.
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import io
+import itertools
+import json
+import math
+import os
+import signal
+import sys
+import time
+from concurrent.futures import FIRST_COMPLETED, Executor, wait
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .errors import ConfigError
+from .yamlio import Keys, atomic_write_bytes, atomic_write_text, load_yaml
+
+DEFAULT_SUCCESS = {"contour_error": 0.02, "position_error": 0.05, "window": 1.0}
+ROW_FIELDS = ("success", "stop_reason", "sim_time", "steps", "contour_error_final", "position_error_final",
+              "contour_error_max_window", "position_error_max_window", "wall_time", "cpu_time", "message")
+CHECKPOINT_EVERY = 10.0  # s of wall time between rewrites of results.csv while the sweep runs
+
+
+@dataclass
+class Sweep:
+    """A validated sweep file."""
+
+    name: str
+    source: str | None
+    base_path: Path
+    base: dict  # the base scenario's mapping
+    parameters: dict  # path -> spec mapping
+    points: list[dict]  # path -> value, one per run
+    duration: float | None = None
+    success: dict = field(default_factory=lambda: dict(DEFAULT_SUCCESS))
+    plot: tuple[str, ...] = ()
+    sample: str = "grid"
+    seed: int = 0
+
+    def tasks(self) -> list[dict]:
+        return [{"index": i, "scenario": apply_point(self.base, p), "source": str(self.base_path), "params": p,
+                 "duration": self.duration, "success": self.success} for i, p in enumerate(self.points)]
+
+
+# ---------------------------------------------------------------------- sweep files
+def _is_number(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def set_path(data: dict, path: str, value, source: str | None = None, key: str | None = None) -> None:
+    """Set ``data[a][b][c] = value`` for ``path = "a.b.c"`` (an integer part indexes a list);
+    missing mappings on the way are created."""
+    parts = path.split(".")
+    node = data
+    where = key or path
+    for i, p in enumerate(parts):
+        last = i == len(parts) - 1
+        if isinstance(node, list):
+            if not p.isdigit() or int(p) >= len(node):
+                raise ConfigError(source, where, f"{'.'.join(parts[:i]) or 'the scenario'} is a list of "
+                                                 f"{len(node)}: expected an index below {len(node)}, got {p!r}")
+            p = int(p)
+        elif not isinstance(node, dict):
+            raise ConfigError(source, where, f"{'.'.join(parts[:i])} is {node!r}, not a mapping")
+        if last:
+            node[p] = value
+        else:
+            if isinstance(node, dict) and node.get(p) is None:
+                node[p] = {}
+            node = node[p]
+
+
+def apply_point(base: dict, point: dict) -> dict:
+    data = copy.deepcopy(base)
+    for path, value in point.items():
+        set_path(data, path, value)
+    return data
+
+
+def _grid_values(pk: Keys, path: str) -> list:
+    kinds = [k for k in ("values", "linspace") if pk.has(k)]
+    if len(kinds) != 1:
+        pk.fail(None, "expected values: [...] or linspace: [lo, hi, n] for a grid")
+    if kinds[0] == "values":
+        v = pk.raw("values")
+        if not isinstance(v, list) or not v:
+            pk.fail("values", f"expected a non-empty list, got {v!r}")
+        return v
+    lo, hi, n = pk.numbers("linspace", 3)
+    if n < 1 or int(n) != n:
+        pk.fail("linspace", f"expected [lo, hi, n] with n a positive integer, got n = {n:g}")
+    return [float(x) for x in np.linspace(lo, hi, int(n))]
+
+
+def _random_sampler(pk: Keys):
+    kinds = [k for k in ("values", "uniform", "integers") if pk.has(k)]
+    if len(kinds) != 1:
+        pk.fail(None, "expected one of uniform: [lo, hi], integers: [lo, hi], values: [...] for a random sample")
+    kind = kinds[0]
+    if kind == "values":
+        v = pk.raw("values")
+        if not isinstance(v, list) or not v:
+            pk.fail("values", f"expected a non-empty list, got {v!r}")
+        return lambda rng: v[int(rng.integers(len(v)))]
+    lo, hi = pk.numbers(kind, 2)
+    if hi < lo or (kind == "integers" and (hi <= lo or int(lo) != lo or int(hi) != hi)):
+        pk.fail(kind, f"expected lo < hi{' (integers)' if kind == 'integers' else ''}, got [{lo:g}, {hi:g}]")
+    if kind == "uniform":
+        return lambda rng: float(rng.uniform(lo, hi))
+    return lambda rng: int(rng.integers(int(lo), int(hi)))
+
+
+def resolve_base(name: str, sweep_dir: Path | None) -> Path:
+    from .scenario import SCENARIO_DIR
+
+    p = Path(name)
+    if p.suffix in (".yaml", ".yml"):
+        if not p.is_absolute() and sweep_dir is not None:
+            p = sweep_dir / p
+        return p
+    return SCENARIO_DIR / f"{name}.yaml"
+
+
+def sweep_from_dict(data: dict, source: str | None = None) -> Sweep:
+    from .scenario import scenario_from_dict
+
+    k = Keys(data, source)
+    name = k.string("name", Path(source).stem if source else "sweep")
+    if not name or any(c in name for c in "/\\") or name.startswith("."):
+        k.fail("name", f"expected a plain name usable as a folder name, got {name!r}")
+    base_path = resolve_base(k.string("base"), Path(source).parent if source else None)
+    duration = k.number("duration", None, positive=True, hi=3600.0, allow_none=True)
+    sample = k.string("sample", "grid", choices=("grid", "random"))
+    samples = k.number("samples", None, integer=True, lo=1, hi=1_000_000, allow_none=True)
+    seed = k.number("seed", 0, integer=True, nonneg=True)
+    if sample == "random" and samples is None:
+        k.fail("samples", "missing (required for sample: random)")
+    if sample == "grid" and samples is not None:
+        k.fail("samples", "only for sample: random (a grid runs every combination)")
+    pk = k.sub("parameters")
+    paths = list(pk.data)
+    if not paths:
+        pk.fail(None, "expected at least one parameter (a dotted key path into the scenario)")
+    specs = {}
+    for path in paths:
+        if not isinstance(path, str) or not path or any(not part for part in path.split(".")):
+            pk.fail(str(path), "expected a dotted key path such as disturbances.push.magnitude")
+        specs[path] = pk.sub(path)
+    pk.done()
+    if sample == "grid":
+        axes = {}
+        for path, spk in specs.items():
+            axes[path] = _grid_values(spk, path)
+            spk.done()
+        points = [dict(zip(axes, combo)) for combo in itertools.product(*axes.values())]
+        if len(points) > 1_000_000:
+            pk.fail(None, f"the grid has {len(points)} points; at most 1000000")
+    else:
+        samplers = {}
+        for path, spk in specs.items():
+            samplers[path] = _random_sampler(spk)
+            spk.done()
+        rng = np.random.default_rng(seed)
+        points = [{path: f(rng) for path, f in samplers.items()} for _ in range(samples)]
+    sk = k.sub("success", {})
+    success = {"contour_error": sk.number("contour_error", DEFAULT_SUCCESS["contour_error"], positive=True),
+               "position_error": sk.number("position_error", DEFAULT_SUCCESS["position_error"], positive=True),
+               "window": sk.number("window", DEFAULT_SUCCESS["window"], positive=True)}
+    sk.done()
+    plk = k.sub("plot", {})
+    plot = tuple(plk.string(a) for a in ("x", "y") if plk.has(a))
+    plk.done()
+    for a in plot:
+        if a not in specs:
+            k.fail("plot", f"expected one of the parameters ({', '.join(specs)}), got {a!r}")
+    setk = k.sub("set", {})
+    fixed = dict(setk.data)
+    for path in fixed:
+        setk.raw(path)
+    setk.done()
+    k.done()
+    base = load_yaml(base_path)
+    scenario_from_dict(copy.deepcopy(base), str(base_path))  # the base must be valid on its own
+    for path, value in fixed.items():
+        if not isinstance(path, str) or not path:
+            k.fail("set", f"expected dotted key paths, got {path!r}")
+        set_path(base, path, copy.deepcopy(value), source, f"set.{path}")
+    try:
+        scenario_from_dict(copy.deepcopy(base), str(base_path))
+    except ConfigError as exc:
+        raise ConfigError(source, "set", f"the base with these changes is not a valid scenario: {exc}") from None
+    # a path that is not a scenario key fails the same way for every value: say so here, naming it
+    for path in specs:
+        first = points[0][path]
+        trial = copy.deepcopy(base)
+        set_path(trial, path, first, source, f"parameters.{path}")
+        try:
+            scenario_from_dict(trial, str(base_path))
+        except ConfigError as exc:
+            if exc.key and (exc.key == path or exc.key.startswith(path + ".") or path.startswith(exc.key)) and \
+                    "unknown key" in exc.message:
+                raise ConfigError(source, f"parameters.{path}", f"not a scenario key: {exc}") from None
+    return Sweep(name=name, source=source, base_path=base_path, base=base, parameters={p: dict(s.data) for p, s in
+                 specs.items()}, points=points, duration=duration, success=success, plot=plot or tuple(paths[:2]),
+                 sample=sample, seed=seed)
+
+
+def load_sweep(path: str | Path) -> Sweep:
+    return sweep_from_dict(load_yaml(path), str(path))
+
+
+# ---------------------------------------------------------------------- one run
+def _row_from_sim(sim, success: dict) -> dict:
+    log = sim.log.arrays()
+    t, y = log["t"], log["y"]
+    row = {"stop_reason": sim.stop_reason, "steps": len(sim.impacts), "message": sim.stop_message,
+           "wall_time": sim.wall_time}
+    if len(t) == 0:
+        row.update(sim_time=0.0, success=False)
+        return row
+    row["sim_time"] = float(t[-1] + sim.m.opt.timestep)
+    win = t >= t[-1] - success["window"]
+    row["contour_error_final"] = float(abs(y[-1, 1]))
+    row["position_error_final"] = float(abs(y[-1, 0]))
+    row["contour_error_max_window"] = float(np.max(np.abs(y[win, 1])))
+    row["position_error_max_window"] = float(np.max(np.abs(y[win, 0])))
+    row["success"] = bool(sim.stop_reason == "completed"
+                          and row["contour_error_max_window"] <= success["contour_error"]
+                          and row["position_error_max_window"] <= success["position_error"])
+    return row
+
+
+def run_task(task: dict) -> dict:
+    """Run one sweep point; return its row.  Never raises."""
+    t0, c0 = time.perf_counter(), time.process_time()
+    row = {"index": task.get("index"), **task.get("params", {}), "success": False}
+    try:
+        from .runner import build_simulation
+        from .scenario import scenario_from_dict
+
+        scn = scenario_from_dict(task["scenario"], task.get("source"))
+        sim = build_simulation(scn, task.get("duration"))
+        sim.run()
+        row.update(_row_from_sim(sim, task.get("success", DEFAULT_SUCCESS)))
+    except ConfigError as exc:
+        row.update(stop_reason="config_error", message=str(exc))
+    except KeyboardInterrupt:
+        row.update(stop_reason="interrupted", message="interrupted")
+    except BaseException as exc:  # noqa: BLE001 - a sweep records every failure as a row
+        row.update(stop_reason="error", message=f"{type(exc).__name__}: {exc}")
+    row["wall_time"] = time.perf_counter() - t0
+    row["cpu_time"] = time.process_time() - c0  # this process's CPU: what the run cost, whatever else runs
+    return row
+
+
+def _ignore_sigint() -> None:
+    """Local workers leave Ctrl-C to the parent, which stops the sweep and keeps its rows."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+# ---------------------------------------------------------------------- the sweep
+class SweepProgress:
+    """A one-line progress bar on stderr: runs done, successes, failures, rate and ETA."""
+
+    def __init__(self, total: int, enabled: bool = True, stream=None):
+        self.total, self.enabled = total, enabled
+        self.stream = stream or sys.stderr
+        self.t0 = time.perf_counter()
+        self._last = 0.0
+
+    def __call__(self, done: int, ok: int, final: bool = False) -> None:
+        if not self.enabled:
+            return
+        now = time.perf_counter()
+        if not final and now - self._last < 0.25:
+            return
+        self._last = now
+        el = now - self.t0
+        rate = done / el * 60 if el > 0 else 0.0
+        eta = (self.total - done) / (done / el) if done and el > 0 else float("nan")
+        n = int(30 * done / self.total) if self.total else 30
+        eta_s = "--" if not math.isfinite(eta) else f"{eta / 60:.0f}m{eta % 60:02.0f}s"
+        self.stream.write(f"\r  sweep [{'#' * n}{'-' * (30 - n)}] {done}/{self.total} runs  ok {ok}  "
+                          f"failed {done - ok}  {rate:6.1f} runs/min  ETA {eta_s}   ")
+        if final:
+            self.stream.write("\n")
+        self.stream.flush()
+
+
+@dataclass
+class SweepResult:
+    rows: list[dict]
+    summary: dict
+    out_dir: Path
+    files: list[Path]
+
+
+def _local_executor(workers: int) -> Executor:
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")  # one core per run: the matrices are small
+    return ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"), initializer=_ignore_sigint)
+
+
+def _dask_executor(address: str, workers: int):
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise ConfigError(None, "--scheduler", "needs Dask: pip install 'contourwalk[dask]'") from None
+    cluster = None
+    try:
+        if address == "local":
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                   dashboard_address=None)
+            client = Client(cluster)
+        else:
+            client = Client(address, timeout=10)
+    except (OSError, TimeoutError, ValueError) as exc:
+        if cluster is not None:
+            cluster.close()
+        raise ConfigError(None, "--scheduler", f"cannot connect to {address!r}: {exc}") from None
+
+    def close():
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+    return client.get_executor(pure=False), close, len(client.scheduler_info().get("workers", {}))
+
+
+def default_workers() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, workers: int | None = None,
+              scheduler: str | None = None, progress: bool = True) -> SweepResult:
+    """Run every point of ``sweep``; write results.csv, summary.json and success.png into ``out_dir``.
+
+    ``workers``: local processes (default: one per core; 0 runs in this process); ``scheduler``: a
+    Dask scheduler address (``tcp://host:port``) or ``local`` for a local Dask cluster of ``workers``.
+    A Ctrl-C stops the sweep: what finished is written, the summary says ``interrupted``.
+    """
+    out = Path(out_dir) if out_dir is not None else Path("runs") / "sweeps" / sweep.name
+    out.mkdir(parents=True, exist_ok=True)
+    workers = default_workers() if workers is None else int(workers)
+    if workers < 0 or (workers == 0 and scheduler):
+        raise ConfigError(None, "--workers", f"expected a positive number of workers, got {workers}")
+    tasks = sweep.tasks()
+    rows: list[dict] = []
+    bar = SweepProgress(len(tasks), progress)
+    t0 = time.perf_counter()
+    interrupted = False
+    close = None
+    executor = None
+    n_workers = workers
+    last_write = time.perf_counter()
+    try:
+        if workers == 0:
+            for task in tasks:
+                rows.append(run_task(task))
+                if rows[-1]["stop_reason"] == "interrupted":
+                    raise KeyboardInterrupt
+                bar(len(rows), sum(r["success"] for r in rows))
+        else:
+            if scheduler:
+                executor, close, n_workers = _dask_executor(scheduler, workers)
+            else:
+                executor = _local_executor(workers)
+            pending = {executor.submit(run_task, task): task for task in tasks}
+            while pending:
+                done, _ = wait(list(pending), timeout=1.0, return_when=FIRST_COMPLETED)
+                for fut in done:
+                    task = pending.pop(fut)
+                    try:
+                        row = fut.result()
+                    except BaseException as exc:  # noqa: BLE001 - a worker died: a failed row
+                        row = {"index": task["index"], **task["params"], "success": False,
+                               "stop_reason": "worker_error", "message": f"{type(exc).__name__}: {exc}"}
+                    rows.append(row)
+                bar(len(rows), sum(r["success"] for r in rows))
+                if time.perf_counter() - last_write > CHECKPOINT_EVERY:
+                    _write_csv(out / "results.csv", sweep, rows)
+                    last_write = time.perf_counter()
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        if executor is not None:
+            _shutdown(executor, interrupted)
+        if close is not None:
+            close()
+    bar(len(rows), sum(r["success"] for r in rows), final=True)
+    wall = time.perf_counter() - t0
+    rows.sort(key=lambda r: r["index"])
+    files = [out / "results.csv", out / "summary.json"]
+    _write_csv(files[0], sweep, rows)
+    summary = _summary(sweep, rows, wall, n_workers, scheduler, interrupted, len(tasks))
+    if rows:
+        try:
+            write_success_plot(out / "success.png", sweep, rows)
+            files.append(out / "success.png")
+        except KeyboardInterrupt:
+            summary["interrupted"] = True
+    summary["files"] = [f.name for f in files]
+    from .runner import _jsonable
+
+    atomic_write_text(files[1], json.dumps(_jsonable(summary), indent=2) + "\n")
+    return SweepResult(rows, summary, out, files)
+
+
+def _shutdown(executor: Executor, interrupted: bool) -> None:
+    if not interrupted:
+        executor.shutdown(wait=True)
+        return
+    executor.shutdown(wait=False, cancel_futures=True)
+    procs = getattr(executor, "_processes", None) or {}  # local pool: stop the runs in progress
+    for p in list(procs.values()):
+        p.terminate()
+    for p in list(procs.values()):
+        p.join(timeout=5)
+
+
+def _summary(sweep: Sweep, rows: list[dict], wall: float, workers: int, scheduler, interrupted: bool,
+             total: int) -> dict:
+    reasons: dict[str, int] = {}
+    for r in rows:
+        reasons[r["stop_reason"]] = reasons.get(r["stop_reason"], 0) + 1
+    ok = sum(bool(r["success"]) for r in rows)
+    sim_s = sum(r.get("sim_time") or 0.0 for r in rows)
+    cpu_s = sum(r.get("cpu_time") or 0.0 for r in rows)
+    return {"sweep": sweep.name, "source": sweep.source, "base": str(sweep.base_path), "sample": sweep.sample,
+            "seed": sweep.seed, "parameters": sweep.parameters, "duration": sweep.duration,
+            "success_criteria": sweep.success, "runs": total, "runs_done": len(rows), "successes": ok,
+            "failures": len(rows) - ok, "success_rate": ok / len(rows) if rows else None,
+            "stop_reasons": reasons, "interrupted": interrupted, "wall_time": wall,
+            "runs_per_minute": len(rows) / wall * 60 if wall > 0 else None,
+            "sim_seconds_per_wall_second": sim_s / wall if wall > 0 else None,
+            "sim_seconds": sim_s, "cpu_seconds": cpu_s,
+            "sim_seconds_per_cpu_second": sim_s / cpu_s if cpu_s > 0 else None,
+            "workers": workers, "scheduler": scheduler or "local processes"}
+
+
+def _csv_value(v):
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return repr(v) if math.isfinite(v) else ""
+    if isinstance(v, (list, dict)):
+        return json.dumps(v)
+    return v
+
+
+def _write_csv(path: Path, sweep: Sweep, rows: list[dict]) -> None:
+    cols = ["index", *sweep.parameters, *ROW_FIELDS]
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(cols)
+    for r in sorted(rows, key=lambda r: r["index"]):
+        w.writerow([_csv_value(r.get(c)) for c in cols])
+    atomic_write_text(path, buf.getvalue())
+
+
+def read_results(path: str | Path) -> list[dict]:
+    """results.csv back as dicts of strings."""
+    with open(path, newline="", encoding="utf-8") as f:
+        return list(csv.DictReader(f))
+
+
+# ---------------------------------------------------------------------- the success plot
+OUTCOME_STYLE = {"success": ("tab:green", "o"), "completed": ("gold", "s"), "fell": ("tab:red", "x"),
+                 "diverged": ("tab:purple", "^"), "singular_decoupling": ("tab:brown", "v"),
+                 "mujoco_warning": ("tab:pink", "D"), "config_error": ("0.5", "."), "interrupted": ("0.7", "+")}
+
+
+def _outcome(r: dict) -> str:
+    if r["success"]:
+        return "success"
+    return r["stop_reason"]  # "completed" here: it ran to the end but missed the error bounds
+
+
+def _axis(values: list):
+    """Numeric values as they are; anything else as categories (positions + labels)."""
+    if all(_is_number(v) for v in values):
+        return np.array(values, float), None
+    cats = sorted({json.dumps(v) if not isinstance(v, str) else v for v in values})
+    idx = {c: i for i, c in enumerate(cats)}
+    return np.array([idx[json.dumps(v) if not isinstance(v, str) else v] for v in values], float), cats
+
+
+def write_success_plot(path: Path, sweep: Sweep, rows: list[dict]) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(8.5, 5))
+    xs = sweep.plot[0]
+    xv, xcats = _axis([r.get(xs) for r in rows])
+    if len(sweep.plot) > 1:
+        ys = sweep.plot[1]
+        yv, ycats = _axis([r.get(ys) for r in rows])
+        ylabel = ys
+    else:  # one parameter: the final contour error against it
+        yv = np.array([r.get("contour_error_max_window") or np.nan for r in rows], float) * 1e3
+        ycats, ylabel = None, f"max |y_h| over the last {sweep.success['window']:g} s (mm)"
+    outcomes = [_outcome(r) for r in rows]
+    for oc in sorted(set(outcomes), key=lambda o: (o != "success", o)):
+        sel = np.array([o == oc for o in outcomes])
+        color, marker = OUTCOME_STYLE.get(oc, ("tab:orange", "*"))
+        label = {"success": "success", "completed": "completed, errors above bounds"}.get(oc, oc)
+        ax.scatter(xv[sel], yv[sel], c=color, marker=marker, s=42, label=f"{label} ({int(sel.sum())})")
+    if xcats:
+        ax.set_xticks(range(len(xcats)), xcats)
+    if ycats:
+        ax.set_yticks(range(len(ycats)), ycats)
+    ax.set_xlabel(xs)
+    ax.set_ylabel(ylabel)
+    ok = sum(o == "success" for o in outcomes)
+    ax.set_title(f"sweep {sweep.name}: {ok}/{len(rows)} runs succeed "
+                 f"(|y_h| <= {sweep.success['contour_error'] * 1e3:g} mm, "
+                 f"|x_h - s_d| <= {sweep.success['position_error'] * 1e3:g} mm)", fontsize=9)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), title="outcome", title_fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    plt.close(fig)
+    atomic_write_bytes(path, buf.getvalue())

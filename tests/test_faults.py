@@ -1,0 +1,236 @@
+"""Faults during a run end it cleanly: a stop_reason in summary.json and the log kept up to that
+point; output files are written atomically (Ctrl-C included); the same scenario and seed give
+bit-identical logs."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import mujoco
+import numpy as np
+import pytest
+
+from contourwalk import yamlio
+from contourwalk.runner import build_simulation, run_scenario
+from contourwalk.scenario import load_scenario
+from contourwalk.sim import SimulationFault
+from scenario_files import gait_file, scenario, write
+
+NO_PUSH = {"disturbances.push": None}
+
+
+def run(tmp_path, name="s", duration=None, **overrides):
+    path = write(tmp_path / f"{name}.yaml", scenario(**{**NO_PUSH, **overrides}))
+    res = run_scenario(load_scenario(path), out_dir=tmp_path / name, video=False, figures=False, progress=False,
+                       duration=duration)
+    return res
+
+
+def check_kept(res):
+    """summary.json names the stop; log.npz holds every step up to it; no temporary files."""
+    out = res.out_dir
+    summary = json.loads((out / "summary.json").read_text())
+    log = np.load(out / "log.npz")
+    dt = res.sim.m.opt.timestep
+    assert log["time"].shape[0] == res.sim.log.n > 0
+    assert summary["sim_time"] == pytest.approx(log["time"][-1] + dt)
+    assert np.all(np.isfinite(log["q"]))
+    assert not [p for p in out.iterdir() if p.name.endswith(".tmp")]
+    return summary, log
+
+
+def test_fall_when_the_controller_model_is_far_too_light(tmp_path):
+    """Mass mismatch: the controller's model weighs 2 % of the plant, so it cannot hold it up."""
+    res = run(tmp_path, duration=1.0, **{"controller.model_mass_scale": 0.02})
+    summary, log = check_kept(res)
+    assert summary["stop_reason"] == "fell" and summary["fell"]
+    assert "pelvis height" in summary["stop_message"]
+    assert summary["sim_time"] < 0.9
+    assert log["q"][-1, 2] < 0.47  # the pelvis came down
+
+
+def test_divergence_with_absurd_gains(tmp_path):
+    """Kp = 1e6 with a 1 ms control step is unstable in discrete time: from a 0.1 mm contour
+    error the state grows step by step until it blows up."""
+    res = run(tmp_path, duration=0.5, **{"controller.kp": 1e6, "controller.kd": 2000.0,
+                                         "initial.errors": {"contour": 1e-4}})
+    summary, log = check_kept(res)
+    assert summary["stop_reason"] == "diverged"
+    assert "|q̇|" in summary["stop_message"]
+    speed = np.max(np.abs(log["qdot"]), axis=1)
+    assert len(speed) >= 3 and speed[-1] > 10 * speed[1]  # it grew before the run stopped
+
+
+def test_singular_decoupling_when_the_gait_straightens_the_knee(tmp_path):
+    """A gait that asks for the pelvis higher than the straight stance leg reaches: the knee snaps
+    straight, cond([J_st; J_y]) grows as ~1/knee angle and the run stops before it diverges."""
+    gait_file(tmp_path / "tiptoe.yaml", name="tiptoe", z_h=[0.76, 0.78, 0.82, 0.84, 0.84, 0.84])
+    res = run(tmp_path, duration=1.5, gait="tiptoe.yaml")
+    summary, log = check_kept(res)
+    assert summary["stop_reason"] == "singular_decoupling", summary["stop_message"]
+    assert "cond([J_st; J_y])" in summary["stop_message"]
+    knee = res.sim.plant.qadr["knee_L"]
+    assert log["q"][-1, knee] < 0.05  # nearly straight
+
+
+def test_an_exception_in_the_controller_keeps_the_log(tmp_path, monkeypatch):
+    path = write(tmp_path / "s.yaml", scenario(**NO_PUSH))
+    scn = load_scenario(path)
+    from contourwalk.controllers.contouring import ContouringController
+
+    orig = ContouringController.compute
+
+    def flaky(self, t, data):
+        if t > 0.1:
+            raise RuntimeError("sensor unplugged")
+        return orig(self, t, data)
+
+    monkeypatch.setattr(ContouringController, "compute", flaky)
+    res = run_scenario(scn, out_dir=tmp_path / "o", video=False, figures=False, progress=False, duration=0.5)
+    summary, log = check_kept(res)
+    assert summary["stop_reason"] == "error" and "sensor unplugged" in summary["stop_message"]
+    assert log["time"][-1] == pytest.approx(0.1, abs=2e-3)
+
+
+# ---------------------------------------------------------------------- the detectors, state by state
+@pytest.fixture(scope="module")
+def sim(tmp_path_factory):
+    path = write(tmp_path_factory.mktemp("det") / "s.yaml", scenario(**NO_PUSH))
+    return build_simulation(load_scenario(path), duration=0.1)
+
+
+def _fault(sim, edit):
+    """The fault that ``_check_faults`` raises for the initial state edited by ``edit(m, d)``."""
+    d = sim.d
+    saved = d.qpos.copy(), d.qvel.copy()
+    try:
+        edit(sim.m, d)
+        mujoco.mj_forward(sim.m, d)
+        with pytest.raises(SimulationFault) as exc:
+            sim._check_faults()
+        return exc.value
+    finally:
+        d.qpos[:], d.qvel[:] = saved
+        d.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)].number = 0
+        mujoco.mj_forward(sim.m, d)
+
+
+def test_the_initial_state_has_no_fault(sim):
+    sim._check_faults()
+
+
+def test_detects_nan(sim):
+    def edit(m, d):
+        d.qvel[8] = np.nan
+
+    assert _fault(sim, edit).reason == "diverged"
+
+
+def test_detects_mujoco_warning(sim):
+    def edit(m, d):
+        d.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)].number = 1
+
+    f = _fault(sim, edit)
+    assert f.reason == "mujoco_warning" and "BADQACC" in str(f)
+
+
+def test_detects_low_pelvis(sim):
+    def edit(m, d):
+        d.qpos[2] = 0.4
+
+    f = _fault(sim, edit)
+    assert f.reason == "fell" and "pelvis height" in str(f)
+
+
+def test_detects_trunk_tilt(sim):
+    def edit(m, d):
+        d.qpos[sim.plant.qadr["trunk"]] = 1.15
+
+    f = _fault(sim, edit)
+    assert f.reason == "fell" and "trunk tilt" in str(f)
+
+
+def test_detects_a_contact_other_than_the_feet(sim):
+    """The swing leg swung down through the floor (its knee straight, its hip pitched back)."""
+    def edit(m, d):
+        d.qpos[sim.plant.qadr["hip_pitch_R"]] = 0.0
+        d.qpos[sim.plant.qadr["knee_R"]] = 0.0
+        d.qpos[2] -= 0.03  # pelvis 0.8 m above the ankle would need 0.82 m: the shin is in the floor
+
+    f = _fault(sim, edit)
+    assert f.reason == "fell" and "touched the ground" in str(f), str(f)
+
+
+# ---------------------------------------------------------------------- determinism and atomic files
+def test_same_scenario_and_seed_give_bit_identical_logs(tmp_path):
+    over = {"disturbances.noise.q": 0.001, "disturbances.noise.qd": 0.01, "seed": 7,
+            "disturbances.push": {"magnitude": 80.0, "direction_deg": 45.0, "start": 0.2, "duration": 0.1}}
+    a = run(tmp_path, "a", duration=0.6, **over)
+    b = run(tmp_path, "b", duration=0.6, **over)
+    la, lb = np.load(a.out_dir / "log.npz"), np.load(b.out_dir / "log.npz")
+    assert sorted(la.files) == sorted(lb.files)
+    for k in la.files:
+        assert la[k].dtype == lb[k].dtype and la[k].shape == lb[k].shape, k
+        assert la[k].tobytes() == lb[k].tobytes(), k  # bit for bit
+    c = run(tmp_path, "c", duration=0.6, **{**over, "disturbances.noise.seed": 8})
+    assert not np.array_equal(np.load(c.out_dir / "log.npz")["u"], la["u"])  # the seed matters
+
+
+def test_the_push_forms_agree(tmp_path):
+    """magnitude + direction_deg is the same push as the force vector."""
+    f = 80.0 * np.array([np.cos(np.radians(30)), np.sin(np.radians(30)), 0.0])
+    a = load_scenario(write(tmp_path / "a.yaml", scenario(**{"disturbances.push": {
+        "magnitude": 80.0, "direction_deg": 30.0, "start": 0.2, "duration": 0.1}})))
+    b = load_scenario(write(tmp_path / "b.yaml", scenario(**{"disturbances.push": {
+        "force": f.tolist(), "start": 0.2, "duration": 0.1}})))
+    assert np.allclose(a.pushes[0]["force"], b.pushes[0]["force"])
+    # and the push acts: the trunk's applied force during it, nothing before or after
+    sim = build_simulation(a, duration=0.4)
+    assert np.allclose(sim._push_at(0.25), f) and not sim._push_at(0.1).any() and not sim._push_at(0.31).any()
+
+
+def test_atomic_write_leaves_nothing_half_written(tmp_path, monkeypatch):
+    target = tmp_path / "summary.json"
+    target.write_text('{"old": true}\n')
+
+    def interrupted(src, dst):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(yamlio.os, "replace", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        yamlio.atomic_write_text(target, '{"new": ')
+    assert target.read_text() == '{"old": true}\n'
+    assert [p.name for p in tmp_path.iterdir()] == ["summary.json"]
+
+
+def test_ctrl_c_keeps_a_whole_summary_and_log(tmp_path):
+    """SIGINT in the middle of `contourwalk run`: the run stops with stop_reason "interrupted",
+    summary.json parses, log.npz loads, and no temporary file is left."""
+    path = write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=60.0))
+    out = tmp_path / "out"
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    p = subprocess.Popen([sys.executable, "-m", "contourwalk.cli", "run", "--config", str(path), "--out", str(out),
+                          "--no-video", "--no-figures"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+    # wait until the simulation runs (the progress bar shows simulated time), then interrupt
+    buf = b""
+    t0 = time.time()
+    while time.time() - t0 < 60:
+        buf += os.read(p.stderr.fileno(), 4096)
+        if b" sim [" in buf and b"steps" in buf and b" 0.00/" not in buf.split(b"\r")[-1]:
+            break
+    time.sleep(0.5)
+    p.send_signal(signal.SIGINT)
+    stdout, stderr = p.communicate(timeout=60)
+    assert p.returncode == 1, (stdout, buf + stderr)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["stop_reason"] == "interrupted"
+    assert 0.0 < summary["sim_time"] < 60.0
+    log = np.load(out / "log.npz")
+    assert log["time"].shape[0] > 100 and summary["sim_time"] == pytest.approx(log["time"][-1] + 0.001, abs=2e-3)
+    assert not [q for q in out.iterdir() if q.name.endswith(".tmp")]
+    assert b"interrupted" in stdout
