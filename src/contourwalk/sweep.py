@@ -379,12 +379,13 @@ def default_workers() -> int:
 
 
 def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, workers: int | None = None,
-              scheduler: str | None = None, progress: bool = True) -> SweepResult:
+              scheduler: str | None = None, progress: bool = True, executor: Executor | None = None) -> SweepResult:
     """Run every point of ``sweep``; write results.csv, summary.json and success.png into ``out_dir``.
 
     ``workers``: local processes (default: one per core; 0 runs in this process); ``scheduler``: a
-    Dask scheduler address (``tcp://host:port``) or ``local`` for a local Dask cluster of ``workers``.
-    A Ctrl-C stops the sweep: what finished is written, the summary says ``interrupted``.
+    Dask scheduler address (``tcp://host:port``) or ``local`` for a local Dask cluster of ``workers``;
+    ``executor``: an executor of the caller's instead (``workers`` then only labels the summary; it is
+    left running).  A Ctrl-C stops the sweep: what finished is written, the summary says ``interrupted``.
     """
     out = Path(out_dir) if out_dir is not None else Path("runs") / "sweeps" / sweep.name
     out.mkdir(parents=True, exist_ok=True)
@@ -397,20 +398,20 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, workers: int | No
     t0 = time.perf_counter()
     interrupted = False
     close = None
-    executor = None
+    own_executor = executor is None
     n_workers = workers
     last_write = time.perf_counter()
     try:
-        if workers == 0:
+        if workers == 0 and executor is None:
             for task in tasks:
                 rows.append(run_task(task))
                 if rows[-1]["stop_reason"] == "interrupted":
                     raise KeyboardInterrupt
                 bar(len(rows), sum(r["success"] for r in rows))
         else:
-            if scheduler:
+            if own_executor and scheduler:
                 executor, close, n_workers = _dask_executor(scheduler, workers)
-            else:
+            elif own_executor:
                 executor = _local_executor(workers)
             pending = {executor.submit(run_task, task): task for task in tasks}
             while pending:
@@ -430,7 +431,7 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, workers: int | No
     except KeyboardInterrupt:
         interrupted = True
     finally:
-        if executor is not None:
+        if executor is not None and own_executor:
             _shutdown(executor, interrupted)
         if close is not None:
             close()
