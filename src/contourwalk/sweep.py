@@ -130,7 +130,7 @@ def _grid_values(pk: Keys, path: str) -> list:
     lo, hi, n = pk.numbers("linspace", 3)
     if n < 1 or int(n) != n:
         pk.fail("linspace", f"expected [lo, hi, n] with n a positive integer, got n = {n:g}")
-    return [float(x) for x in np.linspace(lo, hi, int(n))]
+    return [float(f"{x:.12g}") for x in np.linspace(lo, hi, int(n))]  # 0.94, not 0.9400000000000001
 
 
 def _random_sampler(pk: Keys):
