@@ -89,9 +89,10 @@ def main(argv=None) -> int:
                   "the wall-clock numbers and the speed-up are pessimistic")
         best = max(rates, key=rates.get)
         projected = TARGET_RUNS * TARGET_DURATION / rates[best] / 60
-        verdict = [f"projected {TARGET_RUNS} x {TARGET_DURATION:g} s on {best} workers: {projected:.1f} min "
-                   f"(target <= {TARGET_MINUTES:g} min: {'met' if projected <= TARGET_MINUTES else 'NOT met'}"
-                   f"{'' if projected <= TARGET_MINUTES else f', needs {projected / TARGET_MINUTES:.1f}x faster runs'})"]
+        met = projected <= TARGET_MINUTES
+        verdict = [(f"projected {TARGET_RUNS} x {TARGET_DURATION:g} s on {best} workers: {projected:.1f} min "
+                    f"(target <= {TARGET_MINUTES:g} min: {'met' if met else 'NOT met'}"
+                    f"{'' if met else f', needs {projected / TARGET_MINUTES:.1f}x faster runs'})")]
         if 1 in rates and 2 in rates:
             sp = rates[2] / rates[1]
             verdict.append(f"speed-up of 2 workers over 1: {sp:.2f}x (target >= {TARGET_SPEEDUP}x: "

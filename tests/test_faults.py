@@ -14,12 +14,12 @@ import time
 import mujoco
 import numpy as np
 import pytest
+from scenario_files import gait_file, scenario, write
 
 from contourwalk import yamlio
 from contourwalk.runner import build_simulation, run_scenario
 from contourwalk.scenario import load_scenario
 from contourwalk.sim import SimulationFault
-from scenario_files import gait_file, scenario, write
 
 NO_PUSH = {"disturbances.push": None}
 

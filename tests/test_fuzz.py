@@ -9,9 +9,9 @@ import math
 
 import numpy as np
 import yaml
+from scenario_files import scenario, write
 
 from contourwalk import cli
-from scenario_files import scenario, write
 
 N_CASES = 200
 STOP_REASONS = {"completed", "fell", "diverged", "mujoco_warning", "singular_decoupling", "controller_error",

@@ -7,10 +7,10 @@ import json
 
 import numpy as np
 import pytest
+from scenario_files import scenario, write
 
 from contourwalk import cli
 from contourwalk.sweep import ROW_FIELDS, load_sweep, read_results, run_sweep, run_task, set_path
-from scenario_files import scenario, write
 
 NO_PUSH_BASE = {"disturbances.push": {"magnitude": 0.0, "direction_deg": 90.0, "start": 0.1, "duration": 0.1}}
 

@@ -8,9 +8,9 @@ import sys
 
 import pytest
 import yaml
+from scenario_files import gait_file, scenario, write
 
 from contourwalk import cli
-from scenario_files import gait_file, scenario, write
 
 
 def run_cli(capsys, *args):
@@ -125,7 +125,7 @@ def test_bad_gait_file(tmp_path, capsys):
 
 
 def test_malformed_mjcf(tmp_path, capsys, monkeypatch):
-    import contourwalk.model as model
+    from contourwalk import model
 
     bad = write(tmp_path / "scene.xml", "<mujoco><worldbody><body name='a'></worldbody></mujoco>")
     monkeypatch.setattr(model, "SCENE_XML", bad)
@@ -149,11 +149,11 @@ def test_the_installed_command(tmp_path):
     """The same through a real process: status 2, one line on stderr, nothing on stdout."""
     path = write(tmp_path / "s.yaml", scenario(**{"controller.kp": -3}))
     p = subprocess.run([sys.executable, "-m", "contourwalk.cli", "run", "--config", str(path), "--no-video"],
-                       capture_output=True, text=True, timeout=120)
+                       capture_output=True, text=True, timeout=120, check=False)
     assert p.returncode == 2
     assert p.stdout == ""
-    assert p.stderr.splitlines() == [f"contourwalk: {path}: controller.kp: expected positive gains "
-                                     f"(Kp positive definite), got -3"]
+    expected = f"contourwalk: {path}: controller.kp: expected positive gains (Kp positive definite), got -3"
+    assert p.stderr.splitlines() == [expected]
 
 
 # ---------------------------------------------------------------------- sweep files

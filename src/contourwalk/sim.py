@@ -305,7 +305,7 @@ class Simulation:
             self.stop_reason, self.stop_message = "interrupted", "interrupted by the user"
         except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
             self.stop_reason, self.stop_message = "controller_error", f"{type(exc).__name__}: {exc}"
-        except Exception as exc:  # any other fault inside the loop: end the run, keep the log
+        except Exception as exc:  # noqa: BLE001 - any other fault inside the loop: end the run, keep the log
             self.stop_reason, self.stop_message = "error", f"{type(exc).__name__}: {exc}"
         self.wall_time = time.perf_counter() - t0
         if progress is not None:

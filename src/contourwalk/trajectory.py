@@ -17,6 +17,7 @@ derivatives allow, and ṡ_d is the derivative of s_d).
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -157,7 +158,7 @@ def _speed_table(k: Keys) -> list:
     ts = [p[0] for p in v]
     if ts[0] != 0:
         k.fail("speeds", f"expected the first pair to start at t = 0, got {ts[0]!r}")
-    if any(b <= a for a, b in zip(ts, ts[1:])):
+    if any(b <= a for a, b in itertools.pairwise(ts)):
         k.fail("speeds", f"expected increasing times, got {ts}")
     return v
 
@@ -174,7 +175,7 @@ def trajectory_from_config(data, source: str | None, duration: float) -> Traject
     elif kind == "piecewise":
         speeds = _speed_table(k)
         blend = k.number("blend", 0.5, nonneg=True)
-        gaps = [b[0] - a[0] for a, b in zip(speeds, speeds[1:])]
+        gaps = [b[0] - a[0] for a, b in itertools.pairwise(speeds)]
         if gaps and blend > min(gaps):
             k.fail("blend", f"expected at most the shortest segment ({min(gaps):g} s), got {blend:g}")
         tr = PiecewiseSpeed(speeds, blend=blend, s0=k.number("s0", 0.0))
