@@ -17,6 +17,7 @@ import numpy as np
 
 from contourwalk.dynamics import StanceSolver
 from contourwalk.errors import ConfigError
+from contourwalk.fastpath import FastLinearization
 from contourwalk.gait import Gait
 from contourwalk.kinematics import Kinematics
 from contourwalk.model import Biped
@@ -51,13 +52,15 @@ class ContouringController(Controller):
     s_d : the desired position along the contour, s_d(t) (m)
     kp, kd : scalars or 11 per-output gains (defaults: the paper's 841, 58)
     check_condition_every : evaluate cond([J_st; J_y]) every this many calls (0: never)
+    reference : compute with the reference classes (Kinematics, OutputFunction, StanceSolver)
+        instead of their one-pass fast path (contourwalk.fastpath); the two agree to ~1e-12
     """
 
     name = "contouring"
     output_names = OUTPUT_NAMES
 
     def __init__(self, biped: Biped, gait: Gait, s_d: Trajectory, kp=KP_PAPER, kd=KD_PAPER,
-                 check_condition_every: int = 0):
+                 check_condition_every: int = 0, reference: bool = False):
         self.biped = biped
         self.gait = gait
         self.s_d = s_d
@@ -67,6 +70,13 @@ class ContouringController(Controller):
         self.kin = Kinematics(biped)
         self.outputs = OutputFunction(biped, gait.phis())
         self.solver = StanceSolver(biped)
+        self.fast = FastLinearization(biped, gait.phis())
+        self.fast.set_gains(self.kp, self.kd)
+        self.kp.setflags(write=False)  # the fast path holds them as its PD matrix
+        self.kd.setflags(write=False)
+        # command() is eq. (13) unless a subclass (the baseline) has its own: then it is called as it is
+        self._pd_command = type(self).command is ContouringController.command
+        self.reference = reference
         self.diagnostics = Diagnostics()
         self.check_condition_every = check_condition_every
         self._calls = 0
@@ -78,6 +88,16 @@ class ContouringController(Controller):
         return -self.kp * y - self.kd * yd
 
     def compute(self, t: float, data) -> np.ndarray:
+        if self.reference:
+            return self._compute_reference(t, data)
+        fast = self.fast
+        y, yd, J, drift = fast.outputs(data, self.stance, self.x_st, self.s_d(t))
+        v = fast.pd() if self._pd_command else self.command(t, y, yd)
+        qacc, u, wrench = fast.solve(data, self.stance, v)  # eq. (12)
+        return self._record(y, yd, v, drift, J, qacc, wrench, fast.theta, fast.theta_dot, u)
+
+    def _compute_reference(self, t: float, data) -> np.ndarray:
+        """The same computation with the reference classes (slow, one class per quantity)."""
         if self._bound is not data:
             self.outputs.bind(data)
             self._bound = data
@@ -85,11 +105,14 @@ class ContouringController(Controller):
         y, yd, J, drift = self.outputs.evaluate(kin, self.stance, self.x_st, t, self.s_d(t))
         v = self.command(t, y, yd)
         qacc, u, wrench = self.solver.solve(data, kin, self.stance, J, v - drift)  # eq. (12)
+        return self._record(y, yd, v, drift, J, qacc, wrench, self.outputs.theta, self.outputs.theta_dot, u)
+
+    def _record(self, y, yd, v, drift, J, qacc, wrench, theta, theta_dot, u) -> np.ndarray:
         dg = self.diagnostics
         dg.y, dg.ydot, dg.v, dg.drift, dg.J = y, yd, v, drift, J
         dg.qacc, dg.wrench = qacc, wrench
-        dg.theta, dg.theta_dot = self.outputs.theta, self.outputs.theta_dot
+        dg.theta, dg.theta_dot = theta, theta_dot
         self._calls += 1
         if self.check_condition_every and self._calls % self.check_condition_every == 0:
-            dg.condition = self.solver.decoupling_condition()
+            dg.condition = (self.solver if self.reference else self.fast).decoupling_condition()
         return u

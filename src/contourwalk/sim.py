@@ -15,17 +15,21 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from math import isfinite
+from operator import itemgetter, mul, sub
 
 import mujoco
 import numpy as np
 
 from .errors import SimulationFault
-from .impact import rigid_impact, switching_surface
-from .kinematics import Kinematics
+from .impact import rigid_impact
 from .model import Biped, other
 from .support import Support
 
 STANCE_CODE = {"L": 0, "R": 1}
+FAULT_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
+                  mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_CNSTRFULL,
+                  mujoco.mjtWarning.mjWARN_CONTACTFULL)
 
 
 @dataclass
@@ -122,7 +126,6 @@ class Simulation:
         self.d.qvel[:] = qvel0
         mujoco.mj_forward(self.m, self.d)
         self.support = Support(plant, opts.support)
-        self.kin = Kinematics(plant)
         self.impacts: list[Impact] = []
         self.rng = np.random.default_rng(opts.seed)
         nsteps = int(round(opts.duration / self.m.opt.timestep)) + 1
@@ -149,6 +152,22 @@ class Simulation:
         self._body_geoms = np.array([g for g in range(self.m.ngeom) if g not in foot_geoms
                                      and self.m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE
                                      and self.m.geom_bodyid[g] != 0], dtype=int)
+        # for _faults_possible: views into d (MjData buffers never move), getters and constants
+        d = self.d
+        self._qpos, self._qvel, self._qacc = d.qpos, d.qvel, d.qacc
+        self._speed2 = 0.999999 * opts.max_speed**2
+        self._warning_number = d.warning.number
+        self._get_warnings = itemgetter(*[int(w) for w in FAULT_WARNINGS])
+        self._body_z, self._xmat_zz = d.xpos[:, 2], d.xmat[:, 8]
+        self._get_pelvis_trunk = lambda z, zz, p=plant.pelvis, tr=self._trunk_body: (z[p], zz[tr])
+        # arccos(z) > fall_tilt  <=>  z < cos(fall_tilt); the margin keeps the test on the safe side
+        self._cos_tilt = float(np.cos(opts.fall_tilt)) + 1e-12 if opts.fall_tilt < np.pi else -np.inf
+        self._site_z, self._geom_z, self._geom_zz = d.site_xpos[:, 2], d.geom_xpos[:, 2], d.geom_xmat[:, 8]
+        self._get_hips = itemgetter(plant.hip_site["L"], plant.hip_site["R"])
+        caps = [int(g) for g in self._body_geoms]
+        self._get_capsules = (lambda x, g=itemgetter(*caps): g(x)) if len(caps) > 1 else (lambda x, g=caps: [x[i] for i in g])
+        self._capsule_h = [float(self.m.geom_size[g, 1]) for g in caps]
+        self._swing_vel = np.zeros(6)
 
     # ------------------------------------------------------------------ helpers
     def _controller_data(self):
@@ -167,15 +186,32 @@ class Simulation:
         mujoco.mj_fwdVelocity(self._ctrl_model, s)
         return s
 
+    def _faults_possible(self) -> bool:
+        """One cheap test that is true whenever :meth:`_check_faults` could raise (it may also be
+        true when it does not): the per-step fault check of the loop, in a few C-level calls."""
+        qvel = self._qvel  # NaN, inf or any |q̇_i| > max_speed make q̇·q̇ exceed max_speed²
+        if not (qvel.dot(qvel) <= self._speed2) or not isfinite(self._qacc.dot(self._qacc) + self._qpos.dot(self._qpos)):
+            return True
+        if any(self._get_warnings(self._warning_number.tolist())):
+            return True
+        pelvis_z, trunk_zz = self._get_pelvis_trunk(self._body_z.tolist(), self._xmat_zz.tolist())
+        if not (pelvis_z >= self.opts.fall_height and trunk_zz > self._cos_tilt):
+            return True
+        if not (min(self._get_hips(self._site_z.tolist())) >= 0.3):
+            return True
+        if self._capsule_h:  # each capsule's lower end z - |cos| h (as _check_faults computes it)
+            low = map(sub, self._get_capsules(self._geom_z.tolist()),
+                      map(mul, map(abs, self._get_capsules(self._geom_zz.tolist())), self._capsule_h))
+            return not (min(low) >= 0.0)
+        return False
+
     def _check_faults(self) -> None:
         d, o = self.d, self.opts
         if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel)) and np.all(np.isfinite(d.qacc))):
             raise SimulationFault("diverged", "state or acceleration is not finite")
         if np.max(np.abs(d.qvel)) > o.max_speed:
             raise SimulationFault("diverged", f"|q̇| reached {np.max(np.abs(d.qvel)):.1f} > {o.max_speed}")
-        for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
-                  mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_CNSTRFULL,
-                  mujoco.mjtWarning.mjWARN_CONTACTFULL):
+        for w in FAULT_WARNINGS:
             if d.warning[int(w)].number > 0:
                 raise SimulationFault("mujoco_warning", f"MuJoCo warning {w.name}")
         if d.xpos[self.plant.pelvis][2] < o.fall_height:
@@ -212,14 +248,21 @@ class Simulation:
                 f += force
         return f
 
+    def _swing_height(self, swing: str) -> tuple[float, float]:
+        """(z_sw, ż_sw) of the switching surface, eq. (3), at the current state."""
+        site = self.plant.sole[swing]
+        v = self._swing_vel  # [ω; v] at the site, world axes
+        mujoco.mj_objectVelocity(self.m, self.d, mujoco.mjtObj.mjOBJ_SITE, site, v, 0)
+        return float(self._site_z[site]), float(v[5])
+
     # ------------------------------------------------------------------ loop
     def run(self, progress=None) -> "Simulation":
         m, d, o, log = self.m, self.d, self.opts, self.log
         dt = m.opt.timestep
         n_total = log.t.shape[0] - 1
         ctrl_every = 1 if not o.control_dt else max(1, int(round(o.control_dt / dt)))
-        qvel_prev = np.zeros(m.nv)
-        qpos_prev = np.zeros(m.nq)
+        gait = getattr(self.ctrl, "gait", None)
+        last_condition = None
         lifted = False
         settling: Impact | None = None
         settle_speed = np.inf
@@ -237,20 +280,20 @@ class Simulation:
                     if dg.condition > o.condition_max:
                         raise SimulationFault("singular_decoupling",
                                               f"cond([J_st; J_y]) = {dg.condition:.3g} > {o.condition_max:g}")
-                    self._watch_condition(dg.condition)
+                    if dg.condition != last_condition:
+                        self._watch_condition(dg.condition)
+                        last_condition = dg.condition
                 if self._pushes:
                     d.xfrc_applied[self._trunk_body, :3] = self._push_at(t)
-                qvel_prev[:] = d.qvel
-                qpos_prev[:] = d.qpos
-                kin = self.kin.update(d)
-                z_sw, zd_sw = switching_surface(kin, other(self.stance))
+                i = log.n
+                log.qpos[i] = d.qpos  # every row: the state at the start of the step
+                log.qvel[i] = d.qvel
+                qvel_prev = log.qvel[i]
+                z_sw, zd_sw = self._swing_height(other(self.stance))
                 mujoco.mj_step2(m, d)
                 # ---- log the step (state at its start, accelerations MuJoCo applied)
-                i = log.n
                 dg = self.ctrl.diagnostics
                 log.t[i] = t
-                log.qpos[i] = qpos_prev  # every row: the state at the start of the step
-                log.qvel[i] = qvel_prev
                 log.qacc[i] = d.qacc
                 log.u[i] = d.ctrl
                 log.y[i], log.ydot[i], log.v[i] = dg.y, dg.ydot, dg.v
@@ -259,17 +302,18 @@ class Simulation:
                 log.theta[i] = dg.theta
                 log.s_d[i] = self.s_d(t)
                 log.z_sw[i], log.zdot_sw[i] = z_sw, zd_sw
-                meas = self.support.measure(d, self.stance)
+                slip, rotation, margin, friction, _ = self.support.measure_fast(d, self.stance)
                 log.wrench[i] = self.support.wrench
-                log.cop_margin[i] = meas["cop_margin"]
-                log.friction_ratio[i] = meas["friction_ratio"]
-                log.slip[i], log.rotation[i] = meas["slip"], meas["rotation"]
+                log.cop_margin[i] = margin
+                log.friction_ratio[i] = friction
+                log.slip[i], log.rotation[i] = slip, rotation
                 log.x_st[i] = (self.x_st, self.y_st)
                 swing = other(self.stance)
                 fsw = self.support.foot_contact_normal(d, swing)
                 log.swing_force[i] = fsw
                 log.n = i + 1
-                self._check_faults()
+                if self._faults_possible():
+                    self._check_faults()
                 # ---- contact transient of the last touchdown: weld at the slowest moment
                 if settling is not None:
                     fb = self.plant.foot[self.stance]
@@ -277,16 +321,19 @@ class Simulation:
                     mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, fb, vel, 0)
                     speed = float(np.linalg.norm(vel[3:]) + 0.5 * self.plant.params.foot_length
                                   * np.linalg.norm(vel[:3]))
-                    if speed > settle_speed or d.time - settling.t >= o.settle_max:
-                        settling.qvel_post_mujoco = qvel_prev.copy()  # the slowest state seen
-                        settling.t_settled = d.time - dt
+                    # mj_objectVelocity reads cvel of mj_step1: the speed at this step's start
+                    if speed < settle_speed:  # slower than ever since touchdown
+                        settle_speed = speed
+                        settling.qvel_post_mujoco = qvel_prev.copy()
+                        settling.t_settled = t
+                    else:  # the landing foot's slowest moment has passed: hold it there
                         self.support.hold(d, self.stance)
                         settling = None
-                    else:
-                        settle_speed = speed
+                    if settling is not None and d.time - settling.t >= o.settle_max:
+                        self.support.hold(d, self.stance)
+                        settling = None
                 # ---- touchdown detection (MuJoCo's contact force on the swing foot)
                 theta = dg.theta
-                gait = getattr(self.ctrl, "gait", None)
                 frac = 1.0 if gait is None else (theta - gait.theta0) / gait.step_length
                 if not lifted and fsw == 0.0 and z_sw > 0.002:
                     lifted = True

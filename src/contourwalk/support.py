@@ -14,6 +14,8 @@ its friction ratio |F_xy| / F_z.
 
 from __future__ import annotations
 
+from math import acos, hypot
+
 import mujoco
 import numpy as np
 
@@ -21,6 +23,7 @@ from .impact import cop_margin
 from .model import SIDES, Biped
 
 SUPPORT_MODES = ("held", "contact")
+NAN = float("nan")
 
 
 def _quat_angle(q1: np.ndarray, q2: np.ndarray) -> float:
@@ -41,6 +44,13 @@ class Support:
         # below this normal force (N) the centre of pressure and friction ratio are undefined
         # (reported as NaN); the normal force itself is logged, a negative one means lift-off
         self.min_normal = 0.02 * biped.total_mass * biped.params.gravity
+        m = biped.model
+        # per side: (foot body, its root body, sole site) for measure_fast
+        self._ids = {s: (biped.foot[s], int(m.body_rootid[biped.foot[s]]), biped.sole[s]) for s in SIDES}
+        self._bound = None
+        p = biped.params  # the sole rectangle of impact.cop_margin: half sizes and the cop's lateral shift
+        self._sole_box = {s: (p.foot_length / 2, p.foot_width / 2, (1.0 if s == "L" else -1.0) * p.foot_inset)
+                          for s in SIDES}
 
     # -------------------------------------------------------------- held foot
     def hold(self, data: mujoco.MjData, side: str) -> None:
@@ -67,12 +77,13 @@ class Support:
     # -------------------------------------------------------------- measures
     def foot_contact_normal(self, data: mujoco.MjData, side: str) -> float:
         """Total normal contact force (N) on foot ``side`` (valid after mj_step / mj_forward)."""
+        if data.ncon == 0:
+            return 0.0
         g = self.biped.foot_geom[side]
         total = 0.0
         f = self._contact_force
-        for i in range(data.ncon):
-            c = data.contact[i]
-            if c.geom1 == g or c.geom2 == g:
+        for i, (g1, g2) in enumerate(data.contact.geom.tolist()):
+            if g1 == g or g2 == g:
                 mujoco.mj_contactForce(self.biped.model, data, i, f)
                 total += f[0]
         return total
@@ -101,3 +112,33 @@ class Support:
             cop, margin, fr = np.array([np.nan, np.nan]), np.nan, np.nan
         return {"slip": slip, "rotation": rot, "cop": cop, "cop_margin": margin, "friction_ratio": fr,
                 "normal_force": float(Fl[2])}
+
+    def measure_fast(self, data: mujoco.MjData, side: str) -> tuple[float, float, float, float, float]:
+        """:meth:`measure` in float arithmetic, for the per-step log: ``(slip, rotation, cop_margin,
+        friction_ratio, normal_force)``, the wrench in ``self.wrench``.  The same numbers (to rounding)."""
+        if data is not self._bound:  # per side, views of the rows it reads (MjData buffers never move)
+            self._rows = {s: (data.cfrc_ext[fb], data.subtree_com[root], data.site_xpos[sole], data.xpos[fb],
+                              data.xquat[fb], data.xmat[fb]) for s, (fb, root, sole) in self._ids.items()}
+            self._bound = data
+        cfrc, com, sole, pos, quat, mat = self._rows[side]
+        mujoco.mj_rnePostConstraint(self.biped.model, data)
+        t0, t1, t2, F0, F1, F2 = cfrc.tolist()  # [torque about the root's subtree com; force]
+        c, p = com.tolist(), sole.tolist()
+        rx, ry, rz = c[0] - p[0], c[1] - p[1], c[2] - p[2]
+        T0, T1, T2 = t0 + ry * F2 - rz * F1, t1 + rz * F0 - rx * F2, t2 + rx * F1 - ry * F0  # + (c - p) x F
+        self.wrench[:] = (F0, F1, F2, T0, T1, T2)
+        x, lp = pos.tolist(), self.landing_pos[side].tolist()
+        slip = hypot(x[0] - lp[0], x[1] - lp[1])
+        q, lq = quat.tolist(), self.landing_quat[side].tolist()
+        rot = 2.0 * acos(min(1.0, abs(q[0] * lq[0] + q[1] * lq[1] + q[2] * lq[2] + q[3] * lq[3])))
+        R = mat.tolist()  # row-major; F_local = Rᵀ F
+        Fl0, Fl1, Fl2 = (R[0] * F0 + R[3] * F1 + R[6] * F2, R[1] * F0 + R[4] * F1 + R[7] * F2,
+                         R[2] * F0 + R[5] * F1 + R[8] * F2)
+        if not Fl2 > self.min_normal:
+            return slip, rot, NAN, NAN, Fl2
+        Tl0, Tl1 = R[0] * T0 + R[3] * T1 + R[6] * T2, R[1] * T0 + R[4] * T1 + R[7] * T2
+        # impact.cop_margin of cop = (-Tl1 / Fl2, Tl0 / Fl2): distance to the sole rectangle's boundary
+        hx, hy, shift = self._sole_box[side]
+        dx, dy = hx - abs(-Tl1 / Fl2), hy - abs(Tl0 / Fl2 + shift)
+        margin = min(dx, dy) if dx >= 0 and dy >= 0 else -hypot(min(dx, 0.0), min(dy, 0.0))
+        return slip, rot, margin, hypot(Fl0, Fl1) / Fl2, Fl2
