@@ -94,7 +94,13 @@ class ContouringController(Controller):
         y, yd, J, drift = fast.outputs(data, self.stance, self.x_st, self.s_d(t))
         v = fast.pd() if self._pd_command else self.command(t, y, yd)
         qacc, u, wrench = fast.solve(data, self.stance, v)  # eq. (12)
-        return self._record(y, yd, v, drift, J, qacc, wrench, fast.theta, fast.theta_dot, u)
+        dg = self.diagnostics  # (as _record, inline: this runs at every physics step)
+        dg.y, dg.ydot, dg.v, dg.drift, dg.J, dg.qacc, dg.wrench = y, yd, v, drift, J, qacc, wrench
+        dg.theta, dg.theta_dot = fast.theta, fast.theta_dot
+        self._calls += 1
+        if self.check_condition_every and self._calls % self.check_condition_every == 0:
+            dg.condition = fast.decoupling_condition()
+        return u
 
     def _compute_reference(self, t: float, data) -> np.ndarray:
         """The same computation with the reference classes (slow, one class per quantity)."""
@@ -114,5 +120,5 @@ class ContouringController(Controller):
         dg.theta, dg.theta_dot = theta, theta_dot
         self._calls += 1
         if self.check_condition_every and self._calls % self.check_condition_every == 0:
-            dg.condition = (self.solver if self.reference else self.fast).decoupling_condition()
+            dg.condition = self.solver.decoupling_condition()
         return u

@@ -6,9 +6,9 @@ quantity.  Both compute the same numbers (``tests/test_fastpath.py`` holds them 
 on seeded states); the fast path only arranges the work so that Python makes few calls into C.
 
 * **One Jacobian stack.**  Every output is a combination of a few rows: the pelvis centre H and the
-  pelvis' rotation (one ``mj_jacSite``), the trunk top, each sole and foot rotation, and the unit row
-  of q9.  These 22 rows ``G`` and their drifts ``Gd`` (``mj_jacDot``) are written by 8 MuJoCo calls
-  into one buffer; ``[G; Gd] q̇`` gives every velocity and drift in one product.
+  pelvis' rotation, the trunk top, each sole and foot rotation, and the unit row of q9.  These 22
+  rows ``G`` and their drifts ``Gd`` (``mj_jacDot``) are written by 6 MuJoCo calls into one buffer;
+  ``[G; Gd] q̇`` gives every velocity and drift in one product.
 * **The outputs are a table.**  ``T`` (17 x 25) holds in its first 22 columns the chain-rule factors
   ``C`` with ``[J_st; J_y] = C G`` (hip-roll and trunk-pitch gains, the swing sole's normal,
   -dphi/dtheta on the phase row x_h; its first six rows pick the stance foot's rows), and in its last
@@ -20,6 +20,9 @@ on seeded states); the fast path only arranges the work so that Python makes few
       linT = T [e_y, (G q̇; 1, 0, 0), (Gd q̇; 0, 1, 0)] = [[0; y], [J_st q̇; ẏ], [J̇_st q̇; drift]]
 
   are two matrix products, and the PD law v = -Kp y - Kd ẏ is a third one on linT.
+* **The free joint's structure.**  H is the origin of the pelvis, the free joint's body: its rows
+  are [I 0] (translation) and [0 R 0] (rotation; MuJoCo's qvel[3:6] is the local angular velocity),
+  with zero drifts, so they need no MuJoCo call.
 * **Hip roll from the pelvis' rotation.**  Both hip joints sit on the pelvis, so
   J(H_sw) - J(H_st) = -[r]x J_r,pelvis with r = H_sw - H_st, and their drift difference is
   α×r + ω×(ω×r) (α = J̇_r q̇): two rows of G instead of two more sites' Jacobians.
@@ -27,7 +30,7 @@ on seeded states); the fast path only arranges the work so that Python makes few
   one (21 x M+1) matrix in the power basis times [1, s, ..., s^M].
 * **LAPACK directly.**  ``dgesv`` on the 17 x 17 system (``scipy.linalg.solve`` adds ~20 µs of
   checks at this size); ``mj_mulM`` for M q̈ without forming M.
-* **The free joint's structure for the wrench.**  The stance foot's 6 x 6 base block is
+* **The same structure for the wrench.**  The stance foot's 6 x 6 base block is
   [[I, -[r]x R], [0, R]] (r = sole - pelvis origin, R the pelvis' rotation: MuJoCo's free joint has
   world linear and local angular velocity), so J_bᵀ λ = τ_b solves as F = τ_b[:3],
   T = R τ_b[3:] - r x F.
@@ -129,6 +132,11 @@ class FastLinearization:
                      "hip_L": biped.hip_site["L"], "hip_R": biped.hip_site["R"],
                      "sole_L": biped.sole["L"], "sole_R": biped.sole["R"]}
         self.tt_body = int(m.site_bodyid[biped.site_trunk_top])
+        # the hip centre H is the pelvis' origin and the pelvis is the free joint's body (dofs 0-5)
+        self.pelvis_is_free_origin = bool(
+            m.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE and m.jnt_bodyid[0] == biped.pelvis
+            and m.jnt_dofadr[0] == 0 and m.site_bodyid[biped.site_hip] == biped.pelvis
+            and not np.any(m.site_pos[biped.site_hip]))
         self.q9_adr = biped.qadr["trunk"]
         # the Jacobian stack [G; 0 (3 rows, the table's last columns); Gd] and its product with q̇
         self.GG = np.zeros((2 * NG + 3, nv))
@@ -189,10 +197,19 @@ class FastLinearization:
         self._qvel, self._qpos, self._bias = data.qvel, data.qpos, data.qfrc_bias
         self._pelvis_R, self._pelvis_x = data.xmat[b.pelvis], data.xpos[b.pelvis]
         # (jacp, jacr, site) for mj_jacSite and (jacp, jacr, point, body) for mj_jacDot
-        self._jac = [(G[HIP:HIP + 3], G[PELVIS:PELVIS + 3], s["hip"]),
-                     (G[TRUNK_TOP:TRUNK_TOP + 3], None, s["tt"])]
-        self._jacdot = [(Gd[HIP:HIP + 3], Gd[PELVIS:PELVIS + 3], sx[s["hip"]], b.pelvis),
-                        (Gd[TRUNK_TOP:TRUNK_TOP + 3], None, sx[s["tt"]], self.tt_body)]
+        self._jac = [(G[TRUNK_TOP:TRUNK_TOP + 3], None, s["tt"])]
+        self._jacdot = [(Gd[TRUNK_TOP:TRUNK_TOP + 3], None, sx[s["tt"]], self.tt_body)]
+        self._pelvis_rows = None
+        if self.pelvis_is_free_origin:
+            # H is the origin of the free joint's body: J_H = [I 0], J_r = [0 R 0] (qvel[3:6] is the
+            # local angular velocity), and both drifts are zero (R [ω]x ω = 0): no MuJoCo call
+            G[HIP:HIP + 6] = 0.0
+            G[HIP:HIP + 3, 0:3] = np.eye(3)
+            Gd[HIP:HIP + 6] = 0.0
+            self._pelvis_rows = (G[PELVIS:PELVIS + 3, 3:6], data.xmat[b.pelvis].reshape(3, 3))
+        else:
+            self._jac.append((G[HIP:HIP + 3], G[PELVIS:PELVIS + 3], s["hip"]))
+            self._jacdot.append((Gd[HIP:HIP + 3], Gd[PELVIS:PELVIS + 3], sx[s["hip"]], b.pelvis))
         for side in SIDES:
             so, fo, site = SOLE[side], FOOT[side], s[f"sole_{side}"]
             self._jac.append((G[so:so + 3], G[fo:fo + 3], site))
@@ -210,13 +227,16 @@ class FastLinearization:
         if data is not self._bound:
             self.bind(data)
         m = self.m
+        if self._pelvis_rows is not None:
+            rows, R = self._pelvis_rows
+            rows[:] = R
         for jp, jr, site in self._jac:
             mujoco.mj_jacSite(m, data, jp, jr, site)
         for jp, jr, point, body in self._jacdot:
             mujoco.mj_jacDot(m, data, jp, jr, point, body)
         np.dot(self.GG, self._qvel, out=self.w)
         w = self.w.tolist()
-        xp = self._site_xpos.tolist()
+        xp = self._xp = self._site_xpos.tolist()
         T_flat, T_idx, T, P, th0, inv_span, i_hip_sw, i_hip_st, i_sole_sw, xmat_sw, fo = \
             self._per_stance[stance]
         xh, yh, zh = xp[self.site["hip"]]
@@ -291,8 +311,8 @@ class FastLinearization:
         # J_bᵀ λ = τ_b with J_b = [[I, -[r]x R], [0, R]]: F = τ_b[:3], T = R τ_b[3:] - r x F
         t0, t1, t2, t3, t4, t5 = self._tau_b.tolist()
         R = self._pelvis_R.tolist()
-        p = self._site_xpos[self.site["sole_" + stance]].tolist()
-        o = self._pelvis_x.tolist()
+        p = self._xp[self.site["sole_" + stance]]  # (site positions from outputs(): the same state)
+        o = self._xp[self.site["hip"]] if self.pelvis_is_free_origin else self._pelvis_x.tolist()
         rx, ry, rz = p[0] - o[0], p[1] - o[1], p[2] - o[2]
         self.wrench[:] = (t0, t1, t2,
                           R[0] * t3 + R[1] * t4 + R[2] * t5 - (ry * t2 - rz * t1),

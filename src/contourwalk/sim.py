@@ -27,6 +27,9 @@ from .model import Biped, other
 from .support import Support
 
 STANCE_CODE = {"L": 0, "R": 1}
+OBJ_SITE = int(mujoco.mjtObj.mjOBJ_SITE)
+LOG_STATE = int(mujoco.mjtState.mjSTATE_TIME | mujoco.mjtState.mjSTATE_QPOS | mujoco.mjtState.mjSTATE_QVEL
+                | mujoco.mjtState.mjSTATE_CTRL)  # Log.state's columns, in mj_getState's order
 FAULT_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
                   mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_CNSTRFULL,
                   mujoco.mjtWarning.mjWARN_CONTACTFULL)
@@ -39,6 +42,7 @@ class SimOptions:
     control_dt: float | None = None  # s; None: every physics step
     touchdown_force: float = 1.0  # N of normal contact force on the swing foot that counts as touchdown
     min_step_fraction: float = 0.5  # touchdown counts only past this fraction of the step's phase
+    arrest_fraction: float = 0.3  # hold the landing foot at once when the touchdown step left it this slow
     settle_max: float = 0.03  # s: the weld goes on at the landing foot's slowest moment, at most this late
     fall_height: float = 0.45  # m: pelvis below this is a fall
     fall_tilt: float = 1.0  # rad: trunk tilt beyond this is a fall
@@ -76,35 +80,41 @@ class Impact:
 
 
 class Log:
-    """Preallocated per-step arrays (one row per physics step)."""
+    """Preallocated per-step arrays (one row per physics step).
+
+    ``t``, ``qpos``, ``qvel`` and ``u`` are column views of one block ``state`` = [t, qpos, qvel, ctrl],
+    which the loop fills with one ``mj_getState`` per step; the per-step scalars (``theta`` ...
+    ``x_st``) are column views of ``scalars``, filled with one row per step.  ``arrays()`` gives the
+    named arrays only.
+    """
+
+    SCALARS = ("theta", "z_sw", "zdot_sw", "cop_margin", "friction_ratio", "slip", "rotation", "swing_force",
+               "x_st")  # x_st: two columns
 
     def __init__(self, n: int, nq: int, nv: int, nu: int, ny: int):
         self.n = 0
-        self.t = np.zeros(n)
-        self.qpos = np.zeros((n, nq))
-        self.qvel = np.zeros((n, nv))
+        self.state = np.zeros((n, 1 + nq + nv + nu))
+        self.t = self.state[:, 0]
+        self.qpos = self.state[:, 1:1 + nq]
+        self.qvel = self.state[:, 1 + nq:1 + nq + nv]
+        self.u = self.state[:, 1 + nq + nv:]
         self.qacc = np.zeros((n, nv))
-        self.u = np.zeros((n, nu))
         self.y = np.zeros((n, ny))
         self.ydot = np.zeros((n, ny))
         self.v = np.zeros((n, ny))
         self.ydd = np.zeros((n, ny))  # ÿ from MuJoCo's qacc: J q̈ + drift
         self.stance = np.zeros(n, dtype=np.int8)
-        self.theta = np.zeros(n)
         self.s_d = np.zeros((n, 3))
         self.wrench = np.zeros((n, 6))  # ground wrench on the stance foot [F; τ about sole point]
-        self.cop_margin = np.zeros(n)
-        self.friction_ratio = np.zeros(n)
-        self.slip = np.zeros(n)
-        self.rotation = np.zeros(n)
-        self.z_sw = np.zeros(n)
-        self.zdot_sw = np.zeros(n)
-        self.swing_force = np.zeros(n)
-        self.x_st = np.zeros((n, 2))
+        self.scalars = np.zeros((n, len(self.SCALARS) + 1))
+        for k, name in enumerate(self.SCALARS[:-1]):
+            setattr(self, name, self.scalars[:, k])
+        self.x_st = self.scalars[:, -2:]
 
     def arrays(self) -> dict[str, np.ndarray]:
         k = self.n
-        return {name: val[:k] for name, val in vars(self).items() if isinstance(val, np.ndarray)}
+        return {name: val[:k] for name, val in vars(self).items()
+                if isinstance(val, np.ndarray) and name not in ("state", "scalars")}
 
 
 class Simulation:
@@ -168,6 +178,7 @@ class Simulation:
         self._get_capsules = (lambda x, g=itemgetter(*caps): g(x)) if len(caps) > 1 else (lambda x, g=caps: [x[i] for i in g])
         self._capsule_h = [float(self.m.geom_size[g, 1]) for g in caps]
         self._swing_vel = np.zeros(6)
+        self._jac_foot = np.zeros((6, self.m.nv))
 
     # ------------------------------------------------------------------ helpers
     def _controller_data(self):
@@ -252,7 +263,7 @@ class Simulation:
         """(z_sw, ż_sw) of the switching surface, eq. (3), at the current state."""
         site = self.plant.sole[swing]
         v = self._swing_vel  # [ω; v] at the site, world axes
-        mujoco.mj_objectVelocity(self.m, self.d, mujoco.mjtObj.mjOBJ_SITE, site, v, 0)
+        mujoco.mj_objectVelocity(self.m, self.d, OBJ_SITE, site, v, 0)
         return float(self._site_z[site]), float(v[5])
 
     # ------------------------------------------------------------------ loop
@@ -262,20 +273,23 @@ class Simulation:
         n_total = log.t.shape[0] - 1
         ctrl_every = 1 if not o.control_dt else max(1, int(round(o.control_dt / dt)))
         gait = getattr(self.ctrl, "gait", None)
+        ctrl_in, qacc = d.ctrl, d.qacc  # views (MjData buffers never move)
         last_condition = None
         lifted = False
         settling: Impact | None = None
         settle_speed = np.inf
         surface_time = None
+        force_control = False  # a touchdown or a weld switch: recompute the control now (event-triggered)
         t0 = time.perf_counter()
         step = 0
         try:
             for step in range(n_total):
                 t = d.time
                 mujoco.mj_step1(m, d)
-                if step % ctrl_every == 0:
+                if step % ctrl_every == 0 or force_control:
+                    force_control = False
                     u = self.ctrl.compute(t, self._controller_data())
-                    d.ctrl[:] = u
+                    ctrl_in[:] = u
                     dg = self.ctrl.diagnostics
                     if dg.condition > o.condition_max:
                         raise SimulationFault("singular_decoupling",
@@ -286,31 +300,26 @@ class Simulation:
                 if self._pushes:
                     d.xfrc_applied[self._trunk_body, :3] = self._push_at(t)
                 i = log.n
-                log.qpos[i] = d.qpos  # every row: the state at the start of the step
-                log.qvel[i] = d.qvel
+                # every row: the state at the start of the step, [t, qpos, qvel, ctrl] in one call
+                mujoco.mj_getState(m, d, log.state[i], LOG_STATE)
                 qvel_prev = log.qvel[i]
                 z_sw, zd_sw = self._swing_height(other(self.stance))
                 mujoco.mj_step2(m, d)
                 # ---- log the step (state at its start, accelerations MuJoCo applied)
                 dg = self.ctrl.diagnostics
-                log.t[i] = t
-                log.qacc[i] = d.qacc
-                log.u[i] = d.ctrl
+                log.qacc[i] = qacc
                 log.y[i], log.ydot[i], log.v[i] = dg.y, dg.ydot, dg.v
-                log.ydd[i] = dg.J @ d.qacc + dg.drift if dg.J is not None else 0.0
+                if dg.J is not None:
+                    ydd = log.ydd[i]
+                    np.dot(dg.J, qacc, out=ydd)
+                    ydd += dg.drift
                 log.stance[i] = STANCE_CODE[self.stance]
-                log.theta[i] = dg.theta
                 log.s_d[i] = self.s_d(t)
-                log.z_sw[i], log.zdot_sw[i] = z_sw, zd_sw
                 slip, rotation, margin, friction, _ = self.support.measure_fast(d, self.stance)
                 log.wrench[i] = self.support.wrench
-                log.cop_margin[i] = margin
-                log.friction_ratio[i] = friction
-                log.slip[i], log.rotation[i] = slip, rotation
-                log.x_st[i] = (self.x_st, self.y_st)
-                swing = other(self.stance)
-                fsw = self.support.foot_contact_normal(d, swing)
-                log.swing_force[i] = fsw
+                fsw = self.support.foot_contact_normal(d, other(self.stance))
+                log.scalars[i] = (dg.theta, z_sw, zd_sw, margin, friction, slip, rotation, fsw,
+                                  self.x_st, self.y_st)  # Log.SCALARS
                 log.n = i + 1
                 if self._faults_possible():
                     self._check_faults()
@@ -328,10 +337,10 @@ class Simulation:
                         settling.t_settled = t
                     else:  # the landing foot's slowest moment has passed: hold it there
                         self.support.hold(d, self.stance)
-                        settling = None
+                        settling, force_control = None, True
                     if settling is not None and d.time - settling.t >= o.settle_max:
                         self.support.hold(d, self.stance)
-                        settling = None
+                        settling, force_control = None, True
                 # ---- touchdown detection (MuJoCo's contact force on the swing foot)
                 theta = dg.theta
                 frac = 1.0 if gait is None else (theta - gait.theta0) / gait.step_length
@@ -344,6 +353,12 @@ class Simulation:
                     settle_speed = np.inf
                     lifted = False
                     surface_time = None
+                    force_control = True
+                    if self._arrested(settling):  # the contact stopped the foot within this step
+                        settling.qvel_post_mujoco = d.qvel.copy()
+                        settling.t_settled = d.time
+                        self.support.hold(d, self.stance)
+                        settling = None
                 if progress is not None and step % 200 == 0:
                     progress(d.time, o.duration, len(self.impacts))
         except SimulationFault as f:
@@ -358,6 +373,24 @@ class Simulation:
         if progress is not None:
             progress(d.time, o.duration, len(self.impacts), done=True)
         return self
+
+    def _arrested(self, imp: Impact) -> bool:
+        """True when the landing foot's sole speed after the touchdown step is below
+        ``arrest_fraction`` of its speed before it (the contact has done the impact within the step,
+        as with the default contact parameters at 1 ms): then it is held at once, which leaves the
+        controller's new-stance torques no unheld step to roll the foot in."""
+        if self.opts.support != "held" or self.opts.arrest_fraction <= 0:
+            return False
+        J = self._jac_foot
+        mujoco.mj_jacBody(self.m, self.d, J[:3], J[3:], self.plant.foot[self.stance])
+        half = 0.5 * self.plant.params.foot_length
+
+        def speed(qv):
+            v = J @ qv
+            return float(np.linalg.norm(v[:3]) + half * np.linalg.norm(v[3:]))
+
+        before = speed(imp.qvel_pre)
+        return before > 0 and speed(self.d.qvel) <= self.opts.arrest_fraction * before
 
     def _touchdown(self, t: float, qvel_pre: np.ndarray, surface_time) -> Impact:
         """The swing foot touched down in the step that just ended: compare with the analytic map,

@@ -1,0 +1,338 @@
+"""The control loop's cost against MuJoCo's physics alone, the paper scenario's real-time factor,
+the peak memory of ``contourwalk run --no-video`` and the video's rendering rate.
+
+    python benchmarks/bench_loop.py [--reps 5] [--duration 15] [--render-seconds 5] [--json FILE]
+
+* **Closed loop vs physics alone**, side by side in this one process: the paper scenario's closed
+  loop (``Simulation.run``: mj_step1, the controller, mj_step2, logging, support measures, touchdown
+  detection and fault checks; no video), then the same run's recorded inputs (``ctrl`` of every step
+  and the weld/anchor switches at touchdowns) replayed open loop through ``mj_step`` on the same
+  model from the same initial state.  MuJoCo is deterministic, so the replay retraces the closed
+  loop exactly (the final-state difference is printed; it is 0).  Repeated ``--reps`` times,
+  interleaved; the median cost per step of each and the median of the per-repetition ratios are
+  reported, with the controller at every physics step and at the scenario's default control rate.
+* **Real-time factor**: simulated seconds per wall second of the closed loop (no video).
+* **Peak memory**: the maximum resident set size of a ``contourwalk run --no-video`` child process
+  (the whole command: start-up, initial state, simulation, log.npz, summary and figures).
+* **Rendering**: frames per second of ``render.render_video`` (render + encode) over the first
+  ``--render-seconds`` of the logged run, at the scenario's video size and frame rate.
+
+The paper scenario needs the optimized gait ``controllers/gaits/default.yaml``; while that file is
+missing, the benchmark runs a copy of the scenario with ``gait: handmade`` and says so.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+# rendering: MuJoCo picks its OpenGL back-end when first imported (the memory benchmark's child
+# process gets the environment as it was, so that it loads no OpenGL libraries it would not load)
+from contourwalk.render import configure_gl
+
+ENV_BEFORE = dict(os.environ)
+configure_gl()
+
+import mujoco
+import numpy as np
+
+from contourwalk.runner import build_simulation
+from contourwalk.scenario import default_scenario_path, scenario_from_dict
+from contourwalk.yamlio import load_yaml
+
+TARGET_RATIO = 2.0  # closed-loop cost per step <= 2 x physics alone, controller at every step
+TARGET_RTF = 20.0  # simulated s per wall s, no video
+
+
+def paper_scenario_data() -> tuple[dict, str]:
+    """The shipped paper scenario as a dict, and a note if its gait had to be replaced."""
+    from contourwalk.gait import resolve_gait_path
+
+    path = default_scenario_path()
+    data = load_yaml(path)
+    if not resolve_gait_path(data.get("gait", "default"), path.parent).exists():
+        data["gait"] = "handmade"
+        return data, f"{path.name} with gait: handmade (controllers/gaits/default.yaml does not exist yet)"
+    return data, path.name
+
+
+def make_scenario(data: dict, duration: float | None, control_dt: float | None | str):
+    d = json.loads(json.dumps(data))  # a deep copy
+    if duration is not None:
+        d["duration"] = duration
+    if control_dt != "default":
+        d.setdefault("controller", {})["control_dt"] = control_dt
+    return scenario_from_dict(d, "paper.yaml")
+
+
+class Recorder:
+    """Records what the loop changes in MjData besides ``ctrl``: the weld switches and anchor poses
+    (Support.hold / release), keyed by the step before which they take effect."""
+
+    def __init__(self, sim):
+        self.events: dict[int, list] = {}
+        sup = sim.support
+        for name in ("hold", "release"):
+            orig = getattr(sup, name)
+
+            def wrapped(data, side, _orig=orig):
+                _orig(data, side)
+                self.events.setdefault(sim.log.n, []).append(
+                    (data.eq_active.copy(), data.mocap_pos.copy(), data.mocap_quat.copy()))
+
+            setattr(sup, name, wrapped)
+
+
+def closed_loop(scn, wrap=None):
+    """(sim, initial MjData copy, recorded events, CPU s of the loop) of one closed-loop run."""
+    sim = build_simulation(scn)
+    if sim.opts.push or sim.opts.noise_q or sim.opts.noise_qd:
+        raise SystemExit("bench_loop: the replay handles no pushes or sensor noise")
+    d0 = mujoco.MjData(sim.m)
+    for f in ("qpos", "qvel", "eq_active", "mocap_pos", "mocap_quat", "ctrl"):
+        getattr(d0, f)[:] = getattr(sim.d, f)
+    d0.time = sim.d.time
+    rec = Recorder(sim)
+    if wrap is not None:
+        wrap(sim)
+    c0 = time.process_time()
+    sim.run()
+    return sim, d0, rec.events, time.process_time() - c0
+
+
+def replay(m, d0, u: np.ndarray, events: dict) -> tuple[float, float, mujoco.MjData]:
+    """Physics alone: mj_step with the recorded inputs. Returns (wall s, CPU s, final data)."""
+    d = mujoco.MjData(m)
+    for f in ("qpos", "qvel", "eq_active", "mocap_pos", "mocap_quat", "ctrl"):
+        getattr(d, f)[:] = getattr(d0, f)
+    d.time = d0.time
+    ctrl = d.ctrl
+    steps = sorted(events)
+    c0, t0 = time.process_time(), time.perf_counter()
+    k, nxt = 0, steps[0] if steps else -1
+    for i in range(u.shape[0]):
+        if i == nxt:
+            for eq, mp, mq in events[i]:
+                d.eq_active[:], d.mocap_pos[:], d.mocap_quat[:] = eq, mp, mq
+            k += 1
+            nxt = steps[k] if k < len(steps) else -1
+        ctrl[:] = u[i]
+        mujoco.mj_step(m, d)
+    return time.perf_counter() - t0, time.process_time() - c0, d
+
+
+def compare(data: dict, reps: int, duration: float | None, control_dt) -> dict:
+    """Closed loop against physics alone, ``reps`` interleaved repetitions."""
+    closed, physics, ratios, closed_cpu, physics_cpu, ratios_cpu = [], [], [], [], [], []
+    info = {}
+    for _ in range(reps):
+        scn = make_scenario(data, duration, control_dt)
+        sim, d0, events, cpu_c = closed_loop(scn)
+        n = sim.log.n
+        wall_p, cpu_p, dp = replay(sim.m, d0, sim.log.u[:n], events)
+        c, p = sim.wall_time / n, wall_p / n
+        closed.append(c)
+        physics.append(p)
+        ratios.append(c / p)
+        closed_cpu.append(cpu_c / n)
+        physics_cpu.append(cpu_p / n)
+        ratios_cpu.append(cpu_c / cpu_p)
+        info = {"steps": n, "sim_time": n * sim.m.opt.timestep, "stop_reason": sim.stop_reason,
+                "replay_max_state_diff": float(max(np.max(np.abs(dp.qpos - sim.d.qpos)),
+                                                   np.max(np.abs(dp.qvel - sim.d.qvel)))),
+                "timestep": sim.m.opt.timestep,
+                "control_dt": scn.controller["control_dt"] or sim.m.opt.timestep, "sim": sim,
+                "impacts": len(sim.impacts)}
+    med = statistics.median
+    cl, ph = med(closed), med(physics)
+    info.update(closed_us=cl * 1e6, physics_us=ph * 1e6, ratio=med(ratios), ratio_min=min(ratios),
+                ratio_max=max(ratios), rtf=info["timestep"] / cl,
+                closed_cpu_us=med(closed_cpu) * 1e6, physics_cpu_us=med(physics_cpu) * 1e6,
+                ratio_cpu=med(ratios_cpu), rtf_cpu=info["timestep"] / med(closed_cpu),
+                closed_all_us=[x * 1e6 for x in closed], physics_all_us=[x * 1e6 for x in physics])
+    return info
+
+
+class Timed:
+    """Wraps a callable and adds up the wall time spent inside it."""
+
+    def __init__(self, fn):
+        self.fn, self.total, self.calls = fn, 0.0, 0
+
+    def __call__(self, *args):
+        t0 = time.perf_counter()
+        res = self.fn(*args)
+        self.total += time.perf_counter() - t0
+        self.calls += 1
+        return res
+
+
+def _timer_overhead(n: int = 50000) -> float:
+    """Seconds a Timed wrapper adds to a call beyond what it counts inside (for the 'rest')."""
+    def noop(*args):
+        return None
+
+    t = Timed(noop)
+    best = float("inf")
+    for _ in range(5):
+        t.total = 0.0
+        t0 = time.perf_counter()
+        for _ in range(n):
+            t(1, 2)
+        wrapped = time.perf_counter() - t0 - t.total
+        t0 = time.perf_counter()
+        for _ in range(n):
+            noop(1, 2)
+        best = min(best, (wrapped - (time.perf_counter() - t0)) / n)
+    return max(best, 0.0)
+
+
+# (owner, method names (the first one present is timed), label); owner None: the Simulation
+PARTS = (("ctrl", ("compute",), "controller: outputs, PD law, stance solve"),
+         ("support", ("measure_fast", "measure"), "stance measures: mj_rnePostConstraint, wrench, CoP, slip"),
+         ("support", ("foot_contact_normal",), "swing-foot contact force"),
+         (None, ("_swing_height",), "switching surface z_sw, ż_sw"),
+         (None, ("_faults_possible", "_check_faults"), "fault test"))
+
+
+def breakdown(data: dict, duration: float | None, physics_us: float) -> dict:
+    """Where a closed-loop step's time goes: one more run with timers around the loop's parts
+    (µs per physics step; 'loop and logging' is the rest, less the timers' own cost)."""
+    timers = {}
+
+    def wrap(sim):
+        for owner, names, label in PARTS:
+            obj = sim if owner is None else getattr(sim, owner)
+            name = next((n for n in names if hasattr(obj, n)), None)
+            if name is not None:  # (older code: some parts are not methods of their own)
+                timers[label] = Timed(getattr(obj, name))
+                setattr(obj, name, timers[label])
+
+    sim, _, _, _ = closed_loop(make_scenario(data, duration, None), wrap)
+    n = sim.log.n
+    overhead = _timer_overhead() * sum(t.calls for t in timers.values())
+    out = {"physics: mj_step1 + mj_step2 (as the replay's mj_step)": physics_us}
+    out.update({label: t.total / n * 1e6 for label, t in timers.items()})
+    total = (sim.wall_time - overhead) / n * 1e6
+    out["loop and logging (the rest)"] = total - sum(out.values())
+    out["total"] = total
+    return out
+
+
+def peak_memory(data: dict) -> dict:
+    """Peak RSS (MB) and wall time of ``contourwalk run --no-video`` in a child process."""
+    with tempfile.TemporaryDirectory() as tmp:
+        cfg = Path(tmp) / "paper.yaml"
+        import yaml
+
+        cfg.write_text(yaml.safe_dump(data, sort_keys=False))
+        cmd = [sys.executable, "-m", "contourwalk.cli", "run", "--config", str(cfg), "--no-video", "--quiet",
+               "--out", str(Path(tmp) / "out")]
+        t0 = time.perf_counter()
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=ENV_BEFORE)
+        _, status, usage = os.wait4(proc.pid, 0)
+        wall = time.perf_counter() - t0
+        err = proc.stderr.read().decode(errors="replace").strip()
+        proc.stderr.close()
+        summary = json.loads((Path(tmp) / "out" / "summary.json").read_text()) if status == 0 else {}
+    return {"peak_rss_mb": usage.ru_maxrss / 1024.0, "wall": wall, "status": os.waitstatus_to_exitcode(status),
+            "stderr": err, "loop_rtf": summary.get("real_time_factor")}
+
+
+def render_rate(sim, video: dict, seconds: float) -> dict:
+    from contourwalk import render
+
+    log = sim.log.arrays()
+    keep = log["t"] <= log["t"][0] + seconds
+    with tempfile.TemporaryDirectory() as tmp:
+        try:
+            info = render.render_video(sim.m, log["qpos"][keep], log["t"][keep], Path(tmp) / "bench.mp4",
+                                       s_d_values=log["s_d"][keep, 0], fps=video["fps"], width=video["width"],
+                                       height=video["height"])
+        except render.RenderingUnavailable as exc:
+            return {"error": str(exc)}
+    return info
+
+
+def versions() -> dict:
+    import platform
+
+    import scipy
+
+    return {"python": platform.python_version(), "mujoco": mujoco.__version__, "numpy": np.__version__,
+            "scipy": scipy.__version__, "cpus": os.cpu_count(), "machine": platform.machine()}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--reps", type=int, default=5, help="repetitions (default: %(default)s)")
+    ap.add_argument("--duration", type=float, default=None, help="simulated s per run (default: the scenario's)")
+    ap.add_argument("--render-seconds", type=float, default=5.0,
+                    help="simulated s of video to render (default: %(default)s; 0: skip)")
+    ap.add_argument("--no-memory", action="store_true", help="skip the peak-memory run")
+    ap.add_argument("--no-breakdown", dest="breakdown", action="store_false",
+                    help="skip the run with timers around the loop's parts")
+    ap.add_argument("--json", help="also write the results to this file")
+    a = ap.parse_args(argv)
+    data, note = paper_scenario_data()
+    load0 = os.getloadavg()[0]
+    print(f"scenario: {note}; load average {load0:.2f} on {os.cpu_count()} CPUs; " +
+          ", ".join(f"{k} {v}" for k, v in versions().items() if k in ("python", "mujoco", "numpy", "scipy")))
+    every = compare(data, a.reps, a.duration, None)
+    default_dt = (data.get("controller") or {}).get("control_dt")
+    dflt = every if default_dt is None else compare(data, a.reps, a.duration, "default")
+    res = {"scenario": note, "versions": versions(), "reps": a.reps}
+    for key, r in (("every_step", every), ("default_rate", dflt)):
+        res[key] = {k: v for k, v in r.items() if k != "sim"}
+    print(f"timestep {every['timestep'] * 1e3:g} ms; {every['steps']} steps ({every['sim_time']:.2f} s simulated, "
+          f"{every['stop_reason']}, {every['impacts']} touchdowns); median of {a.reps} repetitions")
+    print(f"  replay retraces the closed loop: max |state difference| at the end = {every['replay_max_state_diff']:.3g}")
+    rows = [("controller at every physics step", every)]
+    if dflt is not every:
+        rows.append((f"default control rate ({dflt['control_dt'] * 1e3:g} ms)", dflt))
+    else:
+        print("  the scenario's default control rate is every physics step")
+    for label, r in rows:
+        print(f"  {label}: closed loop {r['closed_us']:.1f} µs/step, physics alone {r['physics_us']:.1f} µs/step, "
+              f"ratio {r['ratio']:.2f} (min {r['ratio_min']:.2f}, max {r['ratio_max']:.2f}; target <= {TARGET_RATIO:g}); "
+              f"real-time factor {r['rtf']:.1f} (target >= {TARGET_RTF:g})")
+        print(f"    in CPU time: closed loop {r['closed_cpu_us']:.1f} µs/step, physics alone {r['physics_cpu_us']:.1f} "
+              f"µs/step, ratio {r['ratio_cpu']:.2f}, real-time factor {r['rtf_cpu']:.1f}")
+    if a.breakdown:
+        bd = breakdown(data, a.duration, every["physics_us"])
+        res["breakdown_us"] = bd
+        print("  where a step's time goes (µs per physics step, one run with timers):")
+        for k, v in bd.items():
+            print(f"    {v:7.1f}  {k}")
+    if not a.no_memory:
+        mem = peak_memory(data)
+        res["memory"] = mem
+        print(f"  contourwalk run --no-video: peak RSS {mem['peak_rss_mb']:.0f} MB, {mem['wall']:.1f} s wall "
+              f"(exit {mem['status']}; loop real-time factor {mem['loop_rtf'] or float('nan'):.1f})")
+        if mem["status"] != 0:
+            print(f"    stderr: {mem['stderr']}")
+    if a.render_seconds > 0:
+        scn = make_scenario(data, None, None)
+        vid = render_rate(every["sim"], scn.video, a.render_seconds)
+        res["render"] = {k: v for k, v in vid.items() if k != "path"}
+        if "error" in vid:
+            print(f"  video: rendering unavailable ({vid['error']})")
+        else:
+            print(f"  video: {vid['frames']} frames {vid['width']}x{vid['height']} at {vid['fps']:g} fps in "
+                  f"{vid['seconds']:.1f} s: {vid['render_fps']:.1f} frames/s rendered and encoded ({vid['backend']})")
+    res["load_average"] = [load0, os.getloadavg()[0]]
+    print(f"  load average at the end {res['load_average'][1]:.2f}")
+    if a.json:
+        Path(a.json).write_text(json.dumps(res, indent=2) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
