@@ -79,6 +79,13 @@ class Impact:
         return float(np.linalg.norm(self.qvel_post_mujoco - self.qvel_post_analytic) / max(den, 1e-12))
 
 
+def _picker(indices: list[int]):
+    """f(seq) -> the items of seq at ``indices``, as a sequence (C-level for two or more)."""
+    if len(indices) > 1:
+        return itemgetter(*indices)
+    return lambda seq: [seq[i] for i in indices]
+
+
 class Log:
     """Preallocated per-step arrays (one row per physics step).
 
@@ -88,8 +95,8 @@ class Log:
     named arrays only.
     """
 
-    SCALARS = ("theta", "z_sw", "zdot_sw", "cop_margin", "friction_ratio", "slip", "rotation", "swing_force",
-               "x_st")  # x_st: two columns
+    SCALARS = ("theta", "z_sw", "zdot_sw", "cop_margin", "friction_ratio", "cop_margin_needed",
+               "friction_ratio_needed", "slip", "rotation", "swing_force", "x_st")  # x_st: two columns
 
     def __init__(self, n: int, nq: int, nv: int, nu: int, ny: int):
         self.n = 0
@@ -169,13 +176,12 @@ class Simulation:
         self._warning_number = d.warning.number
         self._get_warnings = itemgetter(*[int(w) for w in FAULT_WARNINGS])
         self._body_z, self._xmat_zz = d.xpos[:, 2], d.xmat[:, 8]
-        self._get_pelvis_trunk = lambda z, zz, p=plant.pelvis, tr=self._trunk_body: (z[p], zz[tr])
         # arccos(z) > fall_tilt  <=>  z < cos(fall_tilt); the margin keeps the test on the safe side
         self._cos_tilt = float(np.cos(opts.fall_tilt)) + 1e-12 if opts.fall_tilt < np.pi else -np.inf
         self._site_z, self._geom_z, self._geom_zz = d.site_xpos[:, 2], d.geom_xpos[:, 2], d.geom_xmat[:, 8]
         self._get_hips = itemgetter(plant.hip_site["L"], plant.hip_site["R"])
         caps = [int(g) for g in self._body_geoms]
-        self._get_capsules = (lambda x, g=itemgetter(*caps): g(x)) if len(caps) > 1 else (lambda x, g=caps: [x[i] for i in g])
+        self._get_capsules = _picker(caps)
         self._capsule_h = [float(self.m.geom_size[g, 1]) for g in caps]
         self._swing_vel = np.zeros(6)
         self._jac_foot = np.zeros((6, self.m.nv))
@@ -205,8 +211,8 @@ class Simulation:
             return True
         if any(self._get_warnings(self._warning_number.tolist())):
             return True
-        pelvis_z, trunk_zz = self._get_pelvis_trunk(self._body_z.tolist(), self._xmat_zz.tolist())
-        if not (pelvis_z >= self.opts.fall_height and trunk_zz > self._cos_tilt):
+        if not (self._body_z[self.plant.pelvis] >= self.opts.fall_height
+                and self._xmat_zz[self._trunk_body] > self._cos_tilt):
             return True
         if not (min(self._get_hips(self._site_z.tolist())) >= 0.3):
             return True
@@ -318,8 +324,9 @@ class Simulation:
                 slip, rotation, margin, friction, _ = self.support.measure_fast(d, self.stance)
                 log.wrench[i] = self.support.wrench
                 fsw = self.support.foot_contact_normal(d, other(self.stance))
-                log.scalars[i] = (dg.theta, z_sw, zd_sw, margin, friction, slip, rotation, fsw,
-                                  self.x_st, self.y_st)  # Log.SCALARS
+                margin_needed, friction_needed = self.support.needed(d, self.stance, dg.wrench)
+                log.scalars[i] = (dg.theta, z_sw, zd_sw, margin, friction, margin_needed, friction_needed,
+                                  slip, rotation, fsw, self.x_st, self.y_st)  # Log.SCALARS
                 log.n = i + 1
                 if self._faults_possible():
                     self._check_faults()
