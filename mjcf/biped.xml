@@ -103,9 +103,9 @@
   <equality>
     <!-- switched on at the landing pose through d.eq_active, released at the next touchdown -->
     <weld name="hold_L" body1="foot_L" body2="anchor_L" relpose="0 0 0 1 0 0 0" active="false"
-          solref="0.005 1" solimp="0.9999 0.9999 0.001 0.5 2"/>
+          solref="0.002 1" solimp="0.9999 0.9999 0.001 0.5 2"/>
     <weld name="hold_R" body1="foot_R" body2="anchor_R" relpose="0 0 0 1 0 0 0" active="false"
-          solref="0.005 1" solimp="0.9999 0.9999 0.001 0.5 2"/>
+          solref="0.002 1" solimp="0.9999 0.9999 0.001 0.5 2"/>
   </equality>
 
   <actuator>

@@ -112,19 +112,22 @@ def test_contact_support_reports_where_the_foot_fails(tmp_path):
     res = run_scenario(scn, out_dir=tmp_path, video=False, progress=False, figures=False)
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["support"] == "contact"
-    assert s["cop_margin_min"] < -0.05  # the CoP needs to be > 5 cm outside the sole
-    assert s["stop_reason"] != "completed" or s["stance_rotation_max"] > 0.05 or s["stance_slip_max"] > 0.01
-    assert res.summary["cop_outside_fraction"] > 0.5
+    # the wrench the controller needs puts the CoP > 5 cm outside the sole, at every step ...
+    assert s["cop_margin_needed_min"] < -0.05
+    assert s["cop_needed_outside_fraction"] == 1.0
+    # ... so contacts alone cannot hold the foot: the run ends (the foot rolls) within the 2 s
+    assert s["stop_reason"] in ("diverged", "fell", "singular_decoupling")
+    assert s["sim_time"] < 2.0
 
 
 def test_zero_order_hold_control_rate(tmp_path):
     data = load_yaml(default_scenario_path())
     data["duration"] = 2.5
-    data["controller"]["control_dt"] = 0.001  # every second physics step
+    data["controller"]["control_dt"] = 0.002  # every second physics step (timestep 1 ms)
     scn = scenario_from_dict(data, "zoh.yaml")
     res = run_scenario(scn, out_dir=tmp_path, video=False, progress=False, figures=False)
     assert res.summary["stop_reason"] == "completed"
-    assert res.summary["control_dt"] == pytest.approx(0.001)
+    assert res.summary["control_dt"] == pytest.approx(0.002)
     u = np.load(tmp_path / "log.npz")["u"]
     # the torque is held over pairs of steps
     assert np.array_equal(u[0], u[1]) and not np.array_equal(u[1], u[2])

@@ -27,11 +27,11 @@ robot:
   contact_solref: [0.002, 2.5]
   contact_solimp: [0.99, 0.999, 0.0005, 0.5, 2.0]
   friction: 0.8
-  weld_solref: [0.005, 1.0]
+  weld_solref: [0.002, 1.0]
   weld_solimp: [0.9999, 0.9999, 0.001, 0.5, 2.0]
   mass_scale: 1.0
   gravity: 9.81
-model_hash: 8497686a15b371a5
+model_hash: 39bb812c5a5fe8af
 margins: {'A1[x_h - s_d]': 0.0, 'A1[y_h]': 0.0, 'A1[q9]': 0.0, 'A1[theta_rh]': 0.0, 'A1[theta_ph]': 0.0,
   'A1[x_h2sw]': 5.551115123125783e-17, 'A1[y_h2sw]': 2.7755575615628914e-17, 'A1[z_sw]': 1.7473784844817443e-17,
   'A1[z_h]': 2.220446049250313e-16, 'A1[swing_nx]': 0.0, 'A1[swing_ny]': 0.0, 'A1[theta+ - theta0]': 9.71445146547012e-17,
@@ -49,6 +49,6 @@ margins: {'A1[x_h - s_d]': 0.0, 'A1[y_h]': 0.0, 'A1[q9]': 0.0, 'A1[theta_rh]': 0
   cost: 21014.587418615567, smoothness.x_h2sw: 3.213136887329891, smoothness.y_h2sw: 0.00014918598846937198,
   smoothness.z_sw: 0.29473571973338714, smoothness.z_h: 2.6239943612695018e-05, torque.max_abs: 90.06346532646205,
   step_length: 0.2500010000000002}
-notes: 'gait optimize: SLSQP, 25 iterations, 469 evaluations, 4.0 s; cost = integral of |u|^2 per metre
+notes: 'gait optimize: SLSQP, 25 iterations, 469 evaluations, 3.5 s; cost = integral of |u|^2 per metre
   at 0.6 m/s. A1, A2 and A3 are exact but for the theta_rh row, bounded by 0.005 rad/m (not exactly reachable
   with a downward touchdown velocity, docs/gait.md); the swing-tilt rows are reported.'

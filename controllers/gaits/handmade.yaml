@@ -23,10 +23,10 @@ robot:
   contact_solref: [0.002, 2.5]
   contact_solimp: [0.99, 0.999, 0.0005, 0.5, 2.0]
   friction: 0.8
-  weld_solref: [0.005, 1.0]
+  weld_solref: [0.002, 1.0]
   weld_solimp: [0.9999, 0.9999, 0.001, 0.5, 2.0]
   mass_scale: 1.0
   gravity: 9.81
-model_hash: 8497686a15b371a5
+model_hash: 39bb812c5a5fe8af
 margins: {}
 notes: hand-made starting gait (A1 only)

@@ -17,11 +17,18 @@ def lyapunov_W(kp: np.ndarray, kd: np.ndarray) -> np.ndarray:
 
 def fit_decay_rate(t: np.ndarray, ynorm: np.ndarray) -> float:
     """λ (1/s) fitted to ‖y(t)‖ ≈ ‖y(0)‖ (1 + λ t) e^(-λ t), the critically damped response of a
-    double pole at -λ from rest (ẏ(0) = 0), by least squares on the log of the ratio."""
+    double pole at -λ from rest (ẏ(0) = 0), by least squares on the log of the ratio, over the
+    transient down to 1 % of ‖y(0)‖.  Below that a floor dominates: with the 1 ms semi-implicit
+    step a curved walking pattern leaves a steady error of ≈ (Kd/Kp)(dt/2)·(pattern acceleration),
+    40-90 µm here, about 0.1-0.25 % of the paper scenario's ‖y(0)‖."""
     y0 = ynorm[0]
     if y0 <= 0:
         return float("nan")
-    keep = ynorm > 1e-3 * y0  # beyond this the floor (impacts, soft contact) dominates
+    # the transient: from the start until ‖y‖ first falls below 1 % of ‖y(0)‖
+    below = np.nonzero(ynorm < 1e-2 * y0)[0]
+    end = int(below[0]) if len(below) else len(ynorm)
+    keep = np.zeros(len(ynorm), bool)
+    keep[:end] = True
     tt, r = t[keep], ynorm[keep] / y0
 
     def resid(lam):
@@ -101,6 +108,12 @@ def summarize(log: dict, impacts: list, *, scenario: str, support: str, stop_rea
     cm = log["cop_margin"][np.isfinite(log["cop_margin"])]
     out["cop_margin_min"] = float(np.min(cm)) if len(cm) else None
     out["cop_outside_fraction"] = float(np.mean(log["cop_margin"][np.isfinite(log["cop_margin"])] < 0)) if len(cm) else None
+    if "cop_margin_needed" in log:  # the wrench the controller's model needed (its λ)
+        cn = log["cop_margin_needed"][np.isfinite(log["cop_margin_needed"])]
+        fn = log["friction_ratio_needed"][np.isfinite(log["friction_ratio_needed"])]
+        out["cop_margin_needed_min"] = float(np.min(cn)) if len(cn) else None
+        out["cop_needed_outside_fraction"] = float(np.mean(cn < 0)) if len(cn) else None
+        out["friction_ratio_needed_max"] = float(np.max(fn)) if len(fn) else None
     fz = log["wrench"][:, 2]
     out["stance_normal_force_min"] = float(np.min(fz))  # N; negative: the foot would have lifted off
     out["stance_unloaded_fraction"] = float(np.mean(~np.isfinite(log["cop_margin"])))

@@ -54,7 +54,7 @@ class ModelParams:
     contact_solref: tuple[float, float] = (0.002, 2.5)  # (timeconst s, dampratio) or (-k, -b)
     contact_solimp: tuple[float, ...] = (0.99, 0.999, 0.0005, 0.5, 2.0)
     friction: float = 0.8  # sliding friction coefficient mu of feet and floor
-    weld_solref: tuple[float, float] = (0.005, 1.0)
+    weld_solref: tuple[float, float] = (0.002, 1.0)  # twice the timestep: see README
     weld_solimp: tuple[float, ...] = (0.9999, 0.9999, 0.001, 0.5, 2.0)
     mass_scale: float = 1.0  # scales the paper's link masses (plant/model mismatch studies)
     gravity: float = 9.81
@@ -178,13 +178,19 @@ class Biped:
         return mujoco.MjData(self.model)
 
     def hash(self) -> str:
-        """A short hash of what the dynamics depend on: robot file and parameters.
+        """A short hash of what the rigid-body dynamics depend on, read off the compiled model.
 
-        A gait records it; a gait made for another robot is refused on load.  Contact and
-        solver parameters and the timestep are excluded: they do not change the rigid model.
+        A gait records it; a gait made for another robot is refused on load.  It covers the
+        kinematic tree (body and joint frames, joint axes), masses and inertias, the feet's sizes
+        and the gravity; contact, weld and solver parameters and the timestep do not change the
+        rigid model (or the gait's hybrid invariance) and are left out.
         """
-        p = dataclasses.asdict(self.params)
-        keep = {k: p[k] for k in ("foot_length", "foot_width", "foot_thickness", "foot_inset",
-                                  "foot_mass", "mass_scale", "gravity")}
-        text = (MJCF_DIR / "biped.xml").read_text() + repr(sorted(keep.items()))
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
+        m = self.model
+        feet = [self.foot_geom[s] for s in SIDES]
+        parts = [m.body_parentid, m.body_pos, m.body_quat, m.body_mass, m.body_inertia, m.body_ipos,
+                 m.body_iquat, m.jnt_type, m.jnt_bodyid, m.jnt_pos, m.jnt_axis, m.dof_armature,
+                 m.geom_size[feet], m.geom_pos[feet], m.site_pos, m.opt.gravity]
+        h = hashlib.sha256()
+        for a in parts:
+            h.update(np.round(np.asarray(a, dtype=float), 12).tobytes())
+        return h.hexdigest()[:16]

@@ -134,11 +134,26 @@ class Support:
         R = mat.tolist()  # row-major; F_local = Rᵀ F
         Fl0, Fl1, Fl2 = (R[0] * F0 + R[3] * F1 + R[6] * F2, R[1] * F0 + R[4] * F1 + R[7] * F2,
                          R[2] * F0 + R[5] * F1 + R[8] * F2)
+        margin, friction = self._cop_friction(R, side, F0, F1, F2, T0, T1, T2)
+        return slip, rot, margin, friction, Fl2
+
+    def _cop_friction(self, R, side, F0, F1, F2, T0, T1, T2) -> tuple[float, float]:
+        """(cop_margin, friction_ratio) of a ground wrench [F; T about the sole point] (world axes) on
+        foot ``side`` with rotation R (row-major list); NaN, NaN below ``min_normal``."""
+        Fl0, Fl1, Fl2 = (R[0] * F0 + R[3] * F1 + R[6] * F2, R[1] * F0 + R[4] * F1 + R[7] * F2,
+                         R[2] * F0 + R[5] * F1 + R[8] * F2)
         if not Fl2 > self.min_normal:
-            return slip, rot, NAN, NAN, Fl2
+            return NAN, NAN
         Tl0, Tl1 = R[0] * T0 + R[3] * T1 + R[6] * T2, R[1] * T0 + R[4] * T1 + R[7] * T2
         # impact.cop_margin of cop = (-Tl1 / Fl2, Tl0 / Fl2): distance to the sole rectangle's boundary
         hx, hy, shift = self._sole_box[side]
         dx, dy = hx - abs(-Tl1 / Fl2), hy - abs(Tl0 / Fl2 + shift)
         margin = min(dx, dy) if dx >= 0 and dy >= 0 else -hypot(min(dx, 0.0), min(dy, 0.0))
-        return slip, rot, margin, hypot(Fl0, Fl1) / Fl2, Fl2
+        return margin, hypot(Fl0, Fl1) / Fl2
+
+    def needed(self, data: mujoco.MjData, side: str, wrench) -> tuple[float, float]:
+        """(cop_margin, friction_ratio) of the wrench the controller needs from the ground (its
+        model's λ): with ``support: contact`` this, not what the contacts gave, tells whether a real
+        foot of this size could have held."""
+        R = data.xmat[self.biped.foot[side]].tolist()
+        return self._cop_friction(R, side, *[float(x) for x in wrench])

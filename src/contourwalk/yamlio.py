@@ -4,6 +4,15 @@ from __future__ import annotations
 
 import os
 import tempfile
+
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+
+
+def _publish(tmp: str, path: Path) -> None:
+    """Give the temporary file the permissions a plain open() would have, then move it in place."""
+    os.chmod(tmp, 0o666 & ~_UMASK)
+    os.replace(tmp, path)
 from pathlib import Path
 from typing import Any
 
@@ -44,7 +53,7 @@ def atomic_write_text(path: str | os.PathLike, text: str) -> None:
             f.write(text)
             f.flush()
             os.fsync(f.fileno())
-        os.replace(tmp, p)
+        _publish(tmp, p)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
@@ -174,7 +183,7 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
             f.write(data)
             f.flush()
             os.fsync(f.fileno())
-        os.replace(tmp, p)
+        _publish(tmp, p)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
