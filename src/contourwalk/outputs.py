@@ -124,8 +124,10 @@ class FootTilt(Quantity):
         j, k = (i + 1) % 3, (i + 2) % 3
         J = fr.Jr[j] * n[k] - fr.Jr[k] * n[j]
         w = fr.w
-        wxn = np.cross(w, n)
-        drift = (fr.drift[j] * n[k] - fr.drift[k] * n[j]) + np.cross(w, wxn)[i]
+        # ω × (ω × n) = ω (ω·n) - n (ω·ω), component i
+        wn = w[0] * n[0] + w[1] * n[1] + w[2] * n[2]
+        ww = w[0] * w[0] + w[1] * w[1] + w[2] * w[2]
+        drift = (fr.drift[j] * n[k] - fr.drift[k] * n[j]) + w[i] * wn - n[i] * ww
         return float(n[i]), J, float(drift)
 
 

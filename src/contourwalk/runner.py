@@ -29,7 +29,7 @@ def make_controller(scn: Scenario, plant: Biped, gait: Gait):
     scale = scn.controller.get("model_mass_scale", 1.0)
     cbiped = plant if scale == 1.0 else Biped(plant.params.replace(mass_scale=plant.params.mass_scale * scale))
     ctrl = make_ctrl(scn.controller["type"], cbiped, gait, scn.s_d, kp=scn.controller["kp"],
-                     kd=scn.controller["kd"])
+                     kd=scn.controller["kd"], check_condition_every=50)
     return ctrl, cbiped
 
 
@@ -37,7 +37,13 @@ def load_gait_for(scn: Scenario, plant: Biped) -> Gait:
     path = resolve_gait_path(scn.gait, scn.base_dir)
     if not path.exists():
         raise ConfigError(scn.source, "gait", f"gait file not found: {path}")
-    return Gait.load(path, expect_hash=plant.hash())
+    if scn.gait_model_check == "strict":
+        return Gait.load(path, expect_hash=plant.hash())
+    gait = Gait.load(path)
+    if gait.model_hash and gait.model_hash != plant.hash():
+        print(f"contourwalk: warning: {path} was made for model {gait.model_hash}, this one is {plant.hash()}; "
+              "its hybrid invariance does not carry over", file=sys.stderr)
+    return gait
 
 
 def initial_state(scn: Scenario, plant: Biped, gait: Gait):

@@ -8,6 +8,7 @@ Keys (all but ``name`` optional; defaults are the paper scenario's):
     support: held               # held | contact (see contourwalk.support)
     seed: 0
     gait: default               # a gait in controllers/gaits, or a path to a gait file
+    gait_model_check: strict    # strict: refuse a gait made for another model; warn: run it anyway
     model: {foot_length: 0.22, foot_width: 0.12, foot_inset: 0.0, foot_mass: 0.3, timestep: 0.0005,
             friction: 0.8, contact_solref: [..], contact_solimp: [..], ...}   # ModelParams
     controller: {type: contouring, kp: 841, kd: 58, control_dt: null, model_mass_scale: 1.0}
@@ -55,6 +56,7 @@ class Scenario:
     support: str = "held"
     seed: int = 0
     gait: str = "default"
+    gait_model_check: str = "strict"
     model: ModelParams = field(default_factory=ModelParams)
     controller: dict = field(default_factory=dict)
     s_d: Trajectory | None = None
@@ -122,6 +124,7 @@ def scenario_from_dict(data: dict, source: str | None = None) -> Scenario:
     support = k.string("support", "held", choices=("held", "contact"))
     seed = k.number("seed", 0, integer=True, nonneg=True)
     gait = k.string("gait", "default")
+    gait_model_check = k.string("gait_model_check", "strict", choices=("strict", "warn"))
     description = k.string("description", "")
     model = parse_model(k.sub("model", {}))
     ck = k.sub("controller", {})
@@ -186,6 +189,7 @@ def scenario_from_dict(data: dict, source: str | None = None) -> Scenario:
     vk.done()
     k.done()
     return Scenario(name=name, source=source, duration=duration, support=support, seed=seed, gait=gait,
+                    gait_model_check=gait_model_check,
                     model=model, controller=controller, s_d=s_d, phase=phase, errors=errors, pushes=pushes,
                     noise_q=noise_q, noise_qd=noise_qd, noise_seed=seed if noise_seed is None else noise_seed,
                     video=video, description=description, raw=data)
