@@ -40,9 +40,15 @@ class SimOptions:
     duration: float = 15.0  # s
     support: str = "held"
     control_dt: float | None = None  # s; None: every physics step
-    touchdown_force: float = 1.0  # N of normal contact force on the swing foot that counts as touchdown
+    touchdown_force: float = 20.0  # N (≈ 5 % of the weight) of normal contact force on the swing foot that,
+    # with the sole moving down (ż_sw < 0, eq. 3), counts as touchdown; lighter touches are scuffs
+    contact_force_min: float = 1.0  # N: past theta* any contact this firm counts as touchdown
     min_step_fraction: float = 0.5  # touchdown counts only past this fraction of the step's phase
-    arrest_fraction: float = 0.3  # hold the landing foot at once when the touchdown step left it this slow
+    # held support: the landing foot is held at the end of the touchdown step (MuJoCo's contact has
+    # arrested it within that step with the default contact parameters, see docs/impact.md); with a
+    # number f instead, only when that step left its sole slower than f times its landing speed, and
+    # otherwise at its slowest moment (soft contacts; the unheld steps in between are fragile)
+    arrest_fraction: float | None = None
     settle_max: float = 0.03  # s: the weld goes on at the landing foot's slowest moment, at most this late
     fall_height: float = 0.45  # m: pelvis below this is a fall
     fall_tilt: float = 1.0  # rad: trunk tilt beyond this is a fall
@@ -355,7 +361,10 @@ class Simulation:
                     lifted = True
                 if lifted and surface_time is None and z_sw <= 0.0 and zd_sw < 0.0:
                     surface_time = t
-                if lifted and fsw > o.touchdown_force and frac > o.min_step_fraction:
+                # touchdown: a landing (a firm contact force with the sole moving down) past half the
+                # step, or any contact once the phase has passed theta* (a gentle, late landing)
+                if lifted and frac > o.min_step_fraction and (
+                        (fsw > o.touchdown_force and zd_sw < 0.0) or (fsw > o.contact_force_min and frac >= 1.0)):
                     settling = self._touchdown(t, qvel_prev, surface_time)
                     settle_speed = np.inf
                     lifted = False
@@ -382,12 +391,13 @@ class Simulation:
         return self
 
     def _arrested(self, imp: Impact) -> bool:
-        """True when the landing foot's sole speed after the touchdown step is below
-        ``arrest_fraction`` of its speed before it (the contact has done the impact within the step,
-        as with the default contact parameters at 1 ms): then it is held at once, which leaves the
-        controller's new-stance torques no unheld step to roll the foot in."""
-        if self.opts.support != "held" or self.opts.arrest_fraction <= 0:
+        """Whether the landing foot is held at once (held support): always by default, or when its
+        sole speed after the touchdown step is below ``arrest_fraction`` of its speed before it.
+        Holding at once leaves the controller's new-stance torques no unheld step to roll the foot in."""
+        if self.opts.support != "held":
             return False
+        if self.opts.arrest_fraction is None:
+            return True
         J = self._jac_foot
         mujoco.mj_jacBody(self.m, self.d, J[:3], J[3:], self.plant.foot[self.stance])
         half = 0.5 * self.plant.params.foot_length
