@@ -28,7 +28,7 @@ def paper(tmp_path_factory):
 
 
 def test_paper_scenario_walks(paper):
-    res, log, s = paper
+    res, _, s = paper
     assert s["stop_reason"] == "completed", s["stop_message"]
     assert not s["fell"]
     assert s["sim_time"] >= 15.0 - 1e-6
@@ -109,7 +109,7 @@ def test_contact_support_reports_where_the_foot_fails(tmp_path):
     data["support"] = "contact"
     data["duration"] = 2.0
     scn = scenario_from_dict(data, "paper-contact.yaml")
-    res = run_scenario(scn, out_dir=tmp_path, video=False, progress=False, figures=False)
+    run_scenario(scn, out_dir=tmp_path, video=False, progress=False, figures=False)
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["support"] == "contact"
     # the wrench the controller needs puts the CoP > 5 cm outside the sole, at every step ...

@@ -8,11 +8,10 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
 
-from .outputs import PATTERN_NAMES  # noqa: E402
-from .yamlio import atomic_write_bytes  # noqa: E402
+from .outputs import PATTERN_NAMES
+from .yamlio import atomic_write_bytes
 
 PATTERN_LABELS = {"q9": r"$q_9$ (rad)", "theta_rh": r"$\theta_{r,h}$ (rad)", "theta_ph": r"$\theta_{p,h}$ (rad)",
                   "x_h2sw": r"$x_{h2sw}$ (m)", "y_h2sw": r"$y_{h2sw}$ (m)", "z_sw": r"$z_{sw}$ (m)",

@@ -18,16 +18,17 @@ from .errors import ConfigError
 from .outputs import PATTERN_NAMES
 from .yamlio import Keys, atomic_write_yaml, load_yaml
 
-GAIT_DIR = Path(__file__).resolve().parent / "controllers" / "gaits"
-if not GAIT_DIR.exists():
-    GAIT_DIR = Path(__file__).resolve().parents[2] / "controllers" / "gaits"
-# where an installed package keeps them: contourwalk/controllers/gaits
-try:
-    from .controllers import gaits as _gaits_pkg  # type: ignore
 
-    GAIT_DIR = Path(_gaits_pkg.__file__).resolve().parent
-except Exception:  # pragma: no cover - source checkout without packaging
-    pass
+def _gait_dir() -> Path:
+    """controllers/gaits: the installed subpackage contourwalk.controllers.gaits, or the source tree's."""
+    try:
+        from .controllers import gaits
+    except ImportError:  # the source tree on sys.path without the package mapping of pyproject.toml
+        return Path(__file__).resolve().parents[2] / "controllers" / "gaits"
+    return Path(gaits.__file__).resolve().parent
+
+
+GAIT_DIR = _gait_dir()
 
 ROW_KEYS = ("q9", "theta_rh", "theta_ph", "x_h2sw", "y_h2sw", "z_sw", "z_h")
 ZERO_ROWS = (0, 1, 2)  # phi_1 = phi_2 = phi_3 = 0
@@ -95,7 +96,7 @@ class Gait:
         atomic_write_yaml(path, self.to_dict(), header=header)
 
     @classmethod
-    def from_dict(cls, data: dict, source: str | None = None) -> "Gait":
+    def from_dict(cls, data: dict, source: str | None = None) -> Gait:
         k = Keys(data, source)
         name = k.string("name", "gait")
         order = k.number("order", integer=True, lo=2, hi=20)
@@ -124,7 +125,7 @@ class Gait:
                    margins=margins, notes=notes)
 
     @classmethod
-    def load(cls, path: str | Path, expect_hash: str | None = None) -> "Gait":
+    def load(cls, path: str | Path, expect_hash: str | None = None) -> Gait:
         """Load and validate a gait file; ``expect_hash`` refuses a gait made for another model."""
         data = load_yaml(path)
         g = cls.from_dict(data, str(path))

@@ -20,7 +20,7 @@ from .model import SIDES, Biped
 class Point:
     """A site's world position p (3,), Jacobian J (3, nv) and drift J̇q̇ (3,)."""
 
-    __slots__ = ("site", "body", "p", "J", "Jdot", "drift", "v")
+    __slots__ = ("J", "Jdot", "body", "drift", "p", "site", "v")
 
     def __init__(self, site: int, body: int, nv: int):
         self.site, self.body = site, body
@@ -34,7 +34,7 @@ class Point:
 class Frame:
     """A body's rotation R (3, 3), rotational Jacobian Jr (3, nv), drift J̇r q̇ and ω."""
 
-    __slots__ = ("body", "point_site", "R", "Jr", "Jrdot", "drift", "w")
+    __slots__ = ("Jr", "Jrdot", "R", "body", "drift", "point_site", "w")
 
     def __init__(self, body: int, point_site: int, nv: int):
         self.body, self.point_site = body, point_site
@@ -69,7 +69,7 @@ class Kinematics:
         self.frames: dict[str, Frame] = {f"foot_{s}": Frame(b.foot[s], b.sole[s], nv) for s in SIDES}
         self.qvel = np.zeros(nv)
 
-    def update(self, data: mujoco.MjData) -> "Kinematics":
+    def update(self, data: mujoco.MjData) -> Kinematics:
         m = self.biped.model
         qvel = self.qvel
         qvel[:] = data.qvel

@@ -32,7 +32,7 @@ LEG_JOINTS = ("hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
 HINGES = ("trunk",) + tuple(f"{j}_{s}" for s in SIDES for j in LEG_JOINTS)
 
 # Paper parameters (Sec. VI): masses in kg, lengths in m.
-PAPER = dict(m1=3.0, m2=6.0, mT=20.0, l1=0.4, l2=0.4, l3=0.8, w=0.3)
+PAPER = {"m1": 3.0, "m2": 6.0, "mT": 20.0, "l1": 0.4, "l2": 0.4, "l3": 0.8, "w": 0.3}
 
 
 def other(side: str) -> str:
@@ -59,7 +59,7 @@ class ModelParams:
     mass_scale: float = 1.0  # scales the paper's link masses (plant/model mismatch studies)
     gravity: float = 9.81
 
-    def replace(self, **kw) -> "ModelParams":
+    def replace(self, **kw) -> ModelParams:
         return dataclasses.replace(self, **kw)
 
     def validate(self, source: str | None = None) -> None:
@@ -146,17 +146,17 @@ class Biped:
         self.params.validate()
         try:
             self.model = build_spec(self.params).compile()
-        except Exception as exc:  # a malformed MJCF
+        except ValueError as exc:  # a malformed MJCF (MuJoCo's XML and compile errors)
             raise ConfigError(str(SCENE_XML), None, f"MJCF does not compile: {exc}") from None
         m = self.model
-        jid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)  # noqa: E731
+        jid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)
         self.dof = {n: int(m.jnt_dofadr[jid(n)]) for n in HINGES}
         self.qadr = {n: int(m.jnt_qposadr[jid(n)]) for n in HINGES}
         self.act = {n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in HINGES}
         assert [self.dof[n] for n in HINGES] == list(range(6, 17)), "hinge dofs must follow the base"
         assert [self.act[n] for n in HINGES] == list(range(11)), "actuators must follow HINGES"
-        site = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, n)  # noqa: E731
-        body = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n)  # noqa: E731
+        site = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, n)
+        body = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n)
         self.site_hip = site("hip")
         self.site_trunk_top = site("trunk_top")
         self.hip_site = {s: site(f"hip_{s}") for s in SIDES}

@@ -18,7 +18,7 @@ from .gait import Gait, resolve_gait_path
 from .manifold import ManifoldEvaluator
 from .model import Biped
 from .scenario import Scenario
-from .sim import Simulation, SimOptions
+from .sim import SimOptions, Simulation
 from .yamlio import atomic_write_bytes, atomic_write_text
 
 

@@ -151,7 +151,7 @@ class Simulation:
         self.support = Support(plant, opts.support)
         self.impacts: list[Impact] = []
         self.rng = np.random.default_rng(opts.seed)
-        nsteps = int(round(opts.duration / self.m.opt.timestep)) + 1
+        nsteps = round(opts.duration / self.m.opt.timestep) + 1
         self.log = Log(nsteps, self.m.nq, self.m.nv, self.m.nu, 11)
         self.stop_reason = "completed"
         self.stop_message = ""
@@ -279,11 +279,11 @@ class Simulation:
         return float(self._site_z[site]), float(v[5])
 
     # ------------------------------------------------------------------ loop
-    def run(self, progress=None) -> "Simulation":
+    def run(self, progress=None) -> Simulation:
         m, d, o, log = self.m, self.d, self.opts, self.log
         dt = m.opt.timestep
         n_total = log.t.shape[0] - 1
-        ctrl_every = 1 if not o.control_dt else max(1, int(round(o.control_dt / dt)))
+        ctrl_every = 1 if not o.control_dt else max(1, round(o.control_dt / dt))
         gait = getattr(self.ctrl, "gait", None)
         ctrl_in, qacc = d.ctrl, d.qacc  # views (MjData buffers never move)
         last_condition = None

@@ -132,8 +132,7 @@ class Support:
         q, lq = quat.tolist(), self.landing_quat[side].tolist()
         rot = 2.0 * acos(min(1.0, abs(q[0] * lq[0] + q[1] * lq[1] + q[2] * lq[2] + q[3] * lq[3])))
         R = mat.tolist()  # row-major; F_local = Rᵀ F
-        Fl0, Fl1, Fl2 = (R[0] * F0 + R[3] * F1 + R[6] * F2, R[1] * F0 + R[4] * F1 + R[7] * F2,
-                         R[2] * F0 + R[5] * F1 + R[8] * F2)
+        Fl2 = R[2] * F0 + R[5] * F1 + R[8] * F2  # the normal force in the foot's frame
         margin, friction = self._cop_friction(R, side, F0, F1, F2, T0, T1, T2)
         return slip, rot, margin, friction, Fl2
 

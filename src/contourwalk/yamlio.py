@@ -159,7 +159,7 @@ class Keys:
             self.fail(k, f"expected {n} numbers, got {len(v)}")
         return [float(x) for x in v]
 
-    def sub(self, k: str, default: Any = ...) -> "Keys":
+    def sub(self, k: str, default: Any = ...) -> Keys:
         if k not in self.data:
             if default is ...:
                 self.fail(k, "missing (required)")
