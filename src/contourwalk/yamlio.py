@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 import tempfile
 
@@ -44,20 +45,8 @@ def load_yaml(path: str | os.PathLike) -> dict:
 
 
 def atomic_write_text(path: str | os.PathLike, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same folder and os.replace."""
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        _publish(tmp, p)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    """Write ``text`` (UTF-8) to ``path`` atomically: see :func:`atomic_write_bytes`."""
+    atomic_write_bytes(path, text.encode("utf-8"))
 
 
 def atomic_write_yaml(path: str | os.PathLike, data: Any, header: str = "") -> None:
@@ -79,6 +68,15 @@ class Keys:
         self.data, self.source, self.prefix = data, source, prefix
         self.used: set[str] = set()
 
+    def _lookup(self, k: str, default: Any) -> tuple[bool, Any]:
+        """(True, the value) when ``k`` is given; (False, ``default``) when not; ``...`` = required."""
+        if k in self.data:
+            return True, self.raw(k)
+        if default is ...:
+            self.fail(k, "missing (required)")
+        self.used.add(k)
+        return False, default
+
     def key(self, k: str) -> str:
         return f"{self.prefix}{k}"
 
@@ -95,19 +93,15 @@ class Keys:
     def number(self, k: str, default: Any = ..., *, positive: bool = False, nonneg: bool = False,
                lo: float | None = None, hi: float | None = None, integer: bool = False,
                allow_none: bool = False) -> Any:
-        if k not in self.data:
-            if default is ...:
-                self.fail(k, "missing (required)")
-            self.used.add(k)
-            return default
-        v = self.raw(k)
+        present, v = self._lookup(k, default)
+        if not present:
+            return v
         if v is None and allow_none:
             return None
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             self.fail(k, f"expected a number, got {v!r}")
         if integer and int(v) != v:
             self.fail(k, f"expected an integer, got {v!r}")
-        import math
         if not math.isfinite(v):
             self.fail(k, f"expected a finite number, got {v!r}")
         if positive and v <= 0:
@@ -121,12 +115,9 @@ class Keys:
         return int(v) if integer else float(v)
 
     def string(self, k: str, default: Any = ..., choices: tuple[str, ...] | None = None) -> Any:
-        if k not in self.data:
-            if default is ...:
-                self.fail(k, "missing (required)")
-            self.used.add(k)
-            return default
-        v = self.raw(k)
+        present, v = self._lookup(k, default)
+        if not present:
+            return v
         if not isinstance(v, str):
             self.fail(k, f"expected a string, got {v!r}")
         if choices is not None and v not in choices:
@@ -134,24 +125,17 @@ class Keys:
         return v
 
     def boolean(self, k: str, default: Any = ...) -> Any:
-        if k not in self.data:
-            if default is ...:
-                self.fail(k, "missing (required)")
-            self.used.add(k)
-            return default
-        v = self.raw(k)
+        present, v = self._lookup(k, default)
+        if not present:
+            return v
         if not isinstance(v, bool):
             self.fail(k, f"expected true or false, got {v!r}")
         return v
 
     def numbers(self, k: str, n: int | None = None, default: Any = ...) -> Any:
-        if k not in self.data:
-            if default is ...:
-                self.fail(k, "missing (required)")
-            self.used.add(k)
-            return default
-        v = self.raw(k)
-        import math
+        present, v = self._lookup(k, default)
+        if not present:
+            return v
         if (not isinstance(v, list) or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
                                                 and math.isfinite(x) for x in v)):
             self.fail(k, f"expected a list of numbers, got {v!r}")
