@@ -9,6 +9,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+import numpy as np
 
 from .outputs import PATTERN_NAMES
 from .yamlio import atomic_write_bytes
@@ -30,24 +31,38 @@ def _impact_lines(ax, impacts_t):
         ax.axvline(ti, color="0.85", lw=0.6, zorder=0)
 
 
+def _error_panels(ax_lin, ax_log, t, err_m, impacts_t, label: str, color: str) -> None:
+    """An error (m) against t: in mm on a linear axis, and its magnitude on a log axis, where an
+    exponential decay is a straight line and the floor the impacts leave is visible."""
+    ax_lin.plot(t, err_m * 1e3, color=color, lw=1.2)
+    _impact_lines(ax_lin, impacts_t)
+    ax_lin.axhline(0.0, color="k", lw=0.8)
+    ax_lin.set_ylabel(f"{label} (mm)")
+    ax_lin.grid(alpha=0.3)
+    ax_log.semilogy(t, np.maximum(np.abs(err_m), 1e-9) * 1e3, color=color, lw=1.0)
+    _impact_lines(ax_log, impacts_t)
+    ax_log.set_ylabel(f"|{label}| (mm, log)")
+    ax_log.set_xlabel("t (s)")
+    ax_log.grid(alpha=0.3, which="both")
+
+
 def contour_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
     """Fig. 2: the hip path (x_h, y_h) against the desired contour (X_w axis), and y_h(t)."""
     t, y = log["t"], log["y"]
     hip = log["qpos"][:, :2]  # pelvis position = hip H
-    fig, ax = plt.subplots(2, 1, figsize=(8, 6.5))
-    ax[0].axhline(0.0, color="k", lw=1.2, label=r"desired contour $\Gamma_d$ ($X_w$ axis)")
-    ax[0].plot(hip[:, 0], hip[:, 1] * 1e3, color="C0", lw=1.4, label=r"hip path $(x_h, y_h)$")
-    ax[0].set_xlabel(r"$x_h$ (m)")
-    ax[0].set_ylabel(r"$y_h$ (mm)")
-    ax[0].legend(loc="upper right", fontsize=9)
-    ax[0].grid(alpha=0.3)
-    ax[0].set_title(title or "Contour tracking (cf. paper Fig. 2)")
-    ax[1].plot(t, y[:, 1] * 1e3, color="C0", lw=1.2)
-    _impact_lines(ax[1], impacts_t)
-    ax[1].axhline(0.0, color="k", lw=0.8)
-    ax[1].set_xlabel("t (s)")
-    ax[1].set_ylabel(r"contour error $y_h$ (mm)")
-    ax[1].grid(alpha=0.3)
+    fig = plt.figure(figsize=(8, 8.5))
+    gs = fig.add_gridspec(3, 1)
+    ax0 = fig.add_subplot(gs[0])
+    ax0.axhline(0.0, color="k", lw=1.2, label=r"desired contour $\Gamma_d$ ($X_w$ axis)")
+    ax0.plot(hip[:, 0], hip[:, 1] * 1e3, color="C0", lw=1.4, label=r"hip path $(x_h, y_h)$")
+    ax0.set_xlabel(r"$x_h$ (m)")
+    ax0.set_ylabel(r"$y_h$ (mm)")
+    ax0.legend(loc="upper right", fontsize=9)
+    ax0.grid(alpha=0.3)
+    ax0.set_title(title or "Contour tracking (cf. paper Fig. 2)")
+    ax1 = fig.add_subplot(gs[1])
+    ax2 = fig.add_subplot(gs[2], sharex=ax1)
+    _error_panels(ax1, ax2, t, y[:, 1], impacts_t, r"contour error $y_h$", "C0")
     fig.tight_layout()
     _save(fig, path)
 
@@ -55,19 +70,14 @@ def contour_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
 def position_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
     """Fig. 3: x_h(t) against s_d(t), and the position error x_h - s_d."""
     t, y = log["t"], log["y"]
-    fig, ax = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
+    fig, ax = plt.subplots(3, 1, figsize=(8, 8.5), sharex=True)
     ax[0].plot(t, log["s_d"][:, 0], "k--", lw=1.4, label=r"desired $s_d(t)$")
     ax[0].plot(t, log["qpos"][:, 0], color="C1", lw=1.2, label=r"hip $x_h(t)$")
     ax[0].set_ylabel("position along the contour (m)")
     ax[0].legend(loc="upper left", fontsize=9)
     ax[0].grid(alpha=0.3)
     ax[0].set_title(title or "Position tracking along the contour (cf. paper Fig. 3)")
-    ax[1].plot(t, y[:, 0] * 1e3, color="C1", lw=1.2)
-    _impact_lines(ax[1], impacts_t)
-    ax[1].axhline(0.0, color="k", lw=0.8)
-    ax[1].set_xlabel("t (s)")
-    ax[1].set_ylabel(r"$x_h - s_d$ (mm)")
-    ax[1].grid(alpha=0.3)
+    _error_panels(ax[1], ax[2], t, y[:, 0], impacts_t, r"$x_h - s_d$", "C1")
     fig.tight_layout()
     _save(fig, path)
 
