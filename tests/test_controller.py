@@ -145,3 +145,36 @@ def test_bad_s_d_is_refused(sd, msg):
     data["s_d"] = sd
     with pytest.raises(ConfigError, match=msg):
         scenario_from_dict(data, "bad.yaml")
+
+
+def test_pattern_continues_linearly_beyond_the_step():
+    """Outside [theta0, theta*] the tracked pattern is phi continued along its end tangents (C¹)."""
+    from contourwalk.gait import Gait, resolve_gait_path
+
+    g = Gait.load(resolve_gait_path("default"))
+    bz = g.phi("L")
+    for edge, sgn in ((g.theta_end, 1.0), (g.theta0, -1.0)):
+        p, dp, _ = bz.all(edge)
+        for h in (1e-6, 0.02):
+            pe, dpe, ddpe = bz.extended(edge + sgn * h)
+            assert np.allclose(pe, p + dp * sgn * h, atol=1e-12)
+            assert np.allclose(dpe, dp) and np.all(ddpe == 0)
+    inside = 0.5 * (g.theta0 + g.theta_end)
+    assert all(np.array_equal(a, b) for a, b in zip(bz.extended(inside), bz.all(inside)))
+    # z_sw keeps descending past theta*, where the polynomial itself turns back up
+    assert bz.extended(g.theta_end + 0.03)[0][5] < 0 < bz(g.theta_end + 0.03)[5]
+
+
+@pytest.mark.parametrize("scale", [0.8, 1.15])
+def test_walks_with_a_model_mismatch(tmp_path, scale):
+    """The controller's model with all link masses off by -20 % / +15 %: it still walks (the
+    steady output errors the mismatch leaves are then a few mm, not zero)."""
+    data = load_yaml(default_scenario_path())
+    data["duration"] = 6.0
+    data["controller"]["model_mass_scale"] = scale
+    res = run_scenario(scenario_from_dict(data, "mismatch.yaml"), out_dir=tmp_path, video=False,
+                       progress=False, figures=False, log=False)
+    s = res.summary
+    assert s["stop_reason"] == "completed", s["stop_message"]
+    assert s["steps"] >= 6
+    assert s["contour_error_max_last_5s"] < 0.005

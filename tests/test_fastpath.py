@@ -56,7 +56,8 @@ def test_fast_controller_equals_reference_on_seeded_states(biped, gait, kind):
     for k, (stance, qpos, qvel) in enumerate(random_states(biped, 12, seed=11)):
         d.qpos[:], d.qvel[:] = qpos, qvel
         mujoco.mj_forward(biped.model, d)
-        x_st = float(d.site_xpos[biped.site_hip][0]) - rng.uniform(-0.1, 0.1)
+        # theta = x_h - x_st over and beyond the step (-0.091 .. 0.159 m): phi continued past its ends
+        x_st = float(d.site_xpos[biped.site_hip][0]) - rng.uniform(-0.15, 0.25)
         y_st = float(d.site_xpos[biped.sole[stance]][1])
         t = rng.uniform(0.0, 10.0)
         for c in (fast, ref):

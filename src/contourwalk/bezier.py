@@ -65,3 +65,19 @@ class Bezier:
     def all(self, theta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(phi, dphi/dtheta, d2phi/dtheta2) at theta."""
         return self(theta), self.d(theta), self.dd(theta)
+
+    def extended(self, theta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(phi, dphi/dtheta, d2phi/dtheta2) with phi continued linearly (C¹) outside
+        [theta0, theta*]: the walking pattern a controller tracks when a step runs late or early.
+
+        Inside the step this is :meth:`all`.  Past theta* the polynomial itself would turn back
+        (z_sw rises again after its zero at theta*), so a swing foot that has not touched down
+        (e.g. under a model mismatch that holds it a millimetre high) would be lifted away from
+        the ground; continued along its end tangent it keeps descending and lands.
+        """
+        if self.theta0 <= theta <= self.theta_end:
+            return self.all(theta)
+        edge = self.theta_end if theta > self.theta_end else self.theta0
+        p, dp = self(edge), self.d(edge)
+        return p + dp * (theta - edge), dp, np.zeros_like(dp)
+

@@ -244,9 +244,19 @@ class FastLinearization:
         theta = xh - x_st
         self.theta, self.theta_dot = theta, vhx
         # walking pattern phi(theta) and its derivatives
-        np.power((theta - th0) * inv_span, self._k, out=self._pw)
-        np.dot(P, self._pw, out=self._ph)
-        phi, dphi, ddphi = self._ph.reshape(3, 7).tolist()
+        s = (theta - th0) * inv_span
+        if 0.0 <= s <= 1.0:
+            np.power(s, self._k, out=self._pw)
+            np.dot(P, self._pw, out=self._ph)
+            phi, dphi, ddphi = self._ph.reshape(3, 7).tolist()
+        else:  # beyond the step's ends phi continues along its end tangent (Bezier.extended)
+            edge = 1.0 if s > 1.0 else 0.0
+            np.power(edge, self._k, out=self._pw)
+            np.dot(P, self._pw, out=self._ph)
+            phi, dphi, _ = self._ph.reshape(3, 7).tolist()
+            dth = (s - edge) / inv_span
+            phi = [p + dp * dth for p, dp in zip(phi, dphi)]
+            ddphi = [0.0] * 7
         thd2 = vhx * vhx
         # hip roll: dz = z(H_sw) - z(H_st), both on the pelvis (r = H_sw - H_st)
         a, bb = xp[i_hip_sw], xp[i_hip_st]

@@ -198,7 +198,7 @@ class OutputFunction:
         theta = xh - x_st
         thd = Jx @ qd
         self.theta, self.theta_dot = theta, thd
-        phi, dphi, ddphi = self.phi[stance].all(theta)
+        phi, dphi, ddphi = self.phi[stance].extended(theta)  # C¹ beyond the step's ends
         for i, q in enumerate(self._h_c[stance]):
             v, Jq, dq = q.evaluate(kin)
             r = 2 + i
