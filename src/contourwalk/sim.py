@@ -96,13 +96,16 @@ class Log:
     """Preallocated per-step arrays (one row per physics step).
 
     ``t``, ``qpos``, ``qvel`` and ``u`` are column views of one block ``state`` = [t, qpos, qvel, ctrl],
-    which the loop fills with one ``mj_getState`` per step; the per-step scalars (``theta`` ...
-    ``x_st``) are column views of ``scalars``, filled with one row per step.  ``arrays()`` gives the
+    which the loop fills with one ``mj_getState`` per step; ``y``, ``ydot``, ``v``, ``qacc``,
+    ``wrench`` and ``ydd`` are column views of ``vectors`` (the first five filled with one
+    ``np.concatenate`` per step, ``ydd`` in place); the per-step scalars (``theta`` ... ``x_st``) and
+    ``s_d`` are column views of ``scalars``, filled with one row per step.  ``arrays()`` gives the
     named arrays only.
     """
 
     SCALARS = ("theta", "z_sw", "zdot_sw", "cop_margin", "friction_ratio", "cop_margin_needed",
                "friction_ratio_needed", "slip", "rotation", "swing_force", "x_st")  # x_st: two columns
+    BLOCKS = ("state", "vectors", "scalars")  # not logged arrays of their own
 
     def __init__(self, n: int, nq: int, nv: int, nu: int, ny: int):
         self.n = 0
@@ -111,23 +114,33 @@ class Log:
         self.qpos = self.state[:, 1:1 + nq]
         self.qvel = self.state[:, 1 + nq:1 + nq + nv]
         self.u = self.state[:, 1 + nq + nv:]
-        self.qacc = np.zeros((n, nv))
-        self.y = np.zeros((n, ny))
-        self.ydot = np.zeros((n, ny))
-        self.v = np.zeros((n, ny))
-        self.ydd = np.zeros((n, ny))  # ÿ from MuJoCo's qacc: J q̈ + drift
+        # the per-step vectors, [y, ydot, v, qacc, wrench | ydd]: the columns before "|" are filled
+        # with one concatenate, in this order (Log.n_concat of them), ydd in place
+        widths = (("y", ny), ("ydot", ny), ("v", ny), ("qacc", nv), ("wrench", 6), ("ydd", ny))
+        self.vectors = np.zeros((n, sum(w for _, w in widths)))
+        self.n_concat = self.vectors.shape[1] - ny
+        cols, col = {}, 0
+        for name, w in widths:
+            cols[name] = self.vectors[:, col:col + w]
+            col += w
+        # [theta ... swing_force, x_st (2 columns), s_d (3 columns)], one row per step
+        self.scalars = np.zeros((n, len(self.SCALARS) + 1 + 3))
+        k = len(self.SCALARS) - 1
+        # the named arrays, in the order log.npz has always had them
+        self.qacc = cols["qacc"]
+        self.y, self.ydot, self.v = cols["y"], cols["ydot"], cols["v"]
+        self.ydd = cols["ydd"]  # ÿ from MuJoCo's qacc: J q̈ + drift
         self.stance = np.zeros(n, dtype=np.int8)
-        self.s_d = np.zeros((n, 3))
-        self.wrench = np.zeros((n, 6))  # ground wrench on the stance foot [F; τ about sole point]
-        self.scalars = np.zeros((n, len(self.SCALARS) + 1))
-        for k, name in enumerate(self.SCALARS[:-1]):
-            setattr(self, name, self.scalars[:, k])
-        self.x_st = self.scalars[:, -2:]
+        self.s_d = self.scalars[:, k + 2:]
+        self.wrench = cols["wrench"]  # ground wrench on the stance foot [F; τ about sole point]
+        for j, name in enumerate(self.SCALARS[:-1]):
+            setattr(self, name, self.scalars[:, j])
+        self.x_st = self.scalars[:, k:k + 2]
 
     def arrays(self) -> dict[str, np.ndarray]:
         k = self.n
         return {name: val[:k] for name, val in vars(self).items()
-                if isinstance(val, np.ndarray) and name not in ("state", "scalars")}
+                if isinstance(val, np.ndarray) and name not in self.BLOCKS}
 
 
 class Simulation:
@@ -182,6 +195,7 @@ class Simulation:
         self._warning_number = d.warning.number
         self._get_warnings = itemgetter(*[int(w) for w in FAULT_WARNINGS])
         self._body_z, self._xmat_zz = d.xpos[:, 2], d.xmat[:, 8]
+        self._pelvis, self._fall_height = plant.pelvis, opts.fall_height
         # arccos(z) > fall_tilt  <=>  z < cos(fall_tilt); the margin keeps the test on the safe side
         self._cos_tilt = float(np.cos(opts.fall_tilt)) + 1e-12 if opts.fall_tilt < np.pi else -np.inf
         self._site_z, self._geom_z, self._geom_zz = d.site_xpos[:, 2], d.geom_xpos[:, 2], d.geom_xmat[:, 8]
@@ -217,7 +231,7 @@ class Simulation:
             return True
         if any(self._get_warnings(self._warning_number.tolist())):
             return True
-        if not (self._body_z[self.plant.pelvis] >= self.opts.fall_height
+        if not (self._body_z[self._pelvis] >= self._fall_height
                 and self._xmat_zz[self._trunk_body] > self._cos_tilt):
             return True
         if not (min(self._get_hips(self._site_z.tolist())) >= 0.3):
@@ -292,49 +306,65 @@ class Simulation:
         settle_speed = np.inf
         surface_time = None
         force_control = False  # a touchdown or a weld switch: recompute the control now (event-triggered)
+        # the hot loop's names bound once (attribute lookups cost as much as the small calls they
+        # feed); these are read at run() start, so wrappers installed before run() are used
+        step1, step2, get_state = mujoco.mj_step1, mujoco.mj_step2, mujoco.mj_getState
+        compute, controller_data = self.ctrl.compute, self._controller_data
+        own_data = self._sensor is not None  # else the controller reads d itself
+        sup = self.support
+        measure, contact_normal, needed = sup.measure_fast, sup.foot_contact_normal, sup.needed
+        swing_height, faults_possible = self._swing_height, self._faults_possible
+        s_d, pushes, concat, dot = self.s_d, self._pushes, np.concatenate, np.dot
+        state_rows, vector_rows, scalar_rows = log.state, log.vectors, log.scalars
+        log_qvel, log_stance, log_ydd = log.qvel, log.stance, log.ydd
+        n_concat = log.n_concat
+        condition_max = o.condition_max
+        stance = self.stance  # stance-dependent names, renewed at each touchdown (_touchdown)
+        swing, stance_code = other(stance), STANCE_CODE[stance]
         t0 = time.perf_counter()
         step = 0
         try:
             for step in range(n_total):
                 t = d.time
-                mujoco.mj_step1(m, d)
-                if step % ctrl_every == 0 or force_control:
+                step1(m, d)
+                if force_control or step % ctrl_every == 0:
                     force_control = False
-                    u = self.ctrl.compute(t, self._controller_data())
+                    u = compute(t, controller_data() if own_data else d)
                     ctrl_in[:] = u
                     dg = self.ctrl.diagnostics
-                    if dg.condition > o.condition_max:
+                    if dg.condition > condition_max:
                         raise SimulationFault("singular_decoupling",
-                                              f"cond([J_st; J_y]) = {dg.condition:.3g} > {o.condition_max:g}")
+                                              f"cond([J_st; J_y]) = {dg.condition:.3g} > {condition_max:g}")
                     if dg.condition != last_condition:
                         self._watch_condition(dg.condition)
                         last_condition = dg.condition
-                if self._pushes:
+                if pushes:
                     d.xfrc_applied[self._trunk_body, :3] = self._push_at(t)
                 i = log.n
                 # every row: the state at the start of the step, [t, qpos, qvel, ctrl] in one call
-                mujoco.mj_getState(m, d, log.state[i], LOG_STATE)
-                qvel_prev = log.qvel[i]
-                z_sw, zd_sw = self._swing_height(other(self.stance))
-                mujoco.mj_step2(m, d)
+                get_state(m, d, state_rows[i], LOG_STATE)
+                qvel_prev = log_qvel[i]
+                z_sw, zd_sw = swing_height(swing)
+                step2(m, d)
                 # ---- log the step (state at its start, accelerations MuJoCo applied)
                 dg = self.ctrl.diagnostics
-                log.qacc[i] = qacc
-                log.y[i], log.ydot[i], log.v[i] = dg.y, dg.ydot, dg.v
+                slip, rotation, margin, friction, _ = measure(d, stance)
+                fsw = contact_normal(d, swing)
+                margin_needed, friction_needed = needed(d, stance, dg.wrench)
+                # y, ẏ, v, q̈, the measured wrench: one copy into the row (Log.vectors' order)
+                row = vector_rows[i]
+                concat((dg.y, dg.ydot, dg.v, qacc, sup.wrench), out=row[:n_concat])
                 if dg.J is not None:
-                    ydd = log.ydd[i]
-                    np.dot(dg.J, qacc, out=ydd)
+                    ydd = log_ydd[i]
+                    dot(dg.J, qacc, out=ydd)
                     ydd += dg.drift
-                log.stance[i] = STANCE_CODE[self.stance]
-                log.s_d[i] = self.s_d(t)
-                slip, rotation, margin, friction, _ = self.support.measure_fast(d, self.stance)
-                log.wrench[i] = self.support.wrench
-                fsw = self.support.foot_contact_normal(d, other(self.stance))
-                margin_needed, friction_needed = self.support.needed(d, self.stance, dg.wrench)
-                log.scalars[i] = (dg.theta, z_sw, zd_sw, margin, friction, margin_needed, friction_needed,
-                                  slip, rotation, fsw, self.x_st, self.y_st)  # Log.SCALARS
+                log_stance[i] = stance_code
+                theta = dg.theta
+                sd0, sd1, sd2 = s_d(t)
+                scalar_rows[i] = (theta, z_sw, zd_sw, margin, friction, margin_needed, friction_needed,
+                                  slip, rotation, fsw, self.x_st, self.y_st, sd0, sd1, sd2)  # Log.scalars
                 log.n = i + 1
-                if self._faults_possible():
+                if faults_possible():
                     self._check_faults()
                 # ---- contact transient of the last touchdown: weld at the slowest moment
                 if settling is not None:
@@ -355,7 +385,6 @@ class Simulation:
                         self.support.hold(d, self.stance)
                         settling, force_control = None, True
                 # ---- touchdown detection (MuJoCo's contact force on the swing foot)
-                theta = dg.theta
                 frac = 1.0 if gait is None else (theta - gait.theta0) / gait.step_length
                 if not lifted and fsw == 0.0 and z_sw > 0.002:
                     lifted = True
@@ -366,6 +395,8 @@ class Simulation:
                 if lifted and frac > o.min_step_fraction and (
                         (fsw > o.touchdown_force and zd_sw < 0.0) or (fsw > o.contact_force_min and frac >= 1.0)):
                     settling = self._touchdown(t, qvel_prev, surface_time)
+                    stance = self.stance
+                    swing, stance_code = other(stance), STANCE_CODE[stance]
                     settle_speed = np.inf
                     lifted = False
                     surface_time = None

@@ -113,13 +113,17 @@ class Support:
         return {"slip": slip, "rotation": rot, "cop": cop, "cop_margin": margin, "friction_ratio": fr,
                 "normal_force": float(Fl[2])}
 
+    def _bind(self, data: mujoco.MjData) -> None:
+        """Per side, views of the rows measure_fast and needed read (MjData buffers never move)."""
+        self._rows = {s: (data.cfrc_ext[fb], data.subtree_com[root], data.site_xpos[sole], data.xpos[fb],
+                          data.xquat[fb], data.xmat[fb]) for s, (fb, root, sole) in self._ids.items()}
+        self._bound = data
+
     def measure_fast(self, data: mujoco.MjData, side: str) -> tuple[float, float, float, float, float]:
         """:meth:`measure` in float arithmetic, for the per-step log: ``(slip, rotation, cop_margin,
         friction_ratio, normal_force)``, the wrench in ``self.wrench``.  The same numbers (to rounding)."""
-        if data is not self._bound:  # per side, views of the rows it reads (MjData buffers never move)
-            self._rows = {s: (data.cfrc_ext[fb], data.subtree_com[root], data.site_xpos[sole], data.xpos[fb],
-                              data.xquat[fb], data.xmat[fb]) for s, (fb, root, sole) in self._ids.items()}
-            self._bound = data
+        if data is not self._bound:
+            self._bind(data)
         cfrc, com, sole, pos, quat, mat = self._rows[side]
         mujoco.mj_rnePostConstraint(self.biped.model, data)
         t0, t1, t2, F0, F1, F2 = cfrc.tolist()  # [torque about the root's subtree com; force]
@@ -154,5 +158,8 @@ class Support:
         """(cop_margin, friction_ratio) of the wrench the controller needs from the ground (its
         model's λ): with ``support: contact`` this, not what the contacts gave, tells whether a real
         foot of this size could have held."""
-        R = data.xmat[self.biped.foot[side]].tolist()
-        return self._cop_friction(R, side, *[float(x) for x in wrench])
+        if data is not self._bound:
+            self._bind(data)
+        R = self._rows[side][5].tolist()  # the foot's xmat row (a view, see _bind)
+        w = wrench.tolist() if isinstance(wrench, np.ndarray) else [float(x) for x in wrench]
+        return self._cop_friction(R, side, *w)
