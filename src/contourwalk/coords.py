@@ -211,8 +211,8 @@ def inverse_map(biped: Biped, xbar_h: float, ybar_h: float, h_c: np.ndarray, sta
     hip_st = hip + [0, sgn * w / 2, 0]
     hip_sw = hip - [0, sgn * w / 2, 0]
     ankle_st = np.array([0.0, 0.0, thk])
-    ankle_sw = hip + np.array([h_c[3], h_c[4], 0.0]) + [0, 0, 0]
-    ankle_sw[2] = h_c[5] + thk
+    # swing ankle above the swing sole: (x_h2sw, y_h2sw) from the hip, z_sw above the floor
+    ankle_sw = np.array([hip[0] + h_c[3], hip[1] + h_c[4], h_c[5] + thk])
     r_st, a_st, b_st = leg_ik(ankle_st - hip_st, l2, l1)
     r_sw, a_sw, b_sw = leg_ik(ankle_sw - hip_sw, l2, l1)
     # stance foot flat: ankle pitch = -(hip pitch + knee), ankle roll = -hip roll
