@@ -176,10 +176,11 @@ def pinned_dynamics(biped: Biped, data: mujoco.MjData, stance: str):
 
 # ---------------------------------------------------------------- inverse map D (Sec. III remark)
 
-def leg_ik(d: np.ndarray, l_upper: float, l_lower: float) -> tuple[float, float, float]:
+def leg_ik(d: np.ndarray, l_upper: float, l_lower: float, clip: bool = False) -> tuple[float, float, float]:
     """(hip roll, hip pitch, knee) placing the ankle at d = ankle - hip joint (pelvis frame, m).
 
-    Knee flexion is positive.  Raises ValueError when d is out of reach.
+    Knee flexion is positive.  A target out of reach raises ValueError, or with ``clip`` is pulled
+    onto the reach sphere (for an optimizer's line searches, whose knee constraint reports it).
     """
     dx, dy, dz = d
     L = np.hypot(dy, dz)
@@ -187,7 +188,9 @@ def leg_ik(d: np.ndarray, l_upper: float, l_lower: float) -> tuple[float, float,
     px, pz = dx, -L
     D2 = px * px + pz * pz
     cb = (D2 - l_upper**2 - l_lower**2) / (2 * l_upper * l_lower)
-    if not -1.0 <= cb <= 1.0:
+    if clip:
+        cb = float(np.clip(cb, -1.0, 1.0))
+    elif not -1.0 <= cb <= 1.0:
         raise ValueError(f"leg target at {np.sqrt(D2):.3f} m is out of reach")
     beta = np.arccos(cb)
     A, B = l_upper + l_lower * np.cos(beta), l_lower * np.sin(beta)

@@ -46,7 +46,7 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.optimize import minimize
 
-from .coords import level_swing_ankle, place_on_stance_foot, q11_qadr
+from .coords import leg_ik, level_swing_ankle, place_on_stance_foot, q11_qadr
 from .errors import ConfigError
 from .gait import GAIT_DIR, MIRROR_ROW, Gait
 from .impact import cop_margin, rigid_impact, sole_corners
@@ -222,21 +222,6 @@ class _Rows:
         return self.v, self.J, self.d
 
 
-def _leg_ik(d: np.ndarray, l_upper: float, l_lower: float) -> tuple[float, float, float]:
-    """coords.leg_ik, but a target out of reach is pulled onto the reach sphere (for line searches;
-    the knee constraint reports the violation)."""
-    dx, dy, dz = d
-    L = np.hypot(dy, dz)
-    roll = np.arctan2(dy, -dz)
-    px, pz = dx, -L
-    D2 = px * px + pz * pz
-    cb = float(np.clip((D2 - l_upper**2 - l_lower**2) / (2 * l_upper * l_lower), -1.0, 1.0))
-    beta = np.arccos(cb)
-    A, B = l_upper + l_lower * np.cos(beta), l_lower * np.sin(beta)
-    alpha = np.arctan2(-px, -pz) - np.arctan2(B, A)
-    return float(roll), float(alpha), float(beta)
-
-
 class GaitModel:
     """What the optimizer and the check evaluate on one biped: manifold configurations, velocities,
     torques and ground wrenches along a step, and the impact at its end.  Reuses one MjData."""
@@ -265,8 +250,8 @@ class GaitModel:
         hip = np.array([theta, -y_st, phi[6]])  # relative to the stance sole (x̄_h, ȳ_h, z_h)
         ankle_st = np.array([0.0, 0.0, thk])
         ankle_sw = np.array([theta + phi[3], -y_st + phi[4], phi[5] + thk])
-        r_st, a_st, b_st = _leg_ik(ankle_st - (hip + [0, sgn * w / 2, 0]), l2, l1)
-        r_sw, a_sw, b_sw = _leg_ik(ankle_sw - (hip - [0, sgn * w / 2, 0]), l2, l1)
+        r_st, a_st, b_st = leg_ik(ankle_st - (hip + [0, sgn * w / 2, 0]), l2, l1, clip=True)
+        r_sw, a_sw, b_sw = leg_ik(ankle_sw - (hip - [0, sgn * w / 2, 0]), l2, l1, clip=True)
         q = np.array([-r_st, -(a_st + b_st), b_st, a_st, r_st, r_sw, a_sw, b_sw, 0.0])
         d.qpos[:] = 0.0
         d.qpos[q11_qadr(b, stance)[:9]] = q
