@@ -173,6 +173,9 @@ class Timed:
         self.calls += 1
         return res
 
+    def __getattr__(self, name):  # the wrapped object's other attributes (Gather.cols)
+        return getattr(self.fn, name)
+
 
 def _timer_overhead(n: int = 50000) -> float:
     """Seconds a Timed wrapper adds to a call beyond what it counts inside (for the 'rest')."""
@@ -194,28 +197,37 @@ def _timer_overhead(n: int = 50000) -> float:
     return max(best, 0.0)
 
 
-# (owner, method names (the first one present is timed), label); owner None: the Simulation
+# (owner, method names (the first one present is timed), label); owner None: the Simulation,
+# "mujoco": the mujoco module (the loop binds its functions when run() starts)
 PARTS = (("ctrl", ("compute",), "controller: outputs, PD law, stance solve"),
-         ("support", ("measure_fast", "measure"), "stance measures: mj_rnePostConstraint, wrench, CoP, slip"),
-         ("support", ("foot_contact_normal",), "swing-foot contact force"),
-         (None, ("_swing_height",), "switching surface z_sw, ż_sw"),
-         (None, ("_faults_possible", "_check_faults"), "fault test"))
+         ("mujoco", ("mj_rnePostConstraint",), "mj_rnePostConstraint (the stance foot's ground wrench)"),
+         (None, ("_gather",), "gather: the step's kinematics and forces, one np.take"),
+         ("support", ("foot_contact_normal",), "swing-foot contact force (summed only near the floor)"),
+         (None, ("_swing_zdot",), "switching surface ż_sw (when the touchdown test needs it)"),
+         (None, ("_faults_possible", "_check_faults"), "fault test"),
+         (None, ("_derive_log",), "the log's derived columns, after the run (per step)"))
 
 
 def breakdown(data: dict, duration: float | None, physics_us: float) -> dict:
     """Where a closed-loop step's time goes: one more run with timers around the loop's parts
     (µs per physics step; 'loop and logging' is the rest, less the timers' own cost)."""
-    timers = {}
+    timers, restore = {}, []
 
     def wrap(sim):
         for owner, names, label in PARTS:
-            obj = sim if owner is None else getattr(sim, owner)
+            obj = mujoco if owner == "mujoco" else sim if owner is None else getattr(sim, owner)
             name = next((n for n in names if hasattr(obj, n)), None)
             if name is not None:  # (older code: some parts are not methods of their own)
                 timers[label] = Timed(getattr(obj, name))
+                if obj is mujoco:
+                    restore.append((name, getattr(mujoco, name)))
                 setattr(obj, name, timers[label])
 
-    sim, _, _, _ = closed_loop(make_scenario(data, duration, None), wrap)
+    try:
+        sim, _, _, _ = closed_loop(make_scenario(data, duration, None), wrap)
+    finally:
+        for name, fn in restore:
+            setattr(mujoco, name, fn)
     n = sim.log.n
     overhead = _timer_overhead() * sum(t.calls for t in timers.values())
     out = {"physics: mj_step1 + mj_step2 (as the replay's mj_step)": physics_us}

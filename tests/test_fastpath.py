@@ -3,8 +3,8 @@
 * the controller (contourwalk.fastpath) against Kinematics + OutputFunction + StanceSolver:
   u, y, ẏ, v, J, drift, q̈, the predicted wrench, the phase and cond([J_st; J_y]) on seeded states,
   for both stances, the contouring controller and the baseline (its own command);
-* Support.measure_fast against Support.measure, the loop's ż_sw against Kinematics, and the
-  one-call fault pre-test against the detailed fault checks;
+* the log's columns derived after the run from the gathered rows against Support.measure and
+  Jacobian velocities at each step, and the one-call fault pre-test against the detailed checks;
 * a closed-loop run with the fast controller against the same run with the reference one.
 """
 
@@ -18,11 +18,11 @@ from test_outputs import random_states
 
 from contourwalk.errors import SimulationFault
 from contourwalk.gait import GAIT_DIR, Gait
-from contourwalk.impact import switching_surface
-from contourwalk.kinematics import Kinematics
+from contourwalk.impact import cop_margin
 from contourwalk.model import Biped
 from contourwalk.runner import build_simulation
 from contourwalk.scenario import default_scenario_path, scenario_from_dict
+from contourwalk.sim import STANCE_CODE
 from contourwalk.trajectory import PaperTrajectory
 from contourwalk.yamlio import load_yaml
 
@@ -95,41 +95,51 @@ def paper_data(**changes):
 
 
 @pytest.mark.parametrize("support", ["held", "contact"])
-def test_measure_fast_and_swing_height_equal_reference(support):
-    """Along a real run (touchdowns included): the stance measures and the swing sole's height and
-    vertical speed from the loop's one-call versions equal the reference ones."""
+def test_derived_log_equals_reference_measures(support):
+    """Along a real run (touchdowns included): the log's columns computed after the run from the
+    gathered rows (stance measures, the wrench the controller needed, the switching surface, the
+    stance, x_st, s_d) and the loop's swing-foot contact force (0 without a scan while the box is
+    clear of the floor) equal the reference computations made at each step."""
     sim = build_simulation(scenario_from_dict(paper_data(support=support, duration=2.0), "m.yaml"))
-    sup, kin = sim.support, Kinematics(sim.plant)
-    fast_measure, fast_height = sup.measure_fast, sim._swing_height
-    seen = {"steps": 0, "defined": 0}
+    sup, m, d = sim.support, sim.m, sim.d
+    ref = []
+    jac = np.zeros((3, m.nv))
 
-    def measure(data, side):
-        res = fast_measure(data, side)
-        wrench = sup.wrench.copy()
-        ref = sup.measure(data, side)
-        for name, val in zip(("slip", "rotation", "cop_margin", "friction_ratio", "normal_force"), res):
-            if np.isnan(ref[name]):
-                assert np.isnan(val), name
-            else:
-                assert val == pytest.approx(ref[name], rel=1e-9, abs=1e-12), name
-                seen["defined"] += name == "cop_margin"
-        close(wrench, sup.wrench, "wrench")
-        seen["steps"] += 1
-        return res
+    def probe(sim, i):
+        st = sim.stance
+        sw = "R" if st == "L" else "L"
+        r = sup.measure(d, st)
+        mujoco.mj_jacSite(m, d, jac, None, sim.plant.sole[sw])  # the step's start kinematics
+        R = d.xmat[sim.plant.foot[st]].reshape(3, 3)
+        w = sim.ctrl.diagnostics.wrench
+        Fl, Tl = R.T @ w[:3], R.T @ w[3:]
+        need = (cop_margin(sim.plant, st, np.array([-Tl[1] / Fl[2], Tl[0] / Fl[2]])), np.hypot(Fl[0], Fl[1]) / Fl[2]) \
+            if Fl[2] > sup.min_normal else (np.nan, np.nan)
+        ref.append({"slip": r["slip"], "rotation": r["rotation"], "cop_margin": r["cop_margin"],
+                    "friction_ratio": r["friction_ratio"], "wrench": r["wrench"],
+                    "cop_margin_needed": need[0], "friction_ratio_needed": need[1],
+                    "z_sw": d.site_xpos[sim.plant.sole[sw]][2], "zdot_sw": (jac @ sim.log.qvel[i])[2],
+                    "swing_force": sup.foot_contact_normal(d, sw), "stance": STANCE_CODE[st],
+                    "x_st": (sim.x_st, sim.y_st), "s_d": sim.s_d(sim.log.t[i])})
 
-    def swing_height(swing):
-        z, zd = fast_height(swing)
-        zr, zdr = switching_surface(kin.update(sim.d), swing)
-        assert z == zr and zd == pytest.approx(zdr, rel=1e-9, abs=1e-12)
-        return z, zd
-
-    sup.measure_fast, sim._swing_height = measure, swing_height
-    sim.run()
+    sim.run(probe=probe)
     assert sim.stop_reason != "error", sim.stop_message  # an assertion above ends the run
-    assert seen["steps"] == sim.log.n
+    n = sim.log.n
+    assert len(ref) == n
+    log = sim.log.arrays()
+    defined = 0
+    for name in ref[0]:
+        want = np.array([r[name] for r in ref], dtype=float)
+        got = np.asarray(log[name], dtype=float)
+        assert got.shape[0] == n
+        nan = np.isnan(want)
+        assert np.array_equal(np.isnan(got), nan), name
+        assert np.allclose(got[~nan], want[~nan], rtol=1e-9, atol=1e-12), name
+        defined += name == "cop_margin" and int(np.sum(~nan))
     if support == "held":  # (with contacts alone the robot may fall at once: what ran is compared)
         assert sim.stop_reason == "completed" and len(sim.impacts) >= 1
-        assert seen["defined"] > 0.9 * seen["steps"]
+        assert np.any(log["swing_force"] > 0)  # touchdowns were scanned
+        assert defined > 0.9 * n
 
 
 def test_fault_pretest_flags_every_fault():
@@ -185,3 +195,31 @@ def test_closed_loop_fast_equals_reference():
     for name in ("qpos", "qvel", "u", "y", "ydot", "v", "theta", "wrench", "z_sw", "swing_force"):
         assert np.allclose(fast[name], ref[name], rtol=1e-7, atol=1e-9), name
     assert np.array_equal(fast["stance"], ref["stance"])
+
+
+def test_gather_equals_direct_reads_and_falls_back(biped):
+    """Gather's one fancy index over MjData's buffer copies exactly the requested elements, in
+    request order, after the state changes too; other arrays take the slow path."""
+    from contourwalk.gather import Gather
+
+    m = biped.model
+    d = mujoco.MjData(m)
+    fields = {"q": (d.qpos, [3, 0, 7]), "x": (d.site_xpos, [5, 1]), "f": (d.cfrc_ext, [6 * 4 + 2]),
+              "R": (d.xmat, list(range(9, 18)))}
+    g = Gather(d, fields)
+    assert g.fast and g.size == 15
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        d.qpos[7:] = rng.uniform(-0.3, 0.3, m.nq - 7)
+        mujoco.mj_forward(m, d)
+        mujoco.mj_rnePostConstraint(m, d)
+        out = np.empty(g.size)
+        g(out)
+        for name, (arr, idx) in fields.items():
+            assert np.array_equal(out[g.cols[name]], arr.reshape(-1)[idx]), name
+    other = np.arange(5)  # not a float64 array of MjData: copied field by field
+    g2 = Gather(d, {"q": (d.qpos, [1]), "o": (other, [4, 2])})
+    assert not g2.fast
+    out = np.empty(3)
+    g2(out)
+    assert out.tolist() == [d.qpos[1], 4.0, 2.0]

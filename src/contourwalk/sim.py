@@ -16,14 +16,15 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 from math import isfinite
-from operator import itemgetter, mul, sub
+from operator import itemgetter
 
 import mujoco
 import numpy as np
 
 from .errors import SimulationFault
+from .gather import Gather
 from .impact import rigid_impact
-from .model import Biped, other
+from .model import SIDES, Biped, other
 from .support import Support
 
 STANCE_CODE = {"L": 0, "R": 1}
@@ -85,22 +86,17 @@ class Impact:
         return float(np.linalg.norm(self.qvel_post_mujoco - self.qvel_post_analytic) / max(den, 1e-12))
 
 
-def _picker(indices: list[int]):
-    """f(seq) -> the items of seq at ``indices``, as a sequence (C-level for two or more)."""
-    if len(indices) > 1:
-        return itemgetter(*indices)
-    return lambda seq: [seq[i] for i in indices]
-
-
 class Log:
     """Preallocated per-step arrays (one row per physics step).
 
     ``t``, ``qpos``, ``qvel`` and ``u`` are column views of one block ``state`` = [t, qpos, qvel, ctrl],
     which the loop fills with one ``mj_getState`` per step; ``y``, ``ydot``, ``v``, ``qacc``,
-    ``wrench`` and ``ydd`` are column views of ``vectors`` (the first five filled with one
-    ``np.concatenate`` per step, ``ydd`` in place); the per-step scalars (``theta`` ... ``x_st``) and
-    ``s_d`` are column views of ``scalars``, filled with one row per step.  ``arrays()`` gives the
-    named arrays only.
+    ``wrench_needed``, ``ydd`` and ``wrench`` are column views of ``vectors`` (the first five filled
+    with one ``np.concatenate`` per step, ``ydd`` in place); the per-step scalars (``theta`` ...
+    ``x_st``) and ``s_d`` are column views of ``scalars``.  The loop writes ``theta`` and
+    ``swing_force``; the stance measures, the switching surface, ``stance``, ``x_st``, ``s_d`` and the
+    measured ``wrench`` are computed after the run, for all steps at once, from what the loop gathered
+    at each step (``Simulation._derive_log``).  ``arrays()`` gives the named arrays only.
     """
 
     SCALARS = ("theta", "z_sw", "zdot_sw", "cop_margin", "friction_ratio", "cop_margin_needed",
@@ -114,11 +110,13 @@ class Log:
         self.qpos = self.state[:, 1:1 + nq]
         self.qvel = self.state[:, 1 + nq:1 + nq + nv]
         self.u = self.state[:, 1 + nq + nv:]
-        # the per-step vectors, [y, ydot, v, qacc, wrench | ydd]: the columns before "|" are filled
-        # with one concatenate, in this order (Log.n_concat of them), ydd in place
-        widths = (("y", ny), ("ydot", ny), ("v", ny), ("qacc", nv), ("wrench", 6), ("ydd", ny))
+        # the per-step vectors, [y, ydot, v, qacc, wrench_needed | ydd | wrench]: the columns before
+        # the first "|" are filled with one concatenate, in this order (Log.n_concat of them), ydd in
+        # place, the measured wrench after the run (Simulation._derive_log)
+        widths = (("y", ny), ("ydot", ny), ("v", ny), ("qacc", nv), ("wrench_needed", 6), ("ydd", ny),
+                  ("wrench", 6))
         self.vectors = np.zeros((n, sum(w for _, w in widths)))
-        self.n_concat = self.vectors.shape[1] - ny
+        self.n_concat = 3 * ny + nv + 6
         cols, col = {}, 0
         for name, w in widths:
             cols[name] = self.vectors[:, col:col + w]
@@ -136,6 +134,7 @@ class Log:
         for j, name in enumerate(self.SCALARS[:-1]):
             setattr(self, name, self.scalars[:, j])
         self.x_st = self.scalars[:, k:k + 2]
+        self.wrench_needed = cols["wrench_needed"]  # the ground wrench the controller's model needs (its λ)
 
     def arrays(self) -> dict[str, np.ndarray]:
         k = self.n
@@ -194,17 +193,102 @@ class Simulation:
         self._speed2 = 0.999999 * opts.max_speed**2
         self._warning_number = d.warning.number
         self._get_warnings = itemgetter(*[int(w) for w in FAULT_WARNINGS])
-        self._body_z, self._xmat_zz = d.xpos[:, 2], d.xmat[:, 8]
-        self._pelvis, self._fall_height = plant.pelvis, opts.fall_height
-        # arccos(z) > fall_tilt  <=>  z < cos(fall_tilt); the margin keeps the test on the safe side
-        self._cos_tilt = float(np.cos(opts.fall_tilt)) + 1e-12 if opts.fall_tilt < np.pi else -np.inf
-        self._site_z, self._geom_z, self._geom_zz = d.site_xpos[:, 2], d.geom_xpos[:, 2], d.geom_xmat[:, 8]
-        self._get_hips = itemgetter(plant.hip_site["L"], plant.hip_site["R"])
-        caps = [int(g) for g in self._body_geoms]
-        self._get_capsules = _picker(caps)
-        self._capsule_h = [float(self.m.geom_size[g, 1]) for g in caps]
-        self._swing_vel = np.zeros(6)
         self._jac_foot = np.zeros((6, self.m.nv))
+        self._build_gather(nsteps)
+        # what the log's derived columns are measured from: (first row, stance, landing pose, x_st, y_st)
+        self._segments: list[tuple] = []
+        self._mark_segment(0)
+
+    def _build_gather(self, nsteps: int) -> None:
+        """What the loop copies out of MjData at every step (one Gather call into ``_raw``), and the
+        affine map ``_W`` from such a row to the numbers the loop itself needs at once: each sole's
+        height, the heights of each foot box's 8 corners above the floor (less the contact margin),
+        and the fault margins (pelvis height, trunk tilt, hips, capsule ends; >= 0 when no fault)."""
+        m, d, b, o = self.m, self.d, self.plant, self.opts
+        fields = {}
+        for s in SIDES:
+            fb, site, g = b.foot[s], b.sole[s], b.foot_geom[s]
+            root = int(m.body_rootid[fb])
+            fields.update({
+                f"sole_{s}": (d.site_xpos, [3 * site + k for k in range(3)]),
+                f"pos_{s}": (d.xpos, [3 * fb + k for k in range(3)]),
+                f"quat_{s}": (d.xquat, [4 * fb + k for k in range(4)]),
+                f"mat_{s}": (d.xmat, [9 * fb + k for k in range(9)]),
+                f"cfrc_{s}": (d.cfrc_ext, [6 * fb + k for k in range(6)]),  # after mj_rnePostConstraint
+                f"com_{s}": (d.subtree_com, [3 * root + k for k in range(3)]),
+                f"cvel_{s}": (d.cvel, [6 * fb + k for k in range(6)]),  # [ω; v at the root's subtree com]
+                f"gz_{s}": (d.geom_xpos, [3 * g + 2]),
+                f"gR_{s}": (d.geom_xmat, [9 * g + 6, 9 * g + 7, 9 * g + 8]),  # the box's row 2 of R
+            })
+        caps = [int(g) for g in self._body_geoms]
+        fields.update({
+            "pelvis_z": (d.xpos, [3 * b.pelvis + 2]),
+            "trunk_zz": (d.xmat, [9 * self._trunk_body + 8]),
+            "hip_z": (d.site_xpos, [3 * b.hip_site[s] + 2 for s in SIDES]),
+            "caps_z": (d.geom_xpos, [3 * g + 2 for g in caps]),
+            "caps_zz": (d.geom_xmat, [9 * g + 8 for g in caps]),
+        })
+        self._gather = g = Gather(d, fields)
+        c = g.cols
+        self._raw = np.zeros((nsteps, g.size + 1))
+        self._raw[:, -1] = 1.0  # the constant column of the affine map
+        one = g.size
+        rows = []
+        for s in SIDES:  # the sole's height z_sw (eq. 3)
+            r = np.zeros(g.size + 1)
+            r[c[f"sole_{s}"].start + 2] = 1.0
+            rows.append(r)
+        # the lowest corner of a box foot is above the floor: no contact is possible (MuJoCo keeps a
+        # contact from a distance below the pair's margin); else the loop sums the contact forces
+        fz = float(d.geom_xpos[b.floor_geom][2])
+        flat = bool(np.allclose(d.geom_xmat[b.floor_geom], np.eye(3).ravel()))
+        for s in SIDES:
+            g_id = b.foot_geom[s]
+            margin = max(float(m.geom_margin[g_id]), float(m.geom_margin[b.floor_geom]))
+            box = m.geom_type[g_id] == mujoco.mjtGeom.mjGEOM_BOX and flat
+            for eps in np.array(np.meshgrid([-1, 1], [-1, 1], [-1, 1])).reshape(3, -1).T:
+                r = np.zeros(g.size + 1)
+                if box:
+                    r[c[f"gz_{s}"].start] = 1.0
+                    r[c[f"gR_{s}"]] = eps * m.geom_size[g_id]
+                    r[one] = -(fz + margin + 1e-9)
+                else:
+                    r[one] = -1.0  # (not a box on a horizontal floor: always sum the forces)
+                rows.append(r)
+        self._corner_rows = {s: slice(2 + 8 * i, 10 + 8 * i) for i, s in enumerate(SIDES)}
+        self._zrow = {s: i for i, s in enumerate(SIDES)}
+        # fault margins: arccos(z) > fall_tilt  <=>  z < cos(fall_tilt); the margin keeps the test safe
+        cos_tilt = float(np.cos(o.fall_tilt)) + 1e-12 if o.fall_tilt < np.pi else -np.inf
+        fault_start = len(rows)
+
+        def row(col, coef, const):
+            r = np.zeros(g.size + 1)
+            r[col] = coef
+            r[one] = const
+            rows.append(r)
+
+        row(c["pelvis_z"].start, 1.0, -o.fall_height)
+        if np.isfinite(cos_tilt):
+            row(c["trunk_zz"].start, 1.0, -cos_tilt)
+        for k in range(2):
+            row(c["hip_z"].start + k, 1.0, -0.3)
+        for k, gid in enumerate(caps):  # a capsule's lower end z - |cos| h, as two linear margins z -/+ h cos
+            h = float(self.m.geom_size[gid, 1])
+            for sign in (-1.0, 1.0):
+                r = np.zeros(g.size + 1)
+                r[c["caps_z"].start + k], r[c["caps_zz"].start + k] = 1.0, sign * h
+                rows.append(r)
+        self._fault_rows = slice(fault_start, len(rows))
+        self._W = np.array(rows)
+        self._affine = np.zeros(len(rows))
+        self._scratch = np.zeros(g.size + 1)
+        self._scratch[-1] = 1.0
+
+    def _mark_segment(self, row: int) -> None:
+        """From log row ``row`` on, the stance, its landing pose and (x_st, y_st) are the current ones."""
+        sup, st = self.support, self.stance
+        self._segments.append((row, STANCE_CODE[st], sup.landing_pos[st].copy(), sup.landing_quat[st].copy(),
+                               self.x_st, self.y_st))
 
     # ------------------------------------------------------------------ helpers
     def _controller_data(self):
@@ -223,24 +307,19 @@ class Simulation:
         mujoco.mj_fwdVelocity(self._ctrl_model, s)
         return s
 
-    def _faults_possible(self) -> bool:
+    def _faults_possible(self, affine: list | None = None) -> bool:
         """One cheap test that is true whenever :meth:`_check_faults` could raise (it may also be
-        true when it does not): the per-step fault check of the loop, in a few C-level calls."""
+        true when it does not): the per-step fault check of the loop, in a few C-level calls.
+        ``affine``: this step's ``_W @ row`` as a list (the loop has it); else it is computed now."""
+        if affine is None:
+            self._gather(self._scratch[:-1])
+            affine = np.dot(self._W, self._scratch, out=self._affine).tolist()
         qvel = self._qvel  # NaN, inf or any |q̇_i| > max_speed make q̇·q̇ exceed max_speed²
         if not (qvel.dot(qvel) <= self._speed2) or not isfinite(self._qacc.dot(self._qacc) + self._qpos.dot(self._qpos)):
             return True
         if any(self._get_warnings(self._warning_number.tolist())):
             return True
-        if not (self._body_z[self._pelvis] >= self._fall_height
-                and self._xmat_zz[self._trunk_body] > self._cos_tilt):
-            return True
-        if not (min(self._get_hips(self._site_z.tolist())) >= 0.3):
-            return True
-        if self._capsule_h:  # each capsule's lower end z - |cos| h (as _check_faults computes it)
-            low = map(sub, self._get_capsules(self._geom_z.tolist()),
-                      map(mul, map(abs, self._get_capsules(self._geom_zz.tolist())), self._capsule_h))
-            return not (min(low) >= 0.0)
-        return False
+        return not (min(affine[self._fault_rows]) >= 0.0)  # (NaN fails too)
 
     def _check_faults(self) -> None:
         d, o = self.d, self.opts
@@ -285,15 +364,21 @@ class Simulation:
                 f += force
         return f
 
-    def _swing_height(self, swing: str) -> tuple[float, float]:
-        """(z_sw, ż_sw) of the switching surface, eq. (3), at the current state."""
-        site = self.plant.sole[swing]
-        v = self._swing_vel  # [ω; v] at the site, world axes
-        mujoco.mj_objectVelocity(self.m, self.d, OBJ_SITE, site, v, 0)
-        return float(self._site_z[site]), float(v[5])
+    def _swing_zdot(self, row: np.ndarray, swing: str) -> float:
+        """ż_sw of the switching surface (eq. 3) from a gathered row: the sole point's vertical
+        velocity, v = v_c + ω × (p - c) with the foot's cvel = [ω; v_c] at the root's subtree com c
+        (as mj_objectVelocity); _derive_log computes the same for every step."""
+        c = self._gather.cols
+        wx, wy, _, _, _, vz = row[c[f"cvel_{swing}"]].tolist()
+        px, py, _ = row[c[f"sole_{swing}"]].tolist()
+        cx, cy, _ = row[c[f"com_{swing}"]].tolist()
+        return vz + wx * (py - cy) - wy * (px - cx)
 
     # ------------------------------------------------------------------ loop
-    def run(self, progress=None) -> Simulation:
+    def run(self, progress=None, probe=None) -> Simulation:
+        """Run to the end (or a fault).  ``probe(sim, row)``, if given, is called after each step's
+        row is written, before the fault test and the touchdown logic (tests compare the log with
+        reference measures made there)."""
         m, d, o, log = self.m, self.d, self.opts, self.log
         dt = m.opt.timestep
         n_total = log.t.shape[0] - 1
@@ -309,18 +394,20 @@ class Simulation:
         # the hot loop's names bound once (attribute lookups cost as much as the small calls they
         # feed); these are read at run() start, so wrappers installed before run() are used
         step1, step2, get_state = mujoco.mj_step1, mujoco.mj_step2, mujoco.mj_getState
+        rne_post = mujoco.mj_rnePostConstraint
         compute, controller_data = self.ctrl.compute, self._controller_data
         own_data = self._sensor is not None  # else the controller reads d itself
-        sup = self.support
-        measure, contact_normal, needed = sup.measure_fast, sup.foot_contact_normal, sup.needed
-        swing_height, faults_possible = self._swing_height, self._faults_possible
-        s_d, pushes, concat, dot = self.s_d, self._pushes, np.concatenate, np.dot
-        state_rows, vector_rows, scalar_rows = log.state, log.vectors, log.scalars
-        log_qvel, log_stance, log_ydd = log.qvel, log.stance, log.ydd
-        n_concat = log.n_concat
-        condition_max = o.condition_max
-        stance = self.stance  # stance-dependent names, renewed at each touchdown (_touchdown)
-        swing, stance_code = other(stance), STANCE_CODE[stance]
+        contact_normal = self.support.foot_contact_normal
+        gather, W, affine = self._gather, self._W, self._affine
+        swing_zdot, faults_possible = self._swing_zdot, self._faults_possible
+        pushes, concat, dot = self._pushes, np.concatenate, np.dot
+        state_rows, vector_rows, raw_rows = log.state, log.vectors, self._raw
+        log_qvel, log_ydd, log_theta, log_fsw = log.qvel, log.ydd, log.theta, log.swing_force
+        n_concat, n_raw = log.n_concat, gather.size
+        condition_max, touchdown_force, force_min = o.condition_max, o.touchdown_force, o.contact_force_min
+        stance = self.stance  # stance-dependent names, renewed at each touchdown
+        swing = other(stance)
+        zrow, corners = self._zrow[swing], self._corner_rows[swing]
         t0 = time.perf_counter()
         step = 0
         try:
@@ -343,28 +430,29 @@ class Simulation:
                 i = log.n
                 # every row: the state at the start of the step, [t, qpos, qvel, ctrl] in one call
                 get_state(m, d, state_rows[i], LOG_STATE)
-                qvel_prev = log_qvel[i]
-                z_sw, zd_sw = swing_height(swing)
                 step2(m, d)
-                # ---- log the step (state at its start, accelerations MuJoCo applied)
+                # ---- log the step.  After mj_step2 MjData still holds the kinematics and velocities
+                # of the step's start (mj_step2 integrates qpos, qvel only) and this step's contact
+                # and constraint forces: one gather takes what the log's derived columns need
+                rne_post(m, d)  # cfrc_ext: the ground wrench on the stance foot
+                row = raw_rows[i]
+                gather(row[:n_raw])
+                aff = dot(W, row, out=affine).tolist()
                 dg = self.ctrl.diagnostics
-                slip, rotation, margin, friction, _ = measure(d, stance)
-                fsw = contact_normal(d, swing)
-                margin_needed, friction_needed = needed(d, stance, dg.wrench)
-                # y, ẏ, v, q̈, the measured wrench: one copy into the row (Log.vectors' order)
-                row = vector_rows[i]
-                concat((dg.y, dg.ydot, dg.v, qacc, sup.wrench), out=row[:n_concat])
+                # y, ẏ, v, q̈, the wrench the controller needs: one copy into the row (Log.vectors' order)
+                concat((dg.y, dg.ydot, dg.v, qacc, dg.wrench), out=vector_rows[i, :n_concat])
                 if dg.J is not None:
                     ydd = log_ydd[i]
                     dot(dg.J, qacc, out=ydd)
                     ydd += dg.drift
-                log_stance[i] = stance_code
-                theta = dg.theta
-                sd0, sd1, sd2 = s_d(t)
-                scalar_rows[i] = (theta, z_sw, zd_sw, margin, friction, margin_needed, friction_needed,
-                                  slip, rotation, fsw, self.x_st, self.y_st, sd0, sd1, sd2)  # Log.scalars
+                theta = log_theta[i] = dg.theta
+                z_sw = aff[zrow]
+                # the swing foot's normal contact force: 0 while all its box corners are above the floor
+                fsw = log_fsw[i] = 0.0 if min(aff[corners]) > 0.0 else contact_normal(d, swing)
                 log.n = i + 1
-                if faults_possible():
+                if probe is not None:
+                    probe(self, i)
+                if faults_possible(aff):
                     self._check_faults()
                 # ---- contact transient of the last touchdown: weld at the slowest moment
                 if settling is not None:
@@ -376,27 +464,30 @@ class Simulation:
                     # mj_objectVelocity reads cvel of mj_step1: the speed at this step's start
                     if speed < settle_speed:  # slower than ever since touchdown
                         settle_speed = speed
-                        settling.qvel_post_mujoco = qvel_prev.copy()
+                        settling.qvel_post_mujoco = log_qvel[i].copy()
                         settling.t_settled = t
                     else:  # the landing foot's slowest moment has passed: hold it there
                         self.support.hold(d, self.stance)
                         settling, force_control = None, True
+                        self._mark_segment(i + 1)
                     if settling is not None and d.time - settling.t >= o.settle_max:
                         self.support.hold(d, self.stance)
                         settling, force_control = None, True
+                        self._mark_segment(i + 1)
                 # ---- touchdown detection (MuJoCo's contact force on the swing foot)
                 frac = 1.0 if gait is None else (theta - gait.theta0) / gait.step_length
                 if not lifted and fsw == 0.0 and z_sw > 0.002:
                     lifted = True
-                if lifted and surface_time is None and z_sw <= 0.0 and zd_sw < 0.0:
+                if lifted and surface_time is None and z_sw <= 0.0 and swing_zdot(row, swing) < 0.0:
                     surface_time = t
                 # touchdown: a landing (a firm contact force with the sole moving down) past half the
                 # step, or any contact once the phase has passed theta* (a gentle, late landing)
                 if lifted and frac > o.min_step_fraction and (
-                        (fsw > o.touchdown_force and zd_sw < 0.0) or (fsw > o.contact_force_min and frac >= 1.0)):
-                    settling = self._touchdown(t, qvel_prev, surface_time)
+                        (fsw > touchdown_force and swing_zdot(row, swing) < 0.0) or (fsw > force_min and frac >= 1.0)):
+                    settling = self._touchdown(t, log_qvel[i], surface_time)
                     stance = self.stance
-                    swing, stance_code = other(stance), STANCE_CODE[stance]
+                    swing = other(stance)
+                    zrow, corners = self._zrow[swing], self._corner_rows[swing]
                     settle_speed = np.inf
                     lifted = False
                     surface_time = None
@@ -406,6 +497,7 @@ class Simulation:
                         settling.t_settled = d.time
                         self.support.hold(d, self.stance)
                         settling = None
+                    self._mark_segment(i + 1)
                 if progress is not None and step % 200 == 0:
                     progress(d.time, o.duration, len(self.impacts))
         except SimulationFault as f:
@@ -416,10 +508,48 @@ class Simulation:
             self.stop_reason, self.stop_message = "controller_error", f"{type(exc).__name__}: {exc}"
         except Exception as exc:  # noqa: BLE001 - any other fault inside the loop: end the run, keep the log
             self.stop_reason, self.stop_message = "error", f"{type(exc).__name__}: {exc}"
-        self.wall_time = time.perf_counter() - t0
+        self._derive_log()
+        self.wall_time = time.perf_counter() - t0  # (the derived columns included)
         if progress is not None:
             progress(d.time, o.duration, len(self.impacts), done=True)
         return self
+
+    def _derive_log(self) -> None:
+        """The log's columns that nothing in the loop decides on, for all rows at once, from the
+        rows gathered at each step: the stance measures (Support.measure_rows: slip, rotation, the
+        measured wrench, CoP margin, friction ratio), the same for the wrench the controller needed,
+        the switching surface z_sw, ż_sw (eq. 3), the stance, x_st and s_d(t)."""
+        log, n = self.log, self.log.n
+        if n == 0:
+            return
+        starts = np.array([seg[0] for seg in self._segments])
+        k = np.searchsorted(starts, np.arange(n), side="right") - 1  # the segment of each row
+        side = np.array([seg[1] for seg in self._segments], dtype=np.int8)[k]
+        landing_pos = np.array([seg[2] for seg in self._segments])[k]
+        landing_quat = np.array([seg[3] for seg in self._segments])[k]
+        log.stance[:n] = side
+        log.x_st[:n] = np.array([seg[4:6] for seg in self._segments])[k]
+        raw, c = self._raw[:n], self._gather.cols
+        st = (side == 0)[:, None]
+
+        def stance_foot(name):
+            return np.where(st, raw[:, c[f"{name}_L"]], raw[:, c[f"{name}_R"]])
+
+        def swing_foot(name):
+            return np.where(st, raw[:, c[f"{name}_R"]], raw[:, c[f"{name}_L"]])
+
+        sup = self.support
+        meas = sup.measure_rows(side, stance_foot("cfrc"), stance_foot("com"), stance_foot("sole"),
+                                stance_foot("pos"), stance_foot("quat"), stance_foot("mat"), landing_pos, landing_quat)
+        log.wrench[:n] = meas["wrench"]
+        for name in ("slip", "rotation", "cop_margin", "friction_ratio"):
+            getattr(log, name)[:n] = meas[name]
+        log.cop_margin_needed[:n], log.friction_ratio_needed[:n] = sup.cop_friction_rows(
+            side, stance_foot("mat"), log.wrench_needed[:n])
+        sole, vel, com = swing_foot("sole"), swing_foot("cvel"), swing_foot("com")
+        log.z_sw[:n] = sole[:, 2]
+        log.zdot_sw[:n] = vel[:, 5] + vel[:, 0] * (sole[:, 1] - com[:, 1]) - vel[:, 1] * (sole[:, 0] - com[:, 0])
+        log.s_d[:n] = [self.s_d(t) for t in log.t[:n].tolist()]
 
     def _arrested(self, imp: Impact) -> bool:
         """Whether the landing foot is held at once (held support): always by default, or when its

@@ -14,8 +14,6 @@ its friction ratio |F_xy| / F_z.
 
 from __future__ import annotations
 
-from math import acos, hypot
-
 import mujoco
 import numpy as np
 
@@ -27,8 +25,10 @@ NAN = float("nan")
 
 
 def _quat_angle(q1: np.ndarray, q2: np.ndarray) -> float:
-    d = abs(float(np.dot(q1, q2)))
-    return 2.0 * float(np.arccos(min(1.0, d)))
+    """Rotation angle (rad) between two unit quaternions: 4 asin(|q1 - ±q2| / 2), the chord form
+    (2 arccos|q1·q2| loses half the digits at small angles)."""
+    s = 1.0 if float(np.dot(q1, q2)) >= 0.0 else -1.0
+    return 4.0 * float(np.arcsin(min(1.0, 0.5 * float(np.linalg.norm(q1 - s * q2)))))
 
 
 class Support:
@@ -39,18 +39,10 @@ class Support:
         self.mode = mode
         self.landing_pos = {s: np.zeros(3) for s in SIDES}
         self.landing_quat = {s: np.array([1.0, 0, 0, 0]) for s in SIDES}
-        self.wrench = np.zeros(6)  # [F; τ about the sole point], world axes
         self._contact_force = np.zeros(6)
         # below this normal force (N) the centre of pressure and friction ratio are undefined
         # (reported as NaN); the normal force itself is logged, a negative one means lift-off
         self.min_normal = 0.02 * biped.total_mass * biped.params.gravity
-        m = biped.model
-        # per side: (foot body, its root body, sole site) for measure_fast
-        self._ids = {s: (biped.foot[s], int(m.body_rootid[biped.foot[s]]), biped.sole[s]) for s in SIDES}
-        self._bound = None
-        p = biped.params  # the sole rectangle of impact.cop_margin: half sizes and the cop's lateral shift
-        self._sole_box = {s: (p.foot_length / 2, p.foot_width / 2, (1.0 if s == "L" else -1.0) * p.foot_inset)
-                          for s in SIDES}
 
     # -------------------------------------------------------------- held foot
     def hold(self, data: mujoco.MjData, side: str) -> None:
@@ -99,7 +91,6 @@ class Support:
         p = data.site_xpos[b.sole[side]]
         F = cf[3:]
         tau = cf[:3] + np.cross(c - p, F)
-        self.wrench[:3], self.wrench[3:] = F, tau
         slip = float(np.linalg.norm((data.xpos[fb] - self.landing_pos[side])[:2]))
         rot = _quat_angle(data.xquat[fb], self.landing_quat[side])
         R = data.xmat[fb].reshape(3, 3)
@@ -111,55 +102,45 @@ class Support:
         else:
             cop, margin, fr = np.array([np.nan, np.nan]), np.nan, np.nan
         return {"slip": slip, "rotation": rot, "cop": cop, "cop_margin": margin, "friction_ratio": fr,
-                "normal_force": float(Fl[2])}
+                "normal_force": float(Fl[2]), "wrench": np.concatenate([F, tau])}
 
-    def _bind(self, data: mujoco.MjData) -> None:
-        """Per side, views of the rows measure_fast and needed read (MjData buffers never move)."""
-        self._rows = {s: (data.cfrc_ext[fb], data.subtree_com[root], data.site_xpos[sole], data.xpos[fb],
-                          data.xquat[fb], data.xmat[fb]) for s, (fb, root, sole) in self._ids.items()}
-        self._bound = data
+    # -------------------------------------------------------------- the log's measures, per row
+    def measure_rows(self, side: np.ndarray, cfrc: np.ndarray, com: np.ndarray, sole: np.ndarray,
+                     pos: np.ndarray, quat: np.ndarray, mat: np.ndarray, landing_pos: np.ndarray,
+                     landing_quat: np.ndarray) -> dict[str, np.ndarray]:
+        """:meth:`measure` for many steps at once (the loop's log, derived after the run from the
+        rows it gathered): each argument holds one row per step, of the stance foot ``side``
+        (0 = L, 1 = R): its ``cfrc_ext`` after mj_rnePostConstraint, the subtree com of its root,
+        the sole point, the foot's position, quaternion and rotation (row-major 9), and the
+        landing pose it is measured from.  Returns slip (m), rotation (rad), cop_margin (m),
+        friction_ratio and the wrench [F; T about the sole point] (n, 6), world axes; the same
+        numbers as :meth:`measure` to rounding."""
+        F = cfrc[:, 3:]
+        T = cfrc[:, :3] + np.cross(com - sole, F)  # torque about the root's subtree com moved to the sole
+        wrench = np.concatenate([F, T], axis=1)
+        slip = np.hypot(pos[:, 0] - landing_pos[:, 0], pos[:, 1] - landing_pos[:, 1])
+        sign = np.where(np.einsum("ij,ij->i", quat, landing_quat) >= 0.0, 1.0, -1.0)[:, None]
+        rotation = 4.0 * np.arcsin(np.minimum(1.0, 0.5 * np.linalg.norm(quat - sign * landing_quat, axis=1)))
+        margin, friction = self.cop_friction_rows(side, mat, wrench)
+        return {"slip": slip, "rotation": rotation, "cop_margin": margin, "friction_ratio": friction,
+                "wrench": wrench}
 
-    def measure_fast(self, data: mujoco.MjData, side: str) -> tuple[float, float, float, float, float]:
-        """:meth:`measure` in float arithmetic, for the per-step log: ``(slip, rotation, cop_margin,
-        friction_ratio, normal_force)``, the wrench in ``self.wrench``.  The same numbers (to rounding)."""
-        if data is not self._bound:
-            self._bind(data)
-        cfrc, com, sole, pos, quat, mat = self._rows[side]
-        mujoco.mj_rnePostConstraint(self.biped.model, data)
-        t0, t1, t2, F0, F1, F2 = cfrc.tolist()  # [torque about the root's subtree com; force]
-        c, p = com.tolist(), sole.tolist()
-        rx, ry, rz = c[0] - p[0], c[1] - p[1], c[2] - p[2]
-        T0, T1, T2 = t0 + ry * F2 - rz * F1, t1 + rz * F0 - rx * F2, t2 + rx * F1 - ry * F0  # + (c - p) x F
-        self.wrench[:] = (F0, F1, F2, T0, T1, T2)
-        x, lp = pos.tolist(), self.landing_pos[side].tolist()
-        slip = hypot(x[0] - lp[0], x[1] - lp[1])
-        q, lq = quat.tolist(), self.landing_quat[side].tolist()
-        rot = 2.0 * acos(min(1.0, abs(q[0] * lq[0] + q[1] * lq[1] + q[2] * lq[2] + q[3] * lq[3])))
-        R = mat.tolist()  # row-major; F_local = Rᵀ F
-        Fl2 = R[2] * F0 + R[5] * F1 + R[8] * F2  # the normal force in the foot's frame
-        margin, friction = self._cop_friction(R, side, F0, F1, F2, T0, T1, T2)
-        return slip, rot, margin, friction, Fl2
-
-    def _cop_friction(self, R, side, F0, F1, F2, T0, T1, T2) -> tuple[float, float]:
-        """(cop_margin, friction_ratio) of a ground wrench [F; T about the sole point] (world axes) on
-        foot ``side`` with rotation R (row-major list); NaN, NaN below ``min_normal``."""
-        Fl0, Fl1, Fl2 = (R[0] * F0 + R[3] * F1 + R[6] * F2, R[1] * F0 + R[4] * F1 + R[7] * F2,
-                         R[2] * F0 + R[5] * F1 + R[8] * F2)
-        if not Fl2 > self.min_normal:
-            return NAN, NAN
-        Tl0, Tl1 = R[0] * T0 + R[3] * T1 + R[6] * T2, R[1] * T0 + R[4] * T1 + R[7] * T2
-        # impact.cop_margin of cop = (-Tl1 / Fl2, Tl0 / Fl2): distance to the sole rectangle's boundary
-        hx, hy, shift = self._sole_box[side]
-        dx, dy = hx - abs(-Tl1 / Fl2), hy - abs(Tl0 / Fl2 + shift)
-        margin = min(dx, dy) if dx >= 0 and dy >= 0 else -hypot(min(dx, 0.0), min(dy, 0.0))
-        return margin, hypot(Fl0, Fl1) / Fl2
-
-    def needed(self, data: mujoco.MjData, side: str, wrench) -> tuple[float, float]:
-        """(cop_margin, friction_ratio) of the wrench the controller needs from the ground (its
-        model's λ): with ``support: contact`` this, not what the contacts gave, tells whether a real
-        foot of this size could have held."""
-        if data is not self._bound:
-            self._bind(data)
-        R = self._rows[side][5].tolist()  # the foot's xmat row (a view, see _bind)
-        w = wrench.tolist() if isinstance(wrench, np.ndarray) else [float(x) for x in wrench]
-        return self._cop_friction(R, side, *w)
+    def cop_friction_rows(self, side: np.ndarray, mat: np.ndarray, wrench: np.ndarray):
+        """(cop_margin, friction_ratio) of ground wrenches [F; T about the sole point] (world axes,
+        one row per step) on the foot ``side`` (0 = L, 1 = R) with rotation ``mat`` (row-major 9):
+        as impact.cop_margin of cop = (-T_y, T_x) / F_z in the foot's frame, NaN where the normal
+        force is at most ``min_normal``."""
+        R = mat.reshape(-1, 3, 3)
+        Fl = np.einsum("nji,nj->ni", R, wrench[:, :3])  # Rᵀ F
+        Tl = np.einsum("nji,nj->ni", R, wrench[:, 3:])
+        p = self.biped.params
+        hx, hy = p.foot_length / 2, p.foot_width / 2
+        shift = np.where(side == 0, 1.0, -1.0) * p.foot_inset
+        ok = Fl[:, 2] > self.min_normal
+        with np.errstate(divide="ignore", invalid="ignore"):
+            dx = hx - np.abs(-Tl[:, 1] / Fl[:, 2])
+            dy = hy - np.abs(Tl[:, 0] / Fl[:, 2] + shift)
+            inside = (dx >= 0) & (dy >= 0)
+            margin = np.where(inside, np.minimum(dx, dy), -np.hypot(np.minimum(dx, 0.0), np.minimum(dy, 0.0)))
+            friction = np.hypot(Fl[:, 0], Fl[:, 1]) / Fl[:, 2]
+        return np.where(ok, margin, NAN), np.where(ok, friction, NAN)
