@@ -7,11 +7,13 @@ Runs, each in its own process, and streams their output:
 * ``bench_loop.py``: the closed loop against physics alone (cost per step and their ratio), the paper
   scenario's real-time factor, the peak memory of ``contourwalk run --no-video``, the video's
   rendering rate;
+* ``bench_instructions.py`` (if valgrind is installed): instructions per step of the closed loop
+  and of physics alone, a count the machine's load does not move (about 1 minute);
 * ``bench_gait.py`` (if present): the gait optimizer's time from its initial guess;
 * ``bench_sweep.py`` (if present): sweep throughput on 1 and 2 workers.
 
 Then prints one Markdown table of the results against their targets (the table of BENCHMARKS.md).
-``--quick`` runs fewer repetitions (about half a minute in all); about 1-2 minutes otherwise, on 2 cores.
+``--quick`` runs fewer repetitions (about 1.5 minutes in all); about 2-3 minutes otherwise, on 2 cores.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ import argparse
 import datetime
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -52,7 +55,7 @@ def last_matching(lines: list[str], *words: str) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer repetitions")
-    ap.add_argument("--skip", nargs="*", default=[], choices=("loop", "gait", "sweep"), help="benchmarks to skip")
+    ap.add_argument("--skip", nargs="*", default=[], choices=("loop", "instructions", "gait", "sweep"), help="benchmarks to skip")
     ap.add_argument("--json", help="write bench_loop's results (and the others' verdicts) to this file")
     a = ap.parse_args(argv)
     started = datetime.datetime.now().astimezone()
@@ -87,6 +90,19 @@ def main(argv=None) -> int:
                     rows.append(("video rendering", "unavailable: " + v["error"] if "error" in v else
                                  f"{v['render_fps']:.1f} frames/s ({v['width']}x{v['height']}, render + encode, "
                                  f"{v['backend']})", "reported", None))
+        if "instructions" not in a.skip and shutil.which("valgrind"):
+            out = Path(tmp) / "instr.json"
+            code, _, _ = run("bench_instructions.py", ["--json", str(out)])
+            codes["instructions"] = code
+            if code == 0:
+                results["instructions"] = r = json.loads(out.read_text())
+                what = (f"instructions per step, closed loop / physics alone ({r['duration']:g} s, callgrind; "
+                        "not moved by the machine's load)")
+                result = (f"{r['closed_instructions_per_step'] / 1e3:.0f} k / "
+                          f"{r['physics_instructions_per_step'] / 1e3:.0f} k = **{r['ratio']:.2f}**")
+                rows.append((what, result, "reported", None))
+        elif "instructions" not in a.skip:
+            print("\n(bench_instructions.py skipped: valgrind is not installed)")
         if "gait" not in a.skip and (HERE / "bench_gait.py").exists():
             code, lines, wall = run("bench_gait.py", ["--repeat", "1" if a.quick else "3"])
             codes["gait"] = code

@@ -19,7 +19,8 @@ on seeded states); the fast path only arranges the work so that Python makes few
       A    = T [G; 0]                         = [J_st; J_y]
       linT = T [e_y, (G q̇; 1, 0, 0), (Gd q̇; 0, 1, 0)] = [[0; y], [J_st q̇; ẏ], [J̇_st q̇; drift]]
 
-  are two matrix products, and the PD law v = -Kp y - Kd ẏ is a third one on linT.
+  are two matrix products, and the PD law v = -Kp y - Kd ẏ is a third one on linT (which also
+  gives the stance solve's right-hand side b = [-J̇_st q̇; v - drift]).
 * **The free joint's structure.**  H is the origin of the pelvis, the free joint's body: its rows
   are [I 0] (translation) and [0 R 0] (rotation; MuJoCo's qvel[3:6] is the local angular velocity),
   with zero drifts, so they need no MuJoCo call.
@@ -160,9 +161,11 @@ class FastLinearization:
         self.y, self.ydot, self.drift = self.linT[6:, 0], self.linT[6:, 1], self.linT[6:, 2]
         self._rhs = self.linT[:, 2]
         self._lin_flat = self.linT.reshape(-1)
-        self.V = np.zeros(NA)  # [0; v]
-        self.v = self.V[6:]
-        self.b = np.zeros(NA)
+        # [v; b] of pd(): v = -Kp y - Kd ẏ and b = [-J̇_st q̇; v - drift] in one product with linT
+        self._vb = np.zeros(NY + NA)
+        self.v, self.b = self._vb[:NY], self._vb[NY:]
+        self._b_ready = False  # b belongs to the last outputs() and pd()
+        self.V = np.zeros(NA)  # [0; v] for a command v of the caller's own
         self.qacc = np.zeros(nv)
         self.tau = np.zeros(nv)
         self._tau_b = self.tau[:6]
@@ -171,7 +174,7 @@ class FastLinearization:
         self._U = np.zeros(nv)  # [0; u]
         self.u = self._U[6:]
         self.wrench = np.zeros(6)
-        self.K = np.zeros((NY, 3 * NA))
+        self.K = np.zeros((NY + NA, 3 * NA))
         self.theta = 0.0
         self.theta_dot = 0.0
         # Bezier: power-basis matrices per stance
@@ -183,11 +186,15 @@ class FastLinearization:
         self._bound = None
 
     def set_gains(self, kp: np.ndarray, kd: np.ndarray) -> None:
-        """Gains of :meth:`pd`: v = -Kp y - Kd ẏ = K linT (flattened)."""
+        """Gains of :meth:`pd`: [v; b] = K linT (flattened), v = -Kp y - Kd ẏ (eq. 13) and
+        b = [-J̇_st q̇; v - drift], the right-hand side of the stance solve."""
         self.K[:] = 0.0
         for i in range(NY):
-            self.K[i, 3 * (6 + i)] = -kp[i]
-            self.K[i, 3 * (6 + i) + 1] = -kd[i]
+            r = 6 + i  # linT's row of output i: [y, ẏ, drift]
+            self.K[i, 3 * r] = self.K[NY + r, 3 * r] = -kp[i]
+            self.K[i, 3 * r + 1] = self.K[NY + r, 3 * r + 1] = -kd[i]
+        for r in range(NA):
+            self.K[NY + r, 3 * r + 2] = -1.0  # -J̇_st q̇ (stance rows), -drift (output rows)
 
     # ------------------------------------------------------------------ per data
     def bind(self, data: mujoco.MjData) -> None:
@@ -226,6 +233,7 @@ class FastLinearization:
         """(y, ẏ, J, drift) of eq. (11) + swing tilt, as OutputFunction.evaluate."""
         if data is not self._bound:
             self.bind(data)
+        self._b_ready = False
         m = self.m
         if self._pelvis_rows is not None:
             rows, R = self._pelvis_rows
@@ -302,15 +310,19 @@ class FastLinearization:
         return self.y, self.ydot, self.J, self.drift
 
     def pd(self) -> np.ndarray:
-        """v = -Kp y - Kd ẏ (eq. 13) for the last outputs, with the gains of :meth:`set_gains`."""
-        return np.dot(self.K, self._lin_flat, out=self.v)
+        """v = -Kp y - Kd ẏ (eq. 13) for the last outputs, with the gains of :meth:`set_gains`
+        (and the stance solve's right-hand side for this v, in the same product)."""
+        np.dot(self.K, self._lin_flat, out=self._vb)
+        self._b_ready = True
+        return self.v
 
     # ------------------------------------------------------------------ stance solve
     def solve(self, data: mujoco.MjData, stance: str, v: np.ndarray):
         """(q̈, u, λ) for ÿ = v with the stance foot fixed, as StanceSolver.solve(..., v - drift)."""
-        if v is not self.v:
+        if not (self._b_ready and v is self.v):  # a command of the caller's: b = [0; v] - [J̇_st q̇; drift]
+            self.V[6:] = v
             self.v[:] = v
-        np.subtract(self.V, self._rhs, out=self.b)  # [-J̇_st q̇; v - drift]
+            np.subtract(self.V, self._rhs, out=self.b)
         _, _, qacc, info = lapack.dgesv(self.A, self.b)
         if info > 0:
             raise np.linalg.LinAlgError("singular decoupling matrix [J_st; J_y]")

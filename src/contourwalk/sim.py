@@ -405,6 +405,8 @@ class Simulation:
         log_qvel, log_ydd, log_theta, log_fsw = log.qvel, log.ydd, log.theta, log.swing_force
         n_concat, n_raw = log.n_concat, gather.size
         condition_max, touchdown_force, force_min = o.condition_max, o.touchdown_force, o.contact_force_min
+        min_fraction = o.min_step_fraction
+        theta0, step_length = (gait.theta0, gait.step_length) if gait is not None else (0.0, 1.0)
         stance = self.stance  # stance-dependent names, renewed at each touchdown
         swing = other(stance)
         zrow, corners = self._zrow[swing], self._corner_rows[swing]
@@ -475,14 +477,14 @@ class Simulation:
                         settling, force_control = None, True
                         self._mark_segment(i + 1)
                 # ---- touchdown detection (MuJoCo's contact force on the swing foot)
-                frac = 1.0 if gait is None else (theta - gait.theta0) / gait.step_length
+                frac = 1.0 if gait is None else (theta - theta0) / step_length
                 if not lifted and fsw == 0.0 and z_sw > 0.002:
                     lifted = True
                 if lifted and surface_time is None and z_sw <= 0.0 and swing_zdot(row, swing) < 0.0:
                     surface_time = t
                 # touchdown: a landing (a firm contact force with the sole moving down) past half the
                 # step, or any contact once the phase has passed theta* (a gentle, late landing)
-                if lifted and frac > o.min_step_fraction and (
+                if lifted and frac > min_fraction and (
                         (fsw > touchdown_force and swing_zdot(row, swing) < 0.0) or (fsw > force_min and frac >= 1.0)):
                     settling = self._touchdown(t, log_qvel[i], surface_time)
                     stance = self.stance
