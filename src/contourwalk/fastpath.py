@@ -41,6 +41,7 @@ Units as in the reference classes: m, rad, N, N·m; Jacobian rows over MuJoCo's 
 
 from __future__ import annotations
 
+import struct
 from math import asin, atan2, comb, sqrt
 
 import mujoco
@@ -154,6 +155,12 @@ class FastLinearization:
         self.T = {s: _constant_table(s) for s in SIDES}
         self._T_flat = {s: self.T[s].reshape(-1) for s in SIDES}
         self._T_idx = {s: _dynamic_index(s) for s in SIDES}
+        # the dynamic entries are packed into a float64 buffer by struct (a C loop) and then set with one
+        # fancy index: numpy's own conversion of a tuple of Python floats costs 2-3 x more
+        n_dyn = len(self._T_idx["L"])
+        self._dyn = np.zeros(n_dyn)
+        self._pack_dyn = struct.Struct(f"{n_dyn}d").pack_into
+        self._pack6 = struct.Struct("6d").pack_into
         # results
         self.A = np.zeros((NA, nv))  # [J_st; J_y]
         self.J = self.A[6:]
@@ -291,7 +298,7 @@ class FastLinearization:
         ox, oy, oz = w[fo:fo + 3]
         on, oo = ox * nx + oy * ny + oz * nz, ox * ox + oy * oy + oz * oz
         ps = xp[i_sole_sw]
-        T_flat[T_idx] = (
+        self._pack_dyn(self._dyn, 0,
             # chain-rule factors (the order of _dynamic_index)
             -dphi[0], -dphi[1], -gx - dphi[2], -1.0 - dphi[3], -dphi[4], -dphi[5], -dphi[6],
             g * ry, -g * rx, gx, gz, -gz, nz, -ny, nx, -nz,
@@ -304,6 +311,7 @@ class FastLinearization:
             # y
             xh - s_d[0], yh, self._qpos[self.q9_adr] - phi[0], asin(rr) - phi[1], atan2(dx, dz) - phi[2],
             ps[0] - xh - phi[3], ps[1] - yh - phi[4], ps[2] - phi[5], zh - phi[6], nx, ny)
+        T_flat[T_idx] = self._dyn
         np.dot(T, self._G_ext, out=self.A)
         self._WT_q[:] = self._w_q
         np.dot(T, self.WT, out=self.linT)
@@ -336,10 +344,10 @@ class FastLinearization:
         p = self._xp[self.site["sole_" + stance]]  # (site positions from outputs(): the same state)
         o = self._xp[self.site["hip"]] if self.pelvis_is_free_origin else self._pelvis_x.tolist()
         rx, ry, rz = p[0] - o[0], p[1] - o[1], p[2] - o[2]
-        self.wrench[:] = (t0, t1, t2,
-                          R[0] * t3 + R[1] * t4 + R[2] * t5 - (ry * t2 - rz * t1),
-                          R[3] * t3 + R[4] * t4 + R[5] * t5 - (rz * t0 - rx * t2),
-                          R[6] * t3 + R[7] * t4 + R[8] * t5 - (rx * t1 - ry * t0))
+        self._pack6(self.wrench, 0, t0, t1, t2,  # (struct writes into the array's memory)
+                    R[0] * t3 + R[1] * t4 + R[2] * t5 - (ry * t2 - rz * t1),
+                    R[3] * t3 + R[4] * t4 + R[5] * t5 - (rz * t0 - rx * t2),
+                    R[6] * t3 + R[7] * t4 + R[8] * t5 - (rx * t1 - ry * t0))
         # [0; u] = τ - J_stᵀ λ
         np.dot(self.wrench, self._Jst, out=self._JstT_wrench)
         np.subtract(tau, self._JstT_wrench, out=self._U)
