@@ -9,7 +9,8 @@ switched on through ``d.eq_active``; it is released at the next touchdown.
 In both, :meth:`Support.measure` gives the stance foot's slip (m) and rotation (rad) since landing
 and the ground wrench on it (contacts + weld, from ``cfrc_ext`` after mj_rnePostConstraint),
 its centre of pressure relative to the sole rectangle (``cop_margin``, m, negative outside) and
-its friction ratio |F_xy| / F_z.
+its friction ratio |F_xy| / F_z; :meth:`Support.measure_rows` computes the same for every step of a
+run at once, from the rows the loop gathered (the log's columns).
 """
 
 from __future__ import annotations
