@@ -170,6 +170,8 @@ def test_fault_pretest_flags_every_fault():
         "trunk tilt": lambda: d.xmat.__setitem__((trunk, 8), np.cos(o.fall_tilt + 1e-6)),
         "hip low": lambda: d.site_xpos.__setitem__((sim.plant.hip_site["R"], 2), 0.3 - 1e-9),
         "capsule low": lambda: d.geom_xpos.__setitem__((int(sim._body_geoms[-1]), 2), -1e-9),
+        # a NaN among the margins (not the first one: Python's min would skip it)
+        "capsule NaN": lambda: d.geom_xpos.__setitem__((int(sim._body_geoms[len(sim._body_geoms) // 2]), 2), np.nan),
     }
     for name, make_fault in faults.items():
         restore()

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from math import isfinite
+from math import inf, isfinite
 from operator import itemgetter
 
 import mujoco
@@ -319,12 +319,15 @@ class Simulation:
             return True
         if any(self._get_warnings(self._warning_number.tolist())):
             return True
-        return not (min(affine[self._fault_rows]) >= 0.0)  # (NaN fails too)
+        margins = affine[self._fault_rows]
+        total = sum(margins)  # (Python's min skips a NaN that is not first; a sum keeps it)
+        return not (min(margins) >= 0.0 and total == total)
 
     def _check_faults(self) -> None:
         d, o = self.d, self.opts
-        if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel)) and np.all(np.isfinite(d.qacc))):
-            raise SimulationFault("diverged", "state or acceleration is not finite")
+        if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel)) and np.all(np.isfinite(d.qacc))
+                and np.all(np.isfinite(d.xpos)) and np.all(np.isfinite(d.geom_xpos))):
+            raise SimulationFault("diverged", "state, acceleration or positions are not finite")
         if np.max(np.abs(d.qvel)) > o.max_speed:
             raise SimulationFault("diverged", f"|q̇| reached {np.max(np.abs(d.qvel)):.1f} > {o.max_speed}")
         for w in FAULT_WARNINGS:
@@ -450,7 +453,8 @@ class Simulation:
                 theta = log_theta[i] = dg.theta
                 z_sw = aff[zrow]
                 # the swing foot's normal contact force: 0 while all its box corners are above the floor
-                fsw = log_fsw[i] = 0.0 if min(aff[corners]) > 0.0 else contact_normal(d, swing)
+                low = aff[corners]
+                fsw = log_fsw[i] = 0.0 if min(low) > 0.0 and sum(low) < inf else contact_normal(d, swing)
                 log.n = i + 1
                 if probe is not None:
                     probe(self, i)
