@@ -97,6 +97,26 @@ def test_an_exception_in_the_controller_keeps_the_log(tmp_path, monkeypatch):
     assert log["time"][-1] == pytest.approx(0.1, abs=2e-3)
 
 
+def test_a_nan_torque_ends_the_run_at_that_step(tmp_path, monkeypatch):
+    """MuJoCo zeroes a non-finite ctrl and warns (mjWARN_BADCTRL); the run ends there instead of
+    walking on with zero torques until the robot falls."""
+    path = write(tmp_path / "s.yaml", scenario(**NO_PUSH))
+    scn = load_scenario(path)
+    from contourwalk.controllers.contouring import ContouringController
+
+    orig = ContouringController.compute
+
+    def nan_after(self, t, data):
+        u = orig(self, t, data)
+        return u * np.nan if t > 0.1 else u
+
+    monkeypatch.setattr(ContouringController, "compute", nan_after)
+    res = run_scenario(scn, out_dir=tmp_path / "o", video=False, figures=False, progress=False, duration=0.5)
+    summary, log = check_kept(res)
+    assert summary["stop_reason"] == "mujoco_warning" and "BADCTRL" in summary["stop_message"]
+    assert log["time"][-1] == pytest.approx(0.1, abs=2e-3)
+
+
 # ---------------------------------------------------------------------- the detectors, state by state
 @pytest.fixture(scope="module")
 def sim(tmp_path_factory):

@@ -33,7 +33,7 @@ LOG_STATE = int(mujoco.mjtState.mjSTATE_TIME | mujoco.mjtState.mjSTATE_QPOS | mu
                 | mujoco.mjtState.mjSTATE_CTRL)  # Log.state's columns, in mj_getState's order
 FAULT_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
                   mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_CNSTRFULL,
-                  mujoco.mjtWarning.mjWARN_CONTACTFULL)
+                  mujoco.mjtWarning.mjWARN_CONTACTFULL, mujoco.mjtWarning.mjWARN_BADCTRL)
 
 
 @dataclass
@@ -514,7 +514,11 @@ class Simulation:
             self.stop_reason, self.stop_message = "controller_error", f"{type(exc).__name__}: {exc}"
         except Exception as exc:  # noqa: BLE001 - any other fault inside the loop: end the run, keep the log
             self.stop_reason, self.stop_message = "error", f"{type(exc).__name__}: {exc}"
-        self._derive_log()
+        try:
+            self._derive_log()
+        except KeyboardInterrupt:  # (an interrupt in these few ms: finish them, the run ends as interrupted)
+            self.stop_reason, self.stop_message = "interrupted", "interrupted by the user"
+            self._derive_log()
         self.wall_time = time.perf_counter() - t0  # (the derived columns included)
         if progress is not None:
             progress(d.time, o.duration, len(self.impacts), done=True)
@@ -525,6 +529,10 @@ class Simulation:
         rows gathered at each step: the stance measures (Support.measure_rows: slip, rotation, the
         measured wrench, CoP margin, friction ratio), the same for the wrench the controller needed,
         the switching surface z_sw, ż_sw (eq. 3), the stance, x_st and s_d(t)."""
+        with np.errstate(invalid="ignore", divide="ignore"):  # (a diverged run's NaN rows stay NaN, quietly)
+            self._derive_rows()
+
+    def _derive_rows(self) -> None:
         log, n = self.log, self.log.n
         if n == 0:
             return
