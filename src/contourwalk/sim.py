@@ -321,7 +321,7 @@ class Simulation:
             return True
         margins = affine[self._fault_rows]
         total = sum(margins)  # (Python's min skips a NaN that is not first; a sum keeps it)
-        return not (min(margins) >= 0.0 and total == total)
+        return not (min(margins) >= 0.0 and total < inf)
 
     def _check_faults(self) -> None:
         d, o = self.d, self.opts
