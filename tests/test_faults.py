@@ -100,6 +100,7 @@ def test_an_exception_in_the_controller_keeps_the_log(tmp_path, monkeypatch):
 def test_a_nan_torque_ends_the_run_at_that_step(tmp_path, monkeypatch):
     """MuJoCo zeroes a non-finite ctrl and warns (mjWARN_BADCTRL); the run ends there instead of
     walking on with zero torques until the robot falls."""
+    monkeypatch.chdir(tmp_path)  # (MuJoCo's warning handler appends to MUJOCO_LOG.TXT in the cwd)
     path = write(tmp_path / "s.yaml", scenario(**NO_PUSH))
     scn = load_scenario(path)
     from contourwalk.controllers.contouring import ContouringController

@@ -122,3 +122,22 @@ def test_no_backend_gives_a_one_line_hint():
     lines = res.stdout.strip().splitlines()
     assert len(lines) == 1, res.stdout + res.stderr
     assert "apt-get install" in lines[0] and "MUJOCO_GL" in lines[0]
+
+
+@pytest.mark.parametrize("camera", ["follow", "track"])
+def test_the_camera_frames_the_whole_robot(tmp_path, camera):
+    """The trunk (orange) is in every frame and touches no border (a camera that cut the trunk off
+    at the top, as the scene's "track" camera once did, fails)."""
+    b = Biped()
+    q, t, s_d = scripted_run(b)
+    path = tmp_path / f"{camera}.mp4"
+    render_or_skip(b.model, q, t, path, s_d_values=s_d, fps=10, width=320, height=240, camera=camera)
+    video = decode(path).astype(float)
+    r, g, bl = video[..., 0], video[..., 1], video[..., 2]
+    orange = (r > 170) & (g > 95) & (g < 180) & (bl < 70)  # (not the red contour strip: g, b ~ 75-90)
+    assert orange.sum(axis=(1, 2)).min() > 150, "the trunk is not in the frame"
+    edge = 3
+    border = np.concatenate([orange[:, :edge].reshape(len(video), -1), orange[:, -edge:].reshape(len(video), -1),
+                             orange[:, :, :edge].reshape(len(video), -1), orange[:, :, -edge:].reshape(len(video), -1)],
+                            axis=1)
+    assert border.sum() == 0, "the trunk reaches the edge of the frame: it is cut off"
