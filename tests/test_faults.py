@@ -118,6 +118,25 @@ def test_a_nan_torque_ends_the_run_at_that_step(tmp_path, monkeypatch):
     assert log["time"][-1] == pytest.approx(0.1, abs=2e-3)
 
 
+def test_contourwalk_run_leaves_no_mujoco_log_in_the_working_directory(tmp_path, monkeypatch):
+    """MuJoCo's warning (here: a NaN torque) is in summary.json and on the console, not in a
+    MUJOCO_LOG.TXT that MuJoCo's default handler would append to in the user's directory."""
+    from contourwalk.controllers.contouring import ContouringController
+
+    from contourwalk import cli
+
+    monkeypatch.chdir(tmp_path)
+    path = write(tmp_path / "s.yaml", scenario(**NO_PUSH))
+    orig = ContouringController.compute
+    monkeypatch.setattr(ContouringController, "compute",
+                        lambda self, t, data: orig(self, t, data) * (np.nan if t > 0.05 else 1.0))
+    code = cli.main(["run", "--config", str(path), "--out", str(tmp_path / "o"), "--duration", "0.2",
+                     "--no-video", "--no-figures", "--quiet"])
+    assert code == 1
+    assert json.loads((tmp_path / "o" / "summary.json").read_text())["stop_reason"] == "mujoco_warning"
+    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
+
+
 # ---------------------------------------------------------------------- the detectors, state by state
 @pytest.fixture(scope="module")
 def sim(tmp_path_factory):

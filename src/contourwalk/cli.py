@@ -43,9 +43,10 @@ def cmd_run(argv) -> int:
         from .render import configure_gl
 
         configure_gl()
-    from .runner import run_scenario
+    from .runner import no_mujoco_log_file, run_scenario
     from .scenario import default_scenario_path, load_scenario
 
+    no_mujoco_log_file()
     scn = load_scenario(a.config or default_scenario_path())
     res = run_scenario(scn, out_dir=a.out, video=False if a.no_video else (a.video or None),
                        duration=a.duration, progress=not a.quiet, figures=not a.no_figures)
@@ -96,7 +97,9 @@ def cmd_compare(argv) -> int:
     if a.duration is not None and not a.duration > 0:
         return _die(f"--duration: expected a positive number of seconds, got {a.duration}")
     from .compare import run_compare
+    from .runner import no_mujoco_log_file
 
+    no_mujoco_log_file()
     rep = run_compare(a.config, out_dir=a.out, duration=a.duration, progress=not a.quiet)
     w = rep["window"]
     for name, r in rep["controllers"].items():

@@ -10,6 +10,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+import mujoco
 import numpy as np
 
 from .analysis import summarize
@@ -96,6 +97,18 @@ class Progress:
         if done:
             self.stream.write("\n")
         self.stream.flush()
+
+
+def no_mujoco_log_file() -> None:
+    """MuJoCo's default log handler appends every warning to MUJOCO_LOG.TXT in the working directory.
+    The command-line tool and the sweep's workers report MuJoCo's warnings themselves (stop_reason,
+    summary.json) and MuJoCo still prints them: they leave no such file in the user's directory.
+    (MjLogConfig is MuJoCo 4's; an older MuJoCo keeps its default.)"""
+    cfg = getattr(mujoco, "MjLogConfig", None)
+    if cfg is not None:
+        c = cfg.get()
+        c.logto_file = False
+        c.set()
 
 
 def save_log(path: Path, sim: Simulation) -> None:

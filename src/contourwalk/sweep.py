@@ -276,9 +276,10 @@ def run_task(task: dict) -> dict:
     t0, c0 = time.perf_counter(), time.process_time()
     row = {"index": task.get("index"), **task.get("params", {}), "success": False}
     try:
-        from .runner import build_simulation
+        from .runner import build_simulation, no_mujoco_log_file
         from .scenario import scenario_from_dict
 
+        no_mujoco_log_file()
         scn = scenario_from_dict(task["scenario"], task.get("source"))
         sim = build_simulation(scn, task.get("duration"))
         sim.run()
