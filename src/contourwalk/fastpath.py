@@ -18,6 +18,7 @@ on seeded states); the fast path only arranges the work so that Python makes few
 
       A    = T [G; 0]                         = [J_st; J_y]
       linT = T [e_y, (G q̇; 1, 0, 0), (Gd q̇; 0, 1, 0)] = [[0; y], [J_st q̇; ẏ], [J̇_st q̇; drift]]
+           = T Wᵀ, with W's last two rows written by the product GG q̇ itself
 
   are two matrix products, and the PD law v = -Kp y - Kd ẏ is a third one on linT (which also
   gives the stance solve's right-hand side b = [-J̇_st q̇; v - drift]).
@@ -144,13 +145,16 @@ class FastLinearization:
         self.GG = np.zeros((2 * NG + 3, nv))
         self.G, self._G_ext, self.Gd = self.GG[:NG], self.GG[:NG + 3], self.GG[NG + 3:]
         self.G[Q9, biped.dof["trunk"]] = 1.0  # constant; MuJoCo never writes this row
-        self.w = np.zeros(2 * NG + 3)  # [G q̇; 0; Gd q̇]
-        # Wᵀ: columns [e_value, (G q̇; 1 at the ẏ term), (Gd q̇; 1 at the drift term)]
-        self.WT = np.zeros((NG + 3, 3))
-        self.WT[VALUE, 0] = self.WT[YDOT_TERM, 1] = self.WT[DRIFT_TERM, 2] = 1.0
-        self._WT_q = self.WT[:NG, 1:]
-        self._w_q = np.lib.stride_tricks.as_strided(self.w, shape=(NG, 2), strides=(8, 8 * (NG + 3)),
-                                                    writeable=False)  # [G q̇, Gd q̇] as columns
+        # W (3 x 25), rows [e_value, (G q̇; 1 at the ẏ term), (Gd q̇; 1 at the drift term)], row-major:
+        # its flat entries 25 ... 71 are [G q̇; 1, 0, 0; Gd q̇], which is what GG q̇ gives (GG's three
+        # zero rows land on the ẏ row's term columns), so the product is written into W directly and
+        # only the ẏ term's 1 is put back after it
+        self.W = np.zeros((3, NG + 3))
+        self.W[0, VALUE] = self.W[1, YDOT_TERM] = self.W[2, DRIFT_TERM] = 1.0
+        self._W_flat = self.W.reshape(-1)
+        self.w = self._W_flat[NG + 3:2 * (NG + 3) + NG]  # [G q̇; 0; Gd q̇], a view of W
+        self._ydot_one = NG + 3 + YDOT_TERM  # W[1, YDOT_TERM] in the flat view
+        self.WT = self.W.T
         # the table, per stance
         self.T = {s: _constant_table(s) for s in SIDES}
         self._T_flat = {s: self.T[s].reshape(-1) for s in SIDES}
@@ -251,6 +255,7 @@ class FastLinearization:
             mujoco.mj_jacDot(m, data, jp, jr, point, body)
         np.dot(self.GG, self._qvel, out=self.w)
         w = self.w.tolist()
+        self._W_flat[self._ydot_one] = 1.0
         xp = self._xp = self._site_xpos.tolist()
         T_flat, T_idx, T, P, th0, inv_span, i_hip_sw, i_hip_st, i_sole_sw, xmat_sw, fo = \
             self._per_stance[stance]
@@ -313,7 +318,6 @@ class FastLinearization:
             ps[0] - xh - phi[3], ps[1] - yh - phi[4], ps[2] - phi[5], zh - phi[6], nx, ny)
         T_flat[T_idx] = self._dyn
         np.dot(T, self._G_ext, out=self.A)
-        self._WT_q[:] = self._w_q
         np.dot(T, self.WT, out=self.linT)
         return self.y, self.ydot, self.J, self.drift
 
