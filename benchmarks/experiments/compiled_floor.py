@@ -27,7 +27,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-import bench_loop as bl  # noqa: E402
+import bench_loop as bl
 
 
 def main(argv=None) -> int:
