@@ -6,9 +6,11 @@ integration).  MuJoCo's contacts produce the touchdown; the loop detects it from
 contact force and then switches the stance (``Controller.set_stance``) and, with ``support: held``,
 the stance weld.  The paper's switching surface (z_sw = 0, ż_sw < 0, eq. 3) is logged beside it.
 
-Everything is logged into preallocated arrays; a fault (fall, divergence, MuJoCo warning,
-near-singular decoupling matrix, an exception) ends the run with a ``stop_reason`` and keeps the
-log up to that point.
+Everything is logged into preallocated arrays: per step the state (one ``mj_getState``), the
+controller's vectors (one copy) and one gather of what the log's other columns are computed from
+after the run, for all steps at once (``_derive_log``: stance measures, switching surface, ...).
+A fault (fall, divergence, MuJoCo warning, near-singular decoupling matrix, an exception) ends the
+run with a ``stop_reason`` and keeps the log up to that point, its derived columns included.
 """
 
 from __future__ import annotations
