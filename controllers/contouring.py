@@ -78,7 +78,6 @@ class ContouringController(Controller):
         self._pd_command = type(self).command is ContouringController.command
         self.reference = reference
         self.diagnostics = Diagnostics()
-        self._dg_fast = False  # the diagnostics hold the fast path's buffers (compute sets them once)
         self.check_condition_every = check_condition_every
         self._calls = 0
         self._bound = None
@@ -96,10 +95,8 @@ class ContouringController(Controller):
         v = fast.pd() if self._pd_command else self.command(t, y, yd)
         qacc, u, wrench = fast.solve(data, self.stance, v)  # eq. (12)
         dg = self.diagnostics  # (as _record, inline: this runs at every physics step)
-        if not self._dg_fast:  # y, ẏ, v, drift, J and the wrench are the fast path's fixed buffers
-            dg.y, dg.ydot, dg.v, dg.drift, dg.J, dg.wrench = y, yd, fast.v, drift, J, wrench
-            self._dg_fast = True
-        dg.qacc, dg.theta, dg.theta_dot = qacc, fast.theta, fast.theta_dot
+        dg.y, dg.ydot, dg.v, dg.drift, dg.J, dg.qacc, dg.wrench = y, yd, fast.v, drift, J, qacc, wrench
+        dg.theta, dg.theta_dot = fast.theta, fast.theta_dot
         self._calls += 1
         if self.check_condition_every and self._calls % self.check_condition_every == 0:
             dg.condition = fast.decoupling_condition()
@@ -118,7 +115,6 @@ class ContouringController(Controller):
 
     def _record(self, y, yd, v, drift, J, qacc, wrench, theta, theta_dot, u) -> np.ndarray:
         dg = self.diagnostics
-        self._dg_fast = False
         dg.y, dg.ydot, dg.v, dg.drift, dg.J = y, yd, v, drift, J
         dg.qacc, dg.wrench = qacc, wrench
         dg.theta, dg.theta_dot = theta, theta_dot

@@ -78,19 +78,26 @@ def test_singular_decoupling_when_the_gait_straightens_the_knee(tmp_path):
     assert log["q"][-1, knee] < 0.05  # nearly straight
 
 
-def test_an_exception_in_the_controller_keeps_the_log(tmp_path, monkeypatch):
-    path = write(tmp_path / "s.yaml", scenario(**NO_PUSH))
-    scn = load_scenario(path)
+def fail_after(monkeypatch, t_fail: float, fail) -> None:
+    """From t_fail on, the contouring controller's torques u become ``fail(u)`` (which may raise)."""
     from contourwalk.controllers.contouring import ContouringController
 
     orig = ContouringController.compute
 
-    def flaky(self, t, data):
-        if t > 0.1:
-            raise RuntimeError("sensor unplugged")
-        return orig(self, t, data)
+    def compute(self, t, data):
+        u = orig(self, t, data)
+        return fail(u) if t > t_fail else u
 
-    monkeypatch.setattr(ContouringController, "compute", flaky)
+    monkeypatch.setattr(ContouringController, "compute", compute)
+
+
+def test_an_exception_in_the_controller_keeps_the_log(tmp_path, monkeypatch):
+    scn = load_scenario(write(tmp_path / "s.yaml", scenario(**NO_PUSH)))
+
+    def unplugged(u):
+        raise RuntimeError("sensor unplugged")
+
+    fail_after(monkeypatch, 0.1, unplugged)
     res = run_scenario(scn, out_dir=tmp_path / "o", video=False, figures=False, progress=False, duration=0.5)
     summary, log = check_kept(res)
     assert summary["stop_reason"] == "error" and "sensor unplugged" in summary["stop_message"]
@@ -101,17 +108,8 @@ def test_a_nan_torque_ends_the_run_at_that_step(tmp_path, monkeypatch):
     """MuJoCo zeroes a non-finite ctrl and warns (mjWARN_BADCTRL); the run ends there instead of
     walking on with zero torques until the robot falls."""
     monkeypatch.chdir(tmp_path)  # (MuJoCo's warning handler appends to MUJOCO_LOG.TXT in the cwd)
-    path = write(tmp_path / "s.yaml", scenario(**NO_PUSH))
-    scn = load_scenario(path)
-    from contourwalk.controllers.contouring import ContouringController
-
-    orig = ContouringController.compute
-
-    def nan_after(self, t, data):
-        u = orig(self, t, data)
-        return u * np.nan if t > 0.1 else u
-
-    monkeypatch.setattr(ContouringController, "compute", nan_after)
+    scn = load_scenario(write(tmp_path / "s.yaml", scenario(**NO_PUSH)))
+    fail_after(monkeypatch, 0.1, lambda u: u * np.nan)
     res = run_scenario(scn, out_dir=tmp_path / "o", video=False, figures=False, progress=False, duration=0.5)
     summary, log = check_kept(res)
     assert summary["stop_reason"] == "mujoco_warning" and "BADCTRL" in summary["stop_message"]
@@ -121,15 +119,11 @@ def test_a_nan_torque_ends_the_run_at_that_step(tmp_path, monkeypatch):
 def test_contourwalk_run_leaves_no_mujoco_log_in_the_working_directory(tmp_path, monkeypatch):
     """MuJoCo's warning (here: a NaN torque) is in summary.json and on the console, not in a
     MUJOCO_LOG.TXT that MuJoCo's default handler would append to in the user's directory."""
-    from contourwalk.controllers.contouring import ContouringController
-
     from contourwalk import cli
 
     monkeypatch.chdir(tmp_path)
     path = write(tmp_path / "s.yaml", scenario(**NO_PUSH))
-    orig = ContouringController.compute
-    monkeypatch.setattr(ContouringController, "compute",
-                        lambda self, t, data: orig(self, t, data) * (np.nan if t > 0.05 else 1.0))
+    fail_after(monkeypatch, 0.05, lambda u: u * np.nan)
     code = cli.main(["run", "--config", str(path), "--out", str(tmp_path / "o"), "--duration", "0.2",
                      "--no-video", "--no-figures", "--quiet"])
     assert code == 1

@@ -35,7 +35,8 @@ static int lu_solve(double* A, double* b, int n) {  /* in place, partial pivotin
     if (p != c) { for (int j = 0; j < n; j++) { double t = A[c*n+j]; A[c*n+j] = A[p*n+j]; A[p*n+j] = t; }
                   double t = b[c]; b[c] = b[p]; b[p] = t; }
     for (int r = c+1; r < n; r++) { double f = A[r*n+c] / A[c*n+c]; A[r*n+c] = f;
-      for (int j = c+1; j < n; j++) A[r*n+j] -= f * A[c*n+j]; b[r] -= f * b[c]; }
+      for (int j = c+1; j < n; j++) A[r*n+j] -= f * A[c*n+j];
+      b[r] -= f * b[c]; }
   }
   for (int r = n-1; r >= 0; r--) { double s = b[r]; for (int j = r+1; j < n; j++) s -= A[r*n+j] * b[j]; b[r] = s / A[r*n+r]; }
   return 0;
@@ -43,7 +44,6 @@ static int lu_solve(double* A, double* b, int n) {  /* in place, partial pivotin
 
 int main(int argc, char** argv) {
   if (argc < 5) { fprintf(stderr, "usage: compiled_floor model.mjb run.bin mode reps\n"); return 2; }
-  char err[1000];
   mjModel* m = mj_loadModel(argv[1], NULL);
   if (!m) { fprintf(stderr, "cannot load %s\n", argv[1]); return 2; }
   FILE* f = fopen(argv[2], "rb");
@@ -114,6 +114,5 @@ int main(int argc, char** argv) {
   }
   printf("%.3f %.6g %.9g\n", best * 1e6, sink, d->qpos[0]);
   mj_deleteData(d); mj_deleteModel(m);
-  (void)err;
   return 0;
 }

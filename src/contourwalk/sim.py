@@ -234,12 +234,19 @@ class Simulation:
         c = g.cols
         self._raw = np.zeros((nsteps, g.size + 1))
         self._raw[:, -1] = 1.0  # the constant column of the affine map
-        one = g.size
+        one = g.size  # the row's constant column
         rows = []
-        for s in SIDES:  # the sole's height z_sw (eq. 3)
+
+        def row(coefs: dict[int, float], const: float = 0.0) -> None:
+            """One affine row: sum of coef * gathered[col], plus const."""
             r = np.zeros(g.size + 1)
-            r[c[f"sole_{s}"].start + 2] = 1.0
+            for col, coef in coefs.items():
+                r[col] = coef
+            r[one] = const
             rows.append(r)
+
+        for s in SIDES:  # the sole's height z_sw (eq. 3)
+            row({c[f"sole_{s}"].start + 2: 1.0})
         # the lowest corner of a box foot is above the floor: no contact is possible (MuJoCo keeps a
         # contact from a distance below the pair's margin); else the loop sums the contact forces
         fz = float(d.geom_xpos[b.floor_geom][2])
@@ -249,37 +256,26 @@ class Simulation:
             margin = max(float(m.geom_margin[g_id]), float(m.geom_margin[b.floor_geom]))
             box = m.geom_type[g_id] == mujoco.mjtGeom.mjGEOM_BOX and flat
             for eps in np.array(np.meshgrid([-1, 1], [-1, 1], [-1, 1])).reshape(3, -1).T:
-                r = np.zeros(g.size + 1)
-                if box:
-                    r[c[f"gz_{s}"].start] = 1.0
-                    r[c[f"gR_{s}"]] = eps * m.geom_size[g_id]
-                    r[one] = -(fz + margin + 1e-9)
+                if box:  # z of the corner eps * half sizes: z_c + sum_j R[2, j] eps_j h_j
+                    corner = {c[f"gz_{s}"].start: 1.0}
+                    corner.update(zip(range(c[f"gR_{s}"].start, c[f"gR_{s}"].stop), eps * m.geom_size[g_id]))
+                    row(corner, -(fz + margin + 1e-9))
                 else:
-                    r[one] = -1.0  # (not a box on a horizontal floor: always sum the forces)
-                rows.append(r)
+                    row({}, -1.0)  # (not a box on a horizontal floor: always sum the forces)
         self._corner_rows = {s: slice(2 + 8 * i, 10 + 8 * i) for i, s in enumerate(SIDES)}
         self._zrow = {s: i for i, s in enumerate(SIDES)}
         # fault margins: arccos(z) > fall_tilt  <=>  z < cos(fall_tilt); the margin keeps the test safe
         cos_tilt = float(np.cos(o.fall_tilt)) + 1e-12 if o.fall_tilt < np.pi else -np.inf
         fault_start = len(rows)
-
-        def row(col, coef, const):
-            r = np.zeros(g.size + 1)
-            r[col] = coef
-            r[one] = const
-            rows.append(r)
-
-        row(c["pelvis_z"].start, 1.0, -o.fall_height)
+        row({c["pelvis_z"].start: 1.0}, -o.fall_height)
         if np.isfinite(cos_tilt):
-            row(c["trunk_zz"].start, 1.0, -cos_tilt)
+            row({c["trunk_zz"].start: 1.0}, -cos_tilt)
         for k in range(2):
-            row(c["hip_z"].start + k, 1.0, -0.3)
+            row({c["hip_z"].start + k: 1.0}, -0.3)
         for k, gid in enumerate(caps):  # a capsule's lower end z - |cos| h, as two linear margins z -/+ h cos
             h = float(self.m.geom_size[gid, 1])
             for sign in (-1.0, 1.0):
-                r = np.zeros(g.size + 1)
-                r[c["caps_z"].start + k], r[c["caps_zz"].start + k] = 1.0, sign * h
-                rows.append(r)
+                row({c["caps_z"].start + k: 1.0, c["caps_zz"].start + k: sign * h})
         self._fault_rows = slice(fault_start, len(rows))
         self._W = np.array(rows)
         self._affine = np.zeros(len(rows))
