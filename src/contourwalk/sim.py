@@ -88,6 +88,13 @@ class Impact:
         return float(np.linalg.norm(self.qvel_post_mujoco - self.qvel_post_analytic) / max(den, 1e-12))
 
 
+def sole_zdot(cvel, sole, com):
+    """Vertical velocity (m/s) of a sole point p on a foot whose cvel = [ω; v_c] is given at the root's
+    subtree com c: v = v_c + ω × (p - c), as mj_objectVelocity; one row or one per step (last axis)."""
+    return (cvel[..., 5] + cvel[..., 0] * (sole[..., 1] - com[..., 1])
+            - cvel[..., 1] * (sole[..., 0] - com[..., 0]))
+
+
 class Log:
     """Preallocated per-step arrays (one row per physics step).
 
@@ -366,14 +373,10 @@ class Simulation:
         return f
 
     def _swing_zdot(self, row: np.ndarray, swing: str) -> float:
-        """ż_sw of the switching surface (eq. 3) from a gathered row: the sole point's vertical
-        velocity, v = v_c + ω × (p - c) with the foot's cvel = [ω; v_c] at the root's subtree com c
-        (as mj_objectVelocity); _derive_log computes the same for every step."""
+        """ż_sw of the switching surface (eq. 3) from a gathered row (_derive_log computes the same
+        for every step)."""
         c = self._gather.cols
-        wx, wy, _, _, _, vz = row[c[f"cvel_{swing}"]].tolist()
-        px, py, _ = row[c[f"sole_{swing}"]].tolist()
-        cx, cy, _ = row[c[f"com_{swing}"]].tolist()
-        return vz + wx * (py - cy) - wy * (px - cx)
+        return float(sole_zdot(row[c[f"cvel_{swing}"]], row[c[f"sole_{swing}"]], row[c[f"com_{swing}"]]))
 
     # ------------------------------------------------------------------ loop
     def run(self, progress=None, probe=None) -> Simulation:
@@ -551,16 +554,17 @@ class Simulation:
             return np.where(st, raw[:, c[f"{name}_R"]], raw[:, c[f"{name}_L"]])
 
         sup = self.support
+        mat = stance_foot("mat")
         meas = sup.measure_rows(side, stance_foot("cfrc"), stance_foot("com"), stance_foot("sole"),
-                                stance_foot("pos"), stance_foot("quat"), stance_foot("mat"), landing_pos, landing_quat)
+                                stance_foot("pos"), stance_foot("quat"), mat, landing_pos, landing_quat)
         log.wrench[:n] = meas["wrench"]
         for name in ("slip", "rotation", "cop_margin", "friction_ratio"):
             getattr(log, name)[:n] = meas[name]
         log.cop_margin_needed[:n], log.friction_ratio_needed[:n] = sup.cop_friction_rows(
-            side, stance_foot("mat"), log.wrench_needed[:n])
-        sole, vel, com = swing_foot("sole"), swing_foot("cvel"), swing_foot("com")
+            side, mat, log.wrench_needed[:n])
+        sole = swing_foot("sole")
         log.z_sw[:n] = sole[:, 2]
-        log.zdot_sw[:n] = vel[:, 5] + vel[:, 0] * (sole[:, 1] - com[:, 1]) - vel[:, 1] * (sole[:, 0] - com[:, 0])
+        log.zdot_sw[:n] = sole_zdot(swing_foot("cvel"), sole, swing_foot("com"))
         log.s_d[:n] = [self.s_d(t) for t in log.t[:n].tolist()]
 
     def _arrested(self, imp: Impact) -> bool:
