@@ -18,6 +18,7 @@ robot:
   foot_width: 0.12
   foot_thickness: 0.02
   foot_inset: 0.0
+  foot_forward: 0.0
   foot_mass: 0.3
   timestep: 0.001
   contact_solref: [0.002, 2.5]

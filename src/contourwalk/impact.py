@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
+from . import foot
 from .coords import paper_q, q11_dofs
 from .kinematics import Kinematics
 from .model import Biped, other
@@ -53,26 +54,14 @@ class ImpactResult:
 
 
 def sole_corners(biped: Biped, side: str) -> np.ndarray:
-    """The four sole corners of foot ``side`` in its body frame (4, 3), m."""
-    p = biped.params
-    sgn = 1.0 if side == "L" else -1.0
-    cy = -sgn * p.foot_inset
-    hx, hy = p.foot_length / 2, p.foot_width / 2
-    z = -p.foot_thickness
-    return np.array([[sx * hx, cy + sy * hy, z] for sx in (-1, 1) for sy in (-1, 1)])
+    """The four sole corners of foot ``side`` in its body frame (4, 3), m (:func:`foot.sole_corners`)."""
+    return foot.sole_corners(biped.params, side)
 
 
 def cop_margin(biped: Biped, side: str, cop: np.ndarray) -> float:
     """Signed distance (m) of a centre of pressure (sole frame, relative to the sole site) to the
-    sole rectangle's boundary: positive inside, negative outside."""
-    p = biped.params
-    sgn = 1.0 if side == "L" else -1.0
-    cx, cy = cop[0], cop[1] + sgn * p.foot_inset
-    hx, hy = p.foot_length / 2, p.foot_width / 2
-    dx, dy = hx - abs(cx), hy - abs(cy)
-    if dx >= 0 and dy >= 0:
-        return float(min(dx, dy))
-    return -float(np.hypot(min(dx, 0.0), min(dy, 0.0)))
+    sole rectangle's boundary: positive inside, negative outside (:func:`foot.cop_margin`)."""
+    return foot.cop_margin(biped.params, side, cop)
 
 
 def rigid_impact(biped: Biped, data: mujoco.MjData, landing: str, mu: float | None = None,
@@ -103,7 +92,7 @@ def rigid_impact(biped: Biped, data: mujoco.MjData, landing: str, mu: float | No
     res.normal_impulse = float(F[2])
     res.friction_ratio = float(np.hypot(F[0], F[1]) / F[2]) if F[2] > 0 else np.inf
     if F[2] > 0:
-        res.cop = np.array([-Tq[1] / F[2], Tq[0] / F[2]])
+        res.cop = foot.cop_from_wrench(F, Tq)
     res.cop_margin = cop_margin(biped, landing, res.cop) if F[2] > 0 else -np.inf
     old = other(landing)
     Jold = np.zeros((3, m.nv))

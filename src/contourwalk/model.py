@@ -48,6 +48,7 @@ class ModelParams:
     foot_width: float = 0.12  # sole width along the foot's y axis
     foot_thickness: float = 0.02  # ankle joint height above the sole
     foot_inset: float = 0.0  # lateral shift of the sole's centre towards the midline
+    foot_forward: float = 0.0  # the sole's centre forward of the ankle along the foot's x axis
     foot_mass: float = 0.3
     # timestep and contact parameters: chosen from `contourwalk impact-check` (docs/impact.md)
     timestep: float = 0.001
@@ -72,6 +73,9 @@ class ModelParams:
             raise ConfigError(source, "model.timestep", f"expected at most 0.005 s, got {self.timestep}")
         if not (0 <= self.foot_inset < 0.5 * PAPER["w"] + 0.5 * self.foot_width):
             raise ConfigError(source, "model.foot_inset", "expected 0 <= inset < w/2 + foot_width/2")
+        if not (isinstance(self.foot_forward, (int, float)) and 0 <= self.foot_forward <= 0.05):
+            raise ConfigError(source, "model.foot_forward", f"expected 0 <= foot_forward <= 0.05 m, "
+                              f"got {self.foot_forward!r}")
         for name in ("contact_solref", "weld_solref"):
             v = getattr(self, name)
             if len(v) != 2 or not all(np.isfinite(v)):
@@ -104,13 +108,13 @@ def build_spec(params: ModelParams) -> mujoco.MjSpec:
     for side, sgn in (("L", 1.0), ("R", -1.0)):
         g = spec.geom(f"foot_{side}")
         g.size = [p.foot_length / 2, p.foot_width / 2, p.foot_thickness / 2]
-        g.pos = [0.0, -sgn * p.foot_inset, -p.foot_thickness / 2]
+        g.pos = [p.foot_forward, -sgn * p.foot_inset, -p.foot_thickness / 2]
         g.friction = [p.friction, 0.02, 0.001]
         g.solref = list(p.contact_solref)
         g.solimp = list(p.contact_solimp)
         b = spec.body(f"foot_{side}")
         b.mass = p.foot_mass
-        b.ipos = [0.0, -sgn * p.foot_inset, -p.foot_thickness / 2]
+        b.ipos = [p.foot_forward, -sgn * p.foot_inset, -p.foot_thickness / 2]
         # solid-box inertia of the foot about its centre
         a, bw, c = p.foot_length, p.foot_width, p.foot_thickness
         b.inertia = [p.foot_mass / 12 * (bw**2 + c**2), p.foot_mass / 12 * (a**2 + c**2),

@@ -41,8 +41,8 @@ if not SCENARIO_DIR.exists():
 
 ERROR_KEYS = ("position", "contour", "q9", "theta_rh", "theta_ph", "x_h2sw", "y_h2sw", "z_sw", "z_h",
               "swing_nx", "swing_ny")
-_MODEL_NUMBERS = ("foot_length", "foot_width", "foot_thickness", "foot_inset", "foot_mass", "timestep",
-                  "friction", "mass_scale", "gravity")
+_MODEL_NUMBERS = ("foot_length", "foot_width", "foot_thickness", "foot_inset", "foot_forward", "foot_mass",
+                  "timestep", "friction", "mass_scale", "gravity")
 MIN_TIMESTEP = 5e-5  # s: below this a run of seconds takes hours
 MAX_PUSH = 1e4  # N: a push beyond this is a typo, not an experiment
 _MODEL_LISTS = {"contact_solref": 2, "contact_solimp": None, "weld_solref": 2, "weld_solimp": None}
@@ -104,7 +104,8 @@ def parse_model(k: Keys, base: ModelParams | None = None) -> ModelParams:
     kw = {}
     for name in _MODEL_NUMBERS:
         if k.has(name):
-            kw[name] = k.number(name, positive=name not in ("foot_inset",), nonneg=name == "foot_inset",
+            offset = name in ("foot_inset", "foot_forward")
+            kw[name] = k.number(name, positive=not offset, nonneg=offset,
                                 lo=MIN_TIMESTEP if name == "timestep" else None)
     for name, n in _MODEL_LISTS.items():
         if k.has(name):

@@ -18,7 +18,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from .impact import cop_margin
+from .foot import cop_from_wrench, cop_margin
 from .model import SIDES, Biped
 
 SUPPORT_MODES = ("held", "contact")
@@ -97,8 +97,8 @@ class Support:
         R = data.xmat[fb].reshape(3, 3)
         Fl, Tl = R.T @ F, R.T @ tau
         if Fl[2] > self.min_normal:
-            cop = np.array([-Tl[1] / Fl[2], Tl[0] / Fl[2]])
-            margin = cop_margin(b, side, cop)
+            cop = cop_from_wrench(Fl, Tl)
+            margin = cop_margin(b.params, side, cop)
             fr = float(np.hypot(Fl[0], Fl[1]) / Fl[2])
         else:
             cop, margin, fr = np.array([np.nan, np.nan]), np.nan, np.nan
@@ -129,19 +129,13 @@ class Support:
     def cop_friction_rows(self, side: np.ndarray, mat: np.ndarray, wrench: np.ndarray):
         """(cop_margin, friction_ratio) of ground wrenches [F; T about the sole point] (world axes,
         one row per step) on the foot ``side`` (0 = L, 1 = R) with rotation ``mat`` (row-major 9):
-        as impact.cop_margin of cop = (-T_y, T_x) / F_z in the foot's frame, NaN where the normal
+        as foot.cop_margin of foot.cop_from_wrench in the foot's frame, NaN where the normal
         force is at most ``min_normal``."""
         R = mat.reshape(-1, 3, 3)
         Fl = np.einsum("nji,nj->ni", R, wrench[:, :3])  # Rᵀ F
         Tl = np.einsum("nji,nj->ni", R, wrench[:, 3:])
-        p = self.biped.params
-        hx, hy = p.foot_length / 2, p.foot_width / 2
-        shift = np.where(side == 0, 1.0, -1.0) * p.foot_inset
         ok = Fl[:, 2] > self.min_normal
         with np.errstate(divide="ignore", invalid="ignore"):
-            dx = hx - np.abs(-Tl[:, 1] / Fl[:, 2])
-            dy = hy - np.abs(Tl[:, 0] / Fl[:, 2] + shift)
-            inside = (dx >= 0) & (dy >= 0)
-            margin = np.where(inside, np.minimum(dx, dy), -np.hypot(np.minimum(dx, 0.0), np.minimum(dy, 0.0)))
+            margin = cop_margin(self.biped.params, side, cop_from_wrench(Fl, Tl))
             friction = np.hypot(Fl[:, 0], Fl[:, 1]) / Fl[:, 2]
         return np.where(ok, margin, NAN), np.where(ok, friction, NAN)
