@@ -117,6 +117,7 @@ def test_derived_log_equals_reference_measures(support):
             if Fl[2] > sup.min_normal else (np.nan, np.nan)
         ref.append({"slip": r["slip"], "rotation": r["rotation"], "cop_margin": r["cop_margin"],
                     "friction_ratio": r["friction_ratio"], "wrench": r["wrench"],
+                    "weld_wrench": r["weld_wrench"],
                     "cop_margin_needed": need[0], "friction_ratio_needed": need[1],
                     "z_sw": d.site_xpos[sim.plant.sole[sw]][2], "zdot_sw": (jac @ sim.log.qvel[i])[2],
                     "swing_force": sup.foot_contact_normal(d, sw), "stance": STANCE_CODE[st],
@@ -194,8 +195,14 @@ def test_closed_loop_fast_equals_reference():
         logs.append(sim.log.arrays())
     fast, ref = logs
     assert fast.keys() == ref.keys()
-    for name in ("qpos", "qvel", "u", "y", "ydot", "v", "theta", "wrench", "z_sw", "swing_force"):
+    for name in ("qpos", "qvel", "u", "y", "ydot", "v", "theta", "z_sw", "swing_force"):
         assert np.allclose(fast[name], ref[name], rtol=1e-7, atol=1e-9), name
+    # the stance foot's total wrench as tightly; its split between the contacts and the weld is
+    # MuJoCo's solver's, to its tolerance: 1e-9 of the wrench's scale (2 kN)
+    total = {k: log["wrench"] + log["weld_wrench"] for k, log in (("fast", fast), ("ref", ref))}
+    assert np.allclose(total["fast"], total["ref"], rtol=1e-7, atol=1e-9)
+    scale = np.max(np.abs(ref["wrench"]))
+    assert np.allclose(fast["wrench"], ref["wrench"], rtol=1e-7, atol=1e-9 * scale)
     assert np.array_equal(fast["stance"], ref["stance"])
 
 

@@ -120,5 +120,13 @@ def summarize(log: dict, impacts: list, *, scenario: str, support: str, stop_rea
     fr = log["friction_ratio"][np.isfinite(log["friction_ratio"])]
     out["friction_ratio_max"] = float(np.max(fr)) if len(fr) else None
     out["friction_ratio_p99"] = float(np.percentile(fr, 99)) if len(fr) else None
+    if "weld_wrench" in log:  # held support: what the weld adds to the contacts (zero without a weld)
+        ww = log["weld_wrench"]
+        moment = np.linalg.norm(ww[:, 3:], axis=1)  # N·m about the sole point
+        out["weld_moment_median"] = float(np.median(moment))
+        out["weld_moment_max"] = float(np.max(moment))
+        out["weld_force_z_min"] = float(np.min(ww[:, 2]))  # N; negative: the weld pulls the foot down
+        out["weld_force_z_max"] = float(np.max(ww[:, 2]))
+        out["weld_pull_down_100N_fraction"] = float(np.mean(ww[:, 2] < -100.0))
     out["torque_max"] = float(np.max(np.abs(log["u"])))
     return out

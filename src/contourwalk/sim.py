@@ -123,7 +123,7 @@ class Log:
         # the first "|" are filled with one concatenate, in this order (Log.n_concat of them), ydd in
         # place, the measured wrench after the run (Simulation._derive_log)
         widths = (("y", ny), ("ydot", ny), ("v", ny), ("qacc", nv), ("wrench_needed", 6), ("ydd", ny),
-                  ("wrench", 6))
+                  ("wrench", 6), ("weld_wrench", 6))
         self.vectors = np.zeros((n, sum(w for _, w in widths)))
         self.n_concat = 3 * ny + nv + 6
         cols, col = {}, 0
@@ -139,7 +139,8 @@ class Log:
         self.ydd = cols["ydd"]  # ÿ from MuJoCo's qacc: J q̈ + drift
         self.stance = np.zeros(n, dtype=np.int8)
         self.s_d = self.scalars[:, k + 2:]
-        self.wrench = cols["wrench"]  # ground wrench on the stance foot [F; τ about sole point]
+        self.wrench = cols["wrench"]  # the ground contacts' wrench on the stance foot [F; τ about sole point]
+        self.weld_wrench = cols["weld_wrench"]  # the weld's wrench on it (held support; else 0)
         for j, name in enumerate(self.SCALARS[:-1]):
             setattr(self, name, self.scalars[:, j])
         self.x_st = self.scalars[:, k:k + 2]
@@ -401,12 +402,12 @@ class Simulation:
         rne_post = mujoco.mj_rnePostConstraint
         compute, controller_data = self.ctrl.compute, self._controller_data
         own_data = self._sensor is not None  # else the controller reads d itself
-        contact_normal = self.support.foot_contact_normal
+        contact_normal, stance_wrench = self.support.foot_contact_normal, self.support.contact_wrench
         gather, W, affine = self._gather, self._W, self._affine
         swing_zdot, faults_possible = self._swing_zdot, self._faults_possible
         pushes, concat, dot = self._pushes, np.concatenate, np.dot
         state_rows, vector_rows, raw_rows = log.state, log.vectors, self._raw
-        log_qvel, log_ydd, log_theta, log_fsw = log.qvel, log.ydd, log.theta, log.swing_force
+        log_qvel, log_ydd, log_theta, log_fsw, log_wrench = log.qvel, log.ydd, log.theta, log.swing_force, log.wrench
         n_concat, n_raw = log.n_concat, gather.size
         condition_max, touchdown_force, force_min = o.condition_max, o.touchdown_force, o.contact_force_min
         min_fraction = o.min_step_fraction
@@ -440,7 +441,8 @@ class Simulation:
                 # ---- log the step.  After mj_step2 MjData still holds the kinematics and velocities
                 # of the step's start (mj_step2 integrates qpos, qvel only) and this step's contact
                 # and constraint forces: one gather takes what the log's derived columns need
-                rne_post(m, d)  # cfrc_ext: the ground wrench on the stance foot
+                rne_post(m, d)  # cfrc_ext: contacts + weld on the stance foot
+                stance_wrench(d, stance, log_wrench[i])  # the contacts' part
                 row = raw_rows[i]
                 gather(row[:n_raw])
                 aff = dot(W, row, out=affine).tolist()
@@ -555,10 +557,9 @@ class Simulation:
 
         sup = self.support
         mat = stance_foot("mat")
-        meas = sup.measure_rows(side, stance_foot("cfrc"), stance_foot("com"), stance_foot("sole"),
+        meas = sup.measure_rows(side, log.wrench[:n], stance_foot("cfrc"), stance_foot("com"), stance_foot("sole"),
                                 stance_foot("pos"), stance_foot("quat"), mat, landing_pos, landing_quat)
-        log.wrench[:n] = meas["wrench"]
-        for name in ("slip", "rotation", "cop_margin", "friction_ratio"):
+        for name in ("slip", "rotation", "cop_margin", "friction_ratio", "weld_wrench"):
             getattr(log, name)[:n] = meas[name]
         log.cop_margin_needed[:n], log.friction_ratio_needed[:n] = sup.cop_friction_rows(
             side, mat, log.wrench_needed[:n])

@@ -6,11 +6,12 @@ landing foot's slowest moment) a weld to a mocap anchor placed at the foot's lan
 switched on through ``d.eq_active``; it is released at the next touchdown.
 ``contact``: contacts alone.
 
-In both, :meth:`Support.measure` gives the stance foot's slip (m) and rotation (rad) since landing
-and the ground wrench on it (contacts + weld, from ``cfrc_ext`` after mj_rnePostConstraint),
-its centre of pressure relative to the sole rectangle (``cop_margin``, m, negative outside) and
-its friction ratio |F_xy| / F_z; :meth:`Support.measure_rows` computes the same for every step of a
-run at once, from the rows the loop gathered (the log's columns).
+In both, :meth:`Support.measure` gives the stance foot's slip (m) and rotation (rad) since landing,
+the ground's contact wrench on it (the foot-floor contacts alone, :meth:`Support.contact_wrench`) and
+the weld's (the rest of ``cfrc_ext`` after mj_rnePostConstraint: zero without a weld), and the
+contact wrench's centre of pressure relative to the sole rectangle (``cop_margin``, m, negative
+outside) and friction ratio |F_xy| / F_z; :meth:`Support.measure_rows` computes the same for every
+step of a run at once (the log's columns).
 """
 
 from __future__ import annotations
@@ -81,21 +82,58 @@ class Support:
                 total += f[0]
         return total
 
-    def measure(self, data: mujoco.MjData, side: str) -> dict:
-        """Slip, rotation, ground wrench, centre-of-pressure margin and friction ratio of the stance
-        foot.  Calls mj_rnePostConstraint (after mj_step the state's constraint forces are current)."""
+    def contact_wrench(self, data: mujoco.MjData, side: str, out: np.ndarray | None = None) -> np.ndarray:
+        """The ground contacts' wrench on foot ``side``: [F (N); τ (N·m) about its sole point], world
+        axes, the sum of mj_contactForce over the foot's contacts (valid after mj_step / mj_forward)."""
+        out = np.zeros(6) if out is None else out
+        out[:] = 0.0
+        if data.ncon == 0:
+            return out
+        c = data.contact
+        g = self.biped.foot_geom[side]
+        m, f = self.biped.model, self._contact_force
+        px, py, pz = data.site_xpos[self.biped.sole[side]].tolist()
+        Fx = Fy = Fz = Tx = Ty = Tz = 0.0
+        for i, (g1, g2) in enumerate(c.geom.tolist()):
+            if g1 != g and g2 != g:
+                continue
+            mujoco.mj_contactForce(m, data, i, f)  # contact frame: [normal, t1, t2; torques]
+            s = 1.0 if g2 == g else -1.0  # the force acts on geom2, its opposite on geom1
+            n0, n1, n2, a0, a1, a2, b0, b1, b2 = c.frame[i].tolist()  # rows: normal, t1, t2 (world)
+            f0, f1, f2, t0, t1, t2 = f.tolist()
+            fx = s * (n0 * f0 + a0 * f1 + b0 * f2)
+            fy = s * (n1 * f0 + a1 * f1 + b1 * f2)
+            fz = s * (n2 * f0 + a2 * f1 + b2 * f2)
+            rx, ry, rz = (v - p for v, p in zip(c.pos[i].tolist(), (px, py, pz)))
+            Fx, Fy, Fz = Fx + fx, Fy + fy, Fz + fz
+            Tx += s * (n0 * t0 + a0 * t1 + b0 * t2) + ry * fz - rz * fy
+            Ty += s * (n1 * t0 + a1 * t1 + b1 * t2) + rz * fx - rx * fz
+            Tz += s * (n2 * t0 + a2 * t1 + b2 * t2) + rx * fy - ry * fx
+        out[:] = (Fx, Fy, Fz, Tx, Ty, Tz)
+        return out
+
+    def total_wrench(self, data: mujoco.MjData, side: str) -> np.ndarray:
+        """Every external wrench on foot ``side`` (contacts + weld, from ``cfrc_ext``; calls
+        mj_rnePostConstraint): [F; τ about its sole point], world axes."""
         b, m = self.biped, self.biped.model
         mujoco.mj_rnePostConstraint(m, data)
         fb = b.foot[side]
         cf = data.cfrc_ext[fb]  # [torque about subtree com of the root; force]
         c = data.subtree_com[m.body_rootid[fb]]
         p = data.site_xpos[b.sole[side]]
-        F = cf[3:]
-        tau = cf[:3] + np.cross(c - p, F)
+        return np.concatenate([cf[3:], cf[:3] + np.cross(c - p, cf[3:])])
+
+    def measure(self, data: mujoco.MjData, side: str) -> dict:
+        """Slip, rotation, the contact and weld wrenches, and the contact wrench's centre-of-pressure
+        margin and friction ratio, of the stance foot (after mj_step the constraint forces are current)."""
+        b = self.biped
+        total = self.total_wrench(data, side)
+        wrench = self.contact_wrench(data, side)
+        fb = b.foot[side]
         slip = float(np.linalg.norm((data.xpos[fb] - self.landing_pos[side])[:2]))
         rot = _quat_angle(data.xquat[fb], self.landing_quat[side])
         R = data.xmat[fb].reshape(3, 3)
-        Fl, Tl = R.T @ F, R.T @ tau
+        Fl, Tl = R.T @ wrench[:3], R.T @ wrench[3:]
         if Fl[2] > self.min_normal:
             cop = cop_from_wrench(Fl, Tl)
             margin = cop_margin(b.params, side, cop)
@@ -103,28 +141,28 @@ class Support:
         else:
             cop, margin, fr = np.array([np.nan, np.nan]), np.nan, np.nan
         return {"slip": slip, "rotation": rot, "cop": cop, "cop_margin": margin, "friction_ratio": fr,
-                "normal_force": float(Fl[2]), "wrench": np.concatenate([F, tau])}
+                "normal_force": float(Fl[2]), "wrench": wrench, "weld_wrench": total - wrench}
 
     # -------------------------------------------------------------- the log's measures, per row
-    def measure_rows(self, side: np.ndarray, cfrc: np.ndarray, com: np.ndarray, sole: np.ndarray,
-                     pos: np.ndarray, quat: np.ndarray, mat: np.ndarray, landing_pos: np.ndarray,
-                     landing_quat: np.ndarray) -> dict[str, np.ndarray]:
-        """:meth:`measure` for many steps at once (the loop's log, derived after the run from the
-        rows it gathered): each argument holds one row per step, of the stance foot ``side``
-        (0 = L, 1 = R): its ``cfrc_ext`` after mj_rnePostConstraint, the subtree com of its root,
-        the sole point, the foot's position, quaternion and rotation (row-major 9), and the
-        landing pose it is measured from.  Returns slip (m), rotation (rad), cop_margin (m),
-        friction_ratio and the wrench [F; T about the sole point] (n, 6), world axes; the same
-        numbers as :meth:`measure` to rounding."""
+    def measure_rows(self, side: np.ndarray, wrench: np.ndarray, cfrc: np.ndarray, com: np.ndarray,
+                     sole: np.ndarray, pos: np.ndarray, quat: np.ndarray, mat: np.ndarray,
+                     landing_pos: np.ndarray, landing_quat: np.ndarray) -> dict[str, np.ndarray]:
+        """:meth:`measure` for many steps at once (the loop's log, derived after the run): each
+        argument holds one row per step, of the stance foot ``side`` (0 = L, 1 = R): its contact
+        wrench (:meth:`contact_wrench`), its ``cfrc_ext`` after mj_rnePostConstraint, the subtree com
+        of its root, the sole point, the foot's position, quaternion and rotation (row-major 9), and
+        the landing pose.  Returns slip (m), rotation (rad), cop_margin (m) and friction_ratio of the
+        contact wrench, and the weld's wrench (n, 6; total minus contact), the same numbers as
+        :meth:`measure` to rounding."""
         F = cfrc[:, 3:]
         T = cfrc[:, :3] + np.cross(com - sole, F)  # torque about the root's subtree com moved to the sole
-        wrench = np.concatenate([F, T], axis=1)
+        weld = np.concatenate([F, T], axis=1) - wrench
         slip = np.hypot(pos[:, 0] - landing_pos[:, 0], pos[:, 1] - landing_pos[:, 1])
         sign = np.where(np.einsum("ij,ij->i", quat, landing_quat) >= 0.0, 1.0, -1.0)[:, None]
         rotation = 4.0 * np.arcsin(np.minimum(1.0, 0.5 * np.linalg.norm(quat - sign * landing_quat, axis=1)))
         margin, friction = self.cop_friction_rows(side, mat, wrench)
         return {"slip": slip, "rotation": rotation, "cop_margin": margin, "friction_ratio": friction,
-                "wrench": wrench}
+                "weld_wrench": weld}
 
     def cop_friction_rows(self, side: np.ndarray, mat: np.ndarray, wrench: np.ndarray):
         """(cop_margin, friction_ratio) of ground wrenches [F; T about the sole point] (world axes,
