@@ -1,13 +1,14 @@
 <!--
   contourwalk biped: the 9-joint 3-D biped of "Straight-Line Contouring Control of Fully
   Actuated 3-D Bipedal Robotic Walking" (Fig. 1, Sec. VI), plus the two swing-ankle hinges
-  that the paper's massless foot drops.  See mjcf/README.md for every choice made here.
+  that the paper's massless foot drops.  mjcf/README.md gives the sources and every choice made here.
 
   Paper parameters: m1 = 3 kg (lower limb), m2 = 6 kg (upper limb), mT = 20 kg (trunk),
   l1 = l2 = 0.4 m, l3 = 0.8 m, hip width w = 0.3 m, link masses lumped at link centres.
   Frame: X forward, Y left, Z up.  Left leg at +w/2.  Pitch joints rotate about +Y,
   roll joints about +X.  Knee flexion is positive (shin swings backwards).
-  Foot size and mass are overridden at load time by contourwalk.model (foot_* parameters).
+  The feet, contacts and weld written here are the defaults of contourwalk.model.ModelParams;
+  a scenario's model: keys override them at load time.
 -->
 <mujoco model="contourwalk_biped">
   <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>
@@ -22,7 +23,8 @@
       <default class="foot">
         <!-- feet are the only colliding geoms: contype 1 against the floor's conaffinity 1 -->
         <geom type="box" contype="1" conaffinity="0" group="2" density="0" condim="6"
-              friction="0.8 0.02 0.001" rgba="0.25 0.25 0.3 1"/>
+              friction="0.8 0.02 0.001" solref="0.002 2.5" solimp="0.99 0.999 0.0005 0.5 2"
+              rgba="0.25 0.25 0.3 1"/>
       </default>
       <default class="pitch">
         <joint axis="0 1 0"/>
@@ -67,7 +69,10 @@
           <body name="foot_L" pos="0 0 -0.4">
             <joint name="ankle_pitch_L" class="pitch" range="-1.2 1.2"/>
             <joint name="ankle_roll_L" class="roll" range="-0.8 0.8"/>
-            <inertial pos="0 0 -0.01" mass="0.3" diaginertia="4e-4 1.2e-3 1.5e-3"/>
+            <!-- a solid 0.22 x 0.12 x 0.02 m box of 0.3 kg: m/12 (b² + c², a² + c², a² + b²) in double
+                 precision, written to 17 digits so that this file is exactly the model contourwalk builds -->
+            <inertial pos="0 0 -0.01" mass="0.3"
+                      diaginertia="0.00036999999999999994 0.0012199999999999997 0.0015699999999999998"/>
             <geom name="foot_L" class="foot" pos="0 0 -0.01" size="0.11 0.06 0.01"/>
             <site name="sole_L" pos="0 0 -0.02" size="0.01"/>
           </body>
@@ -87,7 +92,10 @@
           <body name="foot_R" pos="0 0 -0.4">
             <joint name="ankle_pitch_R" class="pitch" range="-1.2 1.2"/>
             <joint name="ankle_roll_R" class="roll" range="-0.8 0.8"/>
-            <inertial pos="0 0 -0.01" mass="0.3" diaginertia="4e-4 1.2e-3 1.5e-3"/>
+            <!-- a solid 0.22 x 0.12 x 0.02 m box of 0.3 kg: m/12 (b² + c², a² + c², a² + b²) in double
+                 precision, written to 17 digits so that this file is exactly the model contourwalk builds -->
+            <inertial pos="0 0 -0.01" mass="0.3"
+                      diaginertia="0.00036999999999999994 0.0012199999999999997 0.0015699999999999998"/>
             <geom name="foot_R" class="foot" pos="0 0 -0.01" size="0.11 0.06 0.01"/>
             <site name="sole_R" pos="0 0 -0.02" size="0.01"/>
           </body>
@@ -107,6 +115,20 @@
     <weld name="hold_R" body1="foot_R" body2="anchor_R" relpose="0 0 0 1 0 0 0" active="false"
           solref="0.002 1" solimp="0.9999 0.9999 0.001 0.5 2"/>
   </equality>
+
+  <keyframe>
+    <!-- standing at rest: legs straight, both soles flat on the floor, each foot at its anchor -->
+    <key name="stand" qpos="0 0 0.82 1 0 0 0  0  0 0 0 0 0  0 0 0 0 0"/>
+    <!-- the paper scenario's initial state (scenarios/paper.yaml, t = 0): left stance 10 % into the
+         step, 2 cm contour and position errors, the left anchor at the stance foot (switch its weld,
+         hold_L, on to hold the foot as `support: held` does); qpos/qvel to 1e-12 -->
+    <key name="paper"
+         qpos="-0.200371654222 0.02 0.693208719665 0.99994995626 2.971191e-06 0.009999834658 -0.000297109118
+               0 -0.029705636272 -0.654664693929 1.13276281962 -0.498106954358 0.029699693593 0.000153097379 -0.327551733874 1.11117188396 -0.803620153852 -0.000153066761"
+         qvel="0.006111496267 0 -1.3337654e-05 2.35e-10 0 -1.1771e-08
+               0 -5.88182e-07 0.008028318455 0.002004520264 -0.010032839069 5.88065e-07 7.2861348e-05 -0.008687534691 0.015833218783 -0.007145684315 -7.2846777e-05"
+         mpos="-0.15422769728 0.15 0.02 0 -0.15 0.02" mquat="1 0 0 0 1 0 0 0"/>
+  </keyframe>
 
   <actuator>
     <motor name="trunk" joint="trunk" class="biped"/>

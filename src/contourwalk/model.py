@@ -1,9 +1,9 @@
 """The biped plant: loading the MJCF with the project's parameters, and named indices.
 
-The robot is ``mjcf/biped.xml`` inside ``mjcf/scene.xml``.  :class:`ModelParams` holds every
-parameter that a scenario may change (foot size and mass, timestep, contact parameters); they are
-applied to the MJCF through :class:`mujoco.MjSpec`, so the XML stays the single source of the
-robot's geometry.
+The robot is ``mjcf/biped.xml`` inside ``mjcf/scene.xml``, which alone is the default model.
+:class:`ModelParams` holds every parameter that a scenario may change (foot size and mass, timestep,
+contact parameters); its defaults are read from the MJCF, and :func:`build_spec` applies a
+scenario's values to it through :class:`mujoco.MjSpec`.
 
 Coordinates (see README.md, "Coordinates"): MuJoCo's ``qpos`` is the pelvis free joint (7) and
 the 11 hinges in the order of :data:`HINGES`; ``qvel`` has 6 base dofs and the 11 hinge dofs in
@@ -40,25 +40,49 @@ def other(side: str) -> str:
     return "R" if side == "L" else "L"
 
 
+def mjcf_defaults(path: Path = SCENE_XML) -> dict:
+    """The model parameters written in the MJCF (the left foot, its weld, the options): the defaults
+    of :class:`ModelParams`.  Lengths in m, masses in kg, times in s."""
+    spec = mujoco.MjSpec.from_file(str(path))
+    g, eq = spec.geom("foot_L"), spec.equality("hold_L")
+    return {
+        "foot_length": 2 * float(g.size[0]), "foot_width": 2 * float(g.size[1]),
+        "foot_thickness": 2 * float(g.size[2]),
+        "foot_inset": 0.0 - float(g.pos[1]),  # the left sole's centre sits at y = -inset
+        "foot_forward": float(g.pos[0]), "foot_mass": float(spec.body("foot_L").mass),
+        "timestep": float(spec.option.timestep),
+        "contact_solref": tuple(map(float, g.solref)), "contact_solimp": tuple(map(float, g.solimp)),
+        "friction": float(g.friction[0]),
+        "weld_solref": tuple(map(float, eq.solref)), "weld_solimp": tuple(map(float, eq.solimp)),
+        "gravity": 0.0 - float(spec.option.gravity[2]),
+    }
+
+
+_MJCF = mjcf_defaults()
+
+
 @dataclass(frozen=True)
 class ModelParams:
-    """Plant parameters a scenario may set.  Lengths in m, masses in kg, times in s."""
+    """Plant parameters a scenario may set.  Lengths in m, masses in kg, times in s.
 
-    foot_length: float = 0.22  # sole length along the foot's x axis
-    foot_width: float = 0.12  # sole width along the foot's y axis
-    foot_thickness: float = 0.02  # ankle joint height above the sole
-    foot_inset: float = 0.0  # lateral shift of the sole's centre towards the midline
-    foot_forward: float = 0.0  # the sole's centre forward of the ankle along the foot's x axis
-    foot_mass: float = 0.3
-    # timestep and contact parameters: chosen from `contourwalk impact-check` (docs/impact.md)
-    timestep: float = 0.001
-    contact_solref: tuple[float, float] = (0.002, 2.5)  # (timeconst s, dampratio) or (-k, -b)
-    contact_solimp: tuple[float, ...] = (0.99, 0.999, 0.0005, 0.5, 2.0)
-    friction: float = 0.8  # sliding friction coefficient mu of feet and floor
-    weld_solref: tuple[float, float] = (0.002, 1.0)  # twice the timestep: see README
-    weld_solimp: tuple[float, ...] = (0.9999, 0.9999, 0.001, 0.5, 2.0)
+    The defaults are the MJCF's (:func:`mjcf_defaults`), so that ``Biped()`` is the raw ``scene.xml``;
+    mjcf/README.md says where each value comes from.
+    """
+
+    foot_length: float = _MJCF["foot_length"]  # sole length along the foot's x axis
+    foot_width: float = _MJCF["foot_width"]  # sole width along the foot's y axis
+    foot_thickness: float = _MJCF["foot_thickness"]  # ankle joint height above the sole
+    foot_inset: float = _MJCF["foot_inset"]  # lateral shift of the sole's centre towards the midline
+    foot_forward: float = _MJCF["foot_forward"]  # the sole's centre forward of the ankle along the foot's x axis
+    foot_mass: float = _MJCF["foot_mass"]
+    timestep: float = _MJCF["timestep"]
+    contact_solref: tuple[float, float] = _MJCF["contact_solref"]  # (timeconst s, dampratio) or (-k, -b)
+    contact_solimp: tuple[float, ...] = _MJCF["contact_solimp"]
+    friction: float = _MJCF["friction"]  # sliding friction coefficient mu of feet and floor
+    weld_solref: tuple[float, float] = _MJCF["weld_solref"]
+    weld_solimp: tuple[float, ...] = _MJCF["weld_solimp"]
     mass_scale: float = 1.0  # scales the paper's link masses (plant/model mismatch studies)
-    gravity: float = 9.81
+    gravity: float = _MJCF["gravity"]
 
     def replace(self, **kw) -> ModelParams:
         return dataclasses.replace(self, **kw)
