@@ -17,15 +17,10 @@ import pytest
 from contourwalk import coords
 from contourwalk.impact import paper_reset_map
 from contourwalk.kinematics import Kinematics
-from contourwalk.model import HINGES, Biped, other
+from contourwalk.model import HINGES, other
 from contourwalk.outputs import pattern_quantities
 
 S = np.diag(coords.MIRROR_SIGNS)
-
-
-@pytest.fixture(scope="module")
-def biped():
-    return Biped()
 
 
 def gait_q(biped, rng, stance, z_sw=None):

@@ -14,12 +14,10 @@ import mujoco
 import numpy as np
 import pytest
 from contourwalk.controllers import make as make_controller
-from test_outputs import random_states
 
 from contourwalk.errors import SimulationFault
 from contourwalk.gait import GAIT_DIR, Gait
 from contourwalk.impact import cop_margin
-from contourwalk.model import Biped
 from contourwalk.runner import build_simulation
 from contourwalk.scenario import default_scenario_path, scenario_from_dict
 from contourwalk.sim import STANCE_CODE
@@ -27,11 +25,6 @@ from contourwalk.trajectory import PaperTrajectory
 from contourwalk.yamlio import load_yaml
 
 RTOL = 1e-9
-
-
-@pytest.fixture(scope="module")
-def biped():
-    return Biped()
 
 
 @pytest.fixture(scope="module")
@@ -46,14 +39,14 @@ def close(a, b, what):
 
 
 @pytest.mark.parametrize("kind", ["contouring", "baseline"])
-def test_fast_controller_equals_reference_on_seeded_states(biped, gait, kind):
+def test_fast_controller_equals_reference_on_seeded_states(biped, gait, kind, random_states):
     s_d = PaperTrajectory()
     fast = make_controller(kind, biped, gait, s_d, check_condition_every=1)
     ref = make_controller(kind, biped, gait, s_d, check_condition_every=1, reference=True)
-    assert not fast.reference and ref.reference
     d = mujoco.MjData(biped.model)
     rng = np.random.default_rng(7)
-    for k, (stance, qpos, qvel) in enumerate(random_states(biped, 12, seed=11)):
+    bitwise = 0  # states where the two give bit-identical u
+    for k, (stance, qpos, qvel) in enumerate(random_states(12, seed=11)):
         d.qpos[:], d.qvel[:] = qpos, qvel
         mujoco.mj_forward(biped.model, d)
         # theta = x_h - x_st over and beyond the step (-0.091 .. 0.159 m): phi continued past its ends
@@ -68,11 +61,13 @@ def test_fast_controller_equals_reference_on_seeded_states(biped, gait, kind):
         u_fast = fast.compute(t, d)
         df = fast.diagnostics
         close(u_fast, u_ref, f"state {k}: u")
+        bitwise += np.array_equal(u_fast, u_ref)
         for n, val in r.items():
             close(getattr(df, n), val, f"state {k}: {n}")
         assert df.theta == pytest.approx(dr.theta, abs=1e-12)
         assert df.theta_dot == pytest.approx(dr.theta_dot, abs=1e-12)
         assert df.condition == pytest.approx(dr.condition, rel=1e-9)
+    assert bitwise < 12  # two computations, not one path twice: equal to RTOL, not bit for bit
 
 
 def test_power_basis_equals_bernstein(gait):

@@ -33,16 +33,11 @@ from contourwalk.gaitopt import (
 from contourwalk.impact import rigid_impact
 from contourwalk.kinematics import Kinematics
 from contourwalk.manifold import ManifoldEvaluator
-from contourwalk.model import Biped, other
+from contourwalk.model import other
 from contourwalk.outputs import OutputFunction
 
 DEFAULT = GAIT_DIR / "default.yaml"
 CONFIG = GAIT_DIR / "optimize.yaml"
-
-
-@pytest.fixture(scope="module")
-def biped():
-    return Biped()
 
 
 @pytest.fixture(scope="module")
@@ -220,9 +215,10 @@ def test_short_optimization_run_shows_progress(tmp_path, capsys):
     rc = gaitopt.optimize_main(["--config", str(yml), "--out", str(out)])
     text = capsys.readouterr().out
     assert "iter" in text and "worst viol." in text and "   3 " in text
-    assert rc in (0, 1)
     g = Gait.load(out)  # written atomically, loads back
     assert g.name == "quick" and g.order == 6
+    cfg = OptimizerConfig.load(yml)  # the exit status is the verdict of `gait check` on the file written
+    assert rc == (0 if all(r.ok for r in check(g, cfg, cfg.biped())) else 1)
     assert g.margins["A1-A3 paper rows, exact (max)"] < 1e-8
     assert not list(tmp_path.glob(".g.yaml.*"))  # no temporary file left behind
 

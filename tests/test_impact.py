@@ -17,12 +17,6 @@ from contourwalk.impactcheck import ContactSet, make_cases, run_row
 from contourwalk.kinematics import Kinematics
 from contourwalk.model import Biped, ModelParams, other
 
-
-@pytest.fixture(scope="module")
-def biped():
-    return Biped()
-
-
 # ------------------------------------------------------------------ switching surface, eq. (3)
 
 def test_on_switching_surface_truth_table():

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
-import pytest
 
 from contourwalk import coords
 from contourwalk.bezier import Bezier
@@ -46,40 +45,6 @@ def simple_gait() -> dict[str, Bezier]:
     aR = a.copy()
     aR[4] *= -1.0
     return {"L": Bezier(a, -0.15, 0.15), "R": Bezier(aR, -0.15, 0.15)}
-
-
-@pytest.fixture(scope="module")
-def biped():
-    return Biped()
-
-
-def random_states(biped: Biped, n: int, seed: int):
-    """Seeded states near gait poses: a pose from the inverse map, every hinge perturbed
-    (so q9, theta_rh, theta_ph are not zero), a tilted and shifted base, and random qvel (all 17)."""
-    rng = np.random.default_rng(seed)
-    m = biped.model
-    d = mujoco.MjData(m)
-    out = []
-    while len(out) < n:
-        stance = "LR"[len(out) % 2]
-        sg = 1.0 if stance == "L" else -1.0
-        try:
-            q = coords.inverse_map(biped, rng.uniform(-0.15, 0.15), -sg * rng.uniform(0.1, 0.18),
-                                   [0, 0, 0, rng.uniform(-0.2, 0.2), -sg * rng.uniform(0.12, 0.25),
-                                    rng.uniform(0.0, 0.08), rng.uniform(0.72, 0.78)], stance)
-        except ValueError:
-            continue
-        coords.qpos_from_paper(biped, q, stance, data=d)
-        for name in HINGES:
-            d.qpos[biped.qadr[name]] += rng.normal(0.0, 0.1)
-        d.qpos[0:3] += rng.normal(0.0, 0.05, 3)
-        dq, tilt = np.zeros(4), np.r_[1.0, rng.normal(0.0, 0.05, 3)]
-        mujoco.mju_mulQuat(dq, d.qpos[3:7].copy(), tilt / np.linalg.norm(tilt))
-        d.qpos[3:7] = dq / np.linalg.norm(dq)
-        qvel = rng.normal(0.0, 1.0, m.nv)
-        qvel[:6] *= 0.5
-        out.append((stance, d.qpos.copy(), qvel))
-    return out
 
 
 class Evaluator:
@@ -123,7 +88,7 @@ def rel(a, b, floor=0.0):
     return np.linalg.norm(np.asarray(a) - np.asarray(b)) / max(np.linalg.norm(b), floor)
 
 
-def test_quantities_jacobian_and_drift_against_finite_differences(biped):
+def test_quantities_jacobian_and_drift_against_finite_differences(biped, random_states):
     qs = all_quantities(biped)
     ev = Evaluator(biped)
     for q in qs:
@@ -136,7 +101,7 @@ def test_quantities_jacobian_and_drift_against_finite_differences(biped):
         return np.array([q.evaluate(kin)[0] for q in qs])
 
     worst = {"J": 0.0, "rate": 0.0, "drift": 0.0}
-    for stance, qpos, qvel in random_states(biped, 8, seed=1):
+    for stance, qpos, qvel in random_states(8, seed=1):
         kin = ev.at(qpos, qvel)
         res = [q.evaluate(kin) for q in qs]
         J = np.array([r[1] for r in res])
@@ -166,11 +131,11 @@ def test_quantities_jacobian_and_drift_against_finite_differences(biped):
           f"J q̇ {worst['rate']:.1e}, drift {worst['drift']:.1e}")
 
 
-def test_kinematics_points_and_foot_jacobian(biped):
+def test_kinematics_points_and_foot_jacobian(biped, random_states):
     """Kinematics' point Jacobians, drifts and velocities, and the 6-D foot Jacobian's rotational
     part (ω = Jr q̇ against the quaternion's finite difference)."""
     ev = Evaluator(biped)
-    for stance, qpos, qvel in random_states(biped, 4, seed=2):
+    for stance, qpos, qvel in random_states(4, seed=2):
         kin = ev.at(qpos, qvel)
         pts = {k: (p.p.copy(), p.J.copy(), p.drift.copy(), p.v.copy()) for k, p in kin.points.items()}
         Jfoot = {s: kin.foot_jacobian(s)[0].copy() for s in ("L", "R")}
@@ -206,7 +171,7 @@ def s_d(t: float):
     return (0.1 + 0.6 * t + 0.05 * np.sin(3 * t), 0.6 + 0.15 * np.cos(3 * t), -0.45 * np.sin(3 * t))
 
 
-def test_output_function_stack_against_finite_differences(biped):
+def test_output_function_stack_against_finite_differences(biped, random_states):
     """y = h(t, q) of eq. (11) + swing tilt: J and drift (with ∂²h/∂t² and the phase terms)."""
     phi = simple_gait()
     out = OutputFunction(biped, phi)
@@ -222,7 +187,7 @@ def test_output_function_stack_against_finite_differences(biped):
 
     worst = [0.0, 0.0, 0.0]
     rng = np.random.default_rng(4)
-    for stance, qpos, qvel in random_states(biped, 8, seed=3):
+    for stance, qpos, qvel in random_states(8, seed=3):
         # the stance foot's x so that the phase theta = x_h - x_st is inside the step
         ev.at(qpos, qvel)
         x_st = float(ev.d.site_xpos[biped.site_hip][0]) - rng.uniform(-0.1, 0.1)

@@ -79,7 +79,7 @@ def test_the_same_sweep_on_a_local_dask_cluster(tmp_path):
 
 
 def test_random_sample_is_seeded(tmp_path):
-    base = write(tmp_path / "base.yaml", scenario(**NO_PUSH_BASE))
+    write(tmp_path / "base.yaml", scenario(**NO_PUSH_BASE))
     spec = {"name": "r", "base": "base.yaml", "sample": "random", "samples": 6, "seed": 3,
             "parameters": {"disturbances.push.magnitude": {"uniform": [0.0, 100.0]},
                            "disturbances.push.start": {"values": [0.1, 0.2]},
@@ -90,7 +90,6 @@ def test_random_sample_is_seeded(tmp_path):
     assert a == b and a != c and len(a) == 6
     assert all(0.0 <= p["disturbances.push.magnitude"] <= 100.0 and p["disturbances.push.start"] in (0.1, 0.2)
                and isinstance(p["seed"], int) for p in a)
-    assert base.exists()
 
 
 def test_grid_points_and_paths(tmp_path):

@@ -211,6 +211,8 @@ def test_sweep_file_round_trips_as_yaml(tmp_path):
     from contourwalk.scenario import SCENARIO_DIR
     from contourwalk.sweep import load_sweep
 
-    for p in sorted(SCENARIO_DIR.glob("sweep_*.yaml")):
+    shipped = sorted(SCENARIO_DIR.glob("sweep_*.yaml"))
+    assert shipped  # scenarios/sweep_push.yaml at least
+    for p in shipped:
         sw = load_sweep(p)
         assert sw.points and yaml.safe_load(p.read_text())["parameters"]
