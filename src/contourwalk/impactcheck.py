@@ -47,6 +47,7 @@ import mujoco
 import numpy as np
 
 from . import coords
+from .foot import cop_from_wrench
 from .impact import ImpactResult, rigid_impact, sole_corners
 from .kinematics import Kinematics
 from .model import Biped, ModelParams, other
@@ -327,8 +328,7 @@ class DropExperiment:
 def _cop_world(w: np.ndarray) -> np.ndarray:
     """Horizontal centre of pressure (m, world axes, relative to the moment's reference point) of
     a wrench [F; moment] on a horizontal sole: the point where the normal force gives the moment."""
-    F, Mo = w[:3], w[3:]
-    return np.array([-Mo[1] / F[2], Mo[0] / F[2]])
+    return cop_from_wrench(w[:3], w[3:])
 
 
 @dataclass
