@@ -201,11 +201,12 @@ def _timer_overhead(n: int = 50000) -> float:
 # "mujoco": the mujoco module (the loop binds its functions when run() starts)
 PARTS = (("ctrl", ("compute",), "controller: outputs, PD law, stance solve"),
          ("mujoco", ("mj_rnePostConstraint",), "mj_rnePostConstraint (the stance foot's ground wrench)"),
-         (None, ("_gather",), "gather: the step's kinematics and forces, one np.take"),
-         ("support", ("foot_contact_normal",), "swing-foot contact force (summed only near the floor)"),
-         (None, ("_swing_zdot",), "switching surface ż_sw (when the touchdown test needs it)"),
-         (None, ("_faults_possible", "_check_faults"), "fault test"),
-         (None, ("_derive_log",), "the log's derived columns, after the run (per step)"))
+         ("log", ("step_row",), "log: the step's controller vectors and gathered kinematics and forces"),
+         ("support", ("contact_wrench",), "the stance foot's contact wrench"),
+         ("support", ("foot_contact_normal",), "swing-foot contact force"),
+         ("guard", ("__call__",), "touchdown guard"),
+         ("faults", ("check",), "fault test"),
+         ("log", ("derive",), "the log's derived columns, after the run (per step)"))
 
 
 def breakdown(data: dict, duration: float | None, physics_us: float) -> dict:
@@ -221,7 +222,10 @@ def breakdown(data: dict, duration: float | None, physics_us: float) -> dict:
                 timers[label] = Timed(getattr(obj, name))
                 if obj is mujoco:
                     restore.append((name, getattr(mujoco, name)))
-                setattr(obj, name, timers[label])
+                if name == "__call__":  # (a callable object: the owner's attribute is replaced)
+                    setattr(sim, owner, timers[label])
+                else:
+                    setattr(obj, name, timers[label])
 
     try:
         sim, _, _, _ = closed_loop(make_scenario(data, duration, None), wrap)

@@ -1,9 +1,9 @@
 """The interface between the simulation loop and a controller.
 
-The loop (contourwalk.sim) knows nothing of a controller's inside: it calls
-``reset`` once, ``set_stance`` at every touchdown that MuJoCo reports, and ``compute`` at the
-control rate (zero-order hold in between), and reads the diagnostics named in ``Diagnostics``
-for its log.  A second controller (a baseline) drops in by implementing the same methods.
+The loop (contourwalk.sim) uses exactly what :class:`Controller` declares: ``reset`` once,
+``set_stance`` at every touchdown, ``compute`` at the control rate (zero-order hold in between),
+``phase_fraction`` for the touchdown guard, ``set_condition_check`` from the fault monitor, and the
+``diagnostics`` for its log.
 """
 
 from __future__ import annotations
@@ -35,6 +35,7 @@ class Controller:
 
     name = "controller"
     output_names: tuple[str, ...] = ()
+    check_condition_every: int = 0  # evaluate cond([J_st; J_y]) every this many calls (0: never)
 
     def reset(self, data: mujoco.MjData, stance: str, x_st: float, y_st: float, t: float) -> None:
         self.set_stance(stance, x_st, y_st, t)
@@ -45,5 +46,14 @@ class Controller:
 
     def compute(self, t: float, data: mujoco.MjData) -> np.ndarray:
         raise NotImplementedError
+
+    def phase_fraction(self) -> float:
+        """How far the step has come at the last ``compute``: (θ - θ_0) / step length (1 at θ*).
+        A controller without a phase returns 1 (any firm touch after lift-off ends the step)."""
+        return 1.0
+
+    def set_condition_check(self, every: int) -> None:
+        """Evaluate cond([J_st; J_y]) into ``diagnostics.condition`` every ``every`` calls (0: never)."""
+        self.check_condition_every = every
 
     diagnostics: Diagnostics

@@ -83,6 +83,9 @@ class ContouringController(Controller):
         self._bound = None
         self.stance, self.x_st, self.y_st = "L", 0.0, 0.0
 
+    def phase_fraction(self) -> float:
+        return (self.diagnostics.theta - self.gait.theta0) / self.gait.step_length
+
     def command(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:
         """v = -Kp y - Kd ẏ (eq. 13): the commanded output accelerations."""
         return -self.kp * y - self.kd * yd

@@ -15,10 +15,10 @@ import numpy as np
 import pytest
 
 from contourwalk import coords
-from contourwalk.impact import paper_reset_map
 from contourwalk.kinematics import Kinematics
 from contourwalk.model import HINGES, other
 from contourwalk.outputs import pattern_quantities
+from contourwalk.reset import paper_reset_map
 
 S = np.diag(coords.MIRROR_SIGNS)
 

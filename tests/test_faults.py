@@ -139,14 +139,14 @@ def sim(tmp_path_factory):
 
 
 def _fault(sim, edit):
-    """The fault that ``_check_faults`` raises for the initial state edited by ``edit(m, d)``."""
+    """The fault that the monitor raises for the initial state edited by ``edit(m, d)``."""
     d = sim.d
     saved = d.qpos.copy(), d.qvel.copy()
     try:
         edit(sim.m, d)
         mujoco.mj_forward(sim.m, d)
         with pytest.raises(SimulationFault) as exc:
-            sim._check_faults()
+            sim.faults.check(d)
         return exc.value
     finally:
         d.qpos[:], d.qvel[:] = saved
@@ -155,7 +155,7 @@ def _fault(sim, edit):
 
 
 def test_the_initial_state_has_no_fault(sim):
-    sim._check_faults()
+    sim.faults.check(sim.d)
 
 
 def test_detects_nan(sim):
@@ -200,6 +200,60 @@ def test_detects_a_contact_other_than_the_feet(sim):
     assert f.reason == "fell" and "touched the ground" in str(f), str(f)
 
 
+def test_every_fault_is_caught_at_its_threshold(tmp_path):
+    """Each of the monitor's tests raises just past its threshold (an edit of MjData's arrays, as
+    the loop would find them after a step), and a normal walking state passes."""
+    sim = build_simulation(load_scenario(write(tmp_path / "s.yaml", scenario(**NO_PUSH))), duration=0.3).run()
+    d, m, o = sim.d, sim.m, sim.opts.faults
+    assert sim.stop_reason == "completed"
+    sim.faults.check(d)
+    saved = {f: getattr(d, f).copy() for f in ("qpos", "qvel", "qacc")}
+
+    def restore():
+        for f, val in saved.items():
+            getattr(d, f)[:] = val
+        d.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)].number = 0
+        mujoco.mj_kinematics(m, d)
+
+    trunk = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk")
+    caps = [g for g in range(m.ngeom) if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE and m.geom_bodyid[g] != 0]
+    faults = {
+        "qpos NaN": (lambda: d.qpos.__setitem__(9, np.nan), "diverged"),
+        "qvel inf": (lambda: d.qvel.__setitem__(3, np.inf), "diverged"),
+        "qacc NaN": (lambda: d.qacc.__setitem__(12, np.nan), "diverged"),
+        "speed": (lambda: d.qvel.__setitem__(8, 1.0001 * o.max_speed), "diverged"),
+        "warning": (lambda: setattr(d.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)], "number", 1), "mujoco_warning"),
+        "pelvis low": (lambda: d.xpos.__setitem__((sim.plant.pelvis, 2), o.fall_height - 1e-9), "fell"),
+        "trunk tilt": (lambda: d.xmat.__setitem__((trunk, 8), np.cos(o.fall_tilt + 1e-6)), "fell"),
+        "hip low": (lambda: d.site_xpos.__setitem__((sim.plant.hip_site["R"], 2), o.hip_height - 1e-9), "fell"),
+        "capsule low": (lambda: d.geom_xpos.__setitem__((caps[-1], 2), -1e-9), "fell"),
+        # a NaN among the margins (not the first one: Python's min would skip it)
+        "capsule NaN": (lambda: d.geom_xpos.__setitem__((caps[len(caps) // 2], 2), np.nan), "diverged"),
+    }
+    for name, (make_fault, reason) in faults.items():
+        restore()
+        make_fault()
+        with pytest.raises(SimulationFault) as exc:
+            sim.faults.check(d)
+        assert exc.value.reason == reason, name
+    restore()
+    sim.faults.check(d)
+    # just inside the thresholds: no fault
+    d.qvel[8] = 0.9999 * o.max_speed
+    d.xpos[sim.plant.pelvis, 2] = o.fall_height + 1e-9
+    sim.faults.check(d)
+    restore()
+
+
+def test_condition_number_threshold_and_check_interval(sim):
+    f, o = sim.faults, sim.opts.faults
+    assert f.condition_interval(40.0) == o.condition_every
+    assert f.condition_interval(0.2 * o.condition_max) == 1  # near a singular pose: every call
+    with pytest.raises(SimulationFault) as exc:
+        f.condition_interval(1.01 * o.condition_max)
+    assert exc.value.reason == "singular_decoupling"
+
+
 # ---------------------------------------------------------------------- determinism and atomic files
 def test_same_scenario_and_seed_give_bit_identical_logs(tmp_path):
     over = {"disturbances.noise.q": 0.001, "disturbances.noise.qd": 0.01, "seed": 7,
@@ -225,7 +279,7 @@ def test_the_push_forms_agree(tmp_path):
     assert np.allclose(a.pushes[0]["force"], b.pushes[0]["force"])
     # and the push acts: the trunk's applied force during it, nothing before or after
     sim = build_simulation(a, duration=0.4)
-    assert np.allclose(sim._push_at(0.25), f) and not sim._push_at(0.1).any() and not sim._push_at(0.31).any()
+    assert np.allclose(sim.push_at(0.25), f) and not sim.push_at(0.1).any() and not sim.push_at(0.31).any()
 
 
 def test_atomic_write_leaves_nothing_half_written(tmp_path, monkeypatch):

@@ -1,5 +1,4 @@
-"""The hybrid part (Sec. II): the switching surface of eq. (3), the analytic rigid impact map of
-eq. (2) with its assumption checks, and MuJoCo's own touchdowns against the map (the drop
+"""The hybrid part (Sec. II): the analytic rigid impact map of eq. (2) with its assumption checks, and MuJoCo's own touchdowns against the map (the drop
 experiments of `contourwalk impact-check`, with the project's default timestep and contact
 parameters; see docs/impact.md).
 """
@@ -12,46 +11,10 @@ import pytest
 import scipy.linalg as sla
 
 from contourwalk import coords, impactcheck
-from contourwalk.impact import cop_margin, on_switching_surface, rigid_impact, sole_corners, switching_surface
+from contourwalk.impact import cop_margin, rigid_impact, sole_corners
 from contourwalk.impactcheck import ContactSet, make_cases, run_row
 from contourwalk.kinematics import Kinematics
 from contourwalk.model import Biped, ModelParams, other
-
-# ------------------------------------------------------------------ switching surface, eq. (3)
-
-def test_on_switching_surface_truth_table():
-    assert on_switching_surface(0.0, -0.1)
-    assert on_switching_surface(-0.001, -0.1)  # already below the floor, still falling
-    assert not on_switching_surface(0.001, -0.1)
-    assert on_switching_surface(0.001, -0.1, tol=0.002)
-    assert not on_switching_surface(0.0, 0.0)  # ż_sw < 0 is strict
-    assert not on_switching_surface(0.0, 0.1)  # lifting off, not landing
-
-
-@pytest.mark.parametrize("stance", ["L", "R"])
-def test_switching_surface_is_the_swing_sole_height_and_speed(biped, stance):
-    m = biped.model
-    d = mujoco.MjData(m)
-    kin = Kinematics(biped)
-    rng = np.random.default_rng(5)
-    sg = 1.0 if stance == "L" else -1.0
-    for z_sw in (0.0, 0.03, 0.08):
-        q = coords.inverse_map(biped, 0.1, -sg * 0.15, [0, 0, 0, 0.1, -sg * 0.15, z_sw, 0.76], stance)
-        coords.qpos_from_paper(biped, q, stance, data=d)
-        d.qvel[:] = coords.qvel_from_paper(biped, d, rng.normal(0, 0.5, 9), stance)
-        mujoco.mj_forward(m, d)
-        z, zd = switching_surface(kin.update(d), other(stance))
-        assert abs(z - z_sw) < 1e-12
-        # ż_sw against the central difference of z_sw along q ⊕ t q̇
-        zs = []
-        for t in (-1e-6, 1e-6):
-            d2 = mujoco.MjData(m)
-            d2.qpos[:] = d.qpos
-            mujoco.mj_integratePos(m, d2.qpos, d.qvel, t)
-            mujoco.mj_kinematics(m, d2)
-            zs.append(d2.site_xpos[biped.sole[other(stance)]][2])
-        assert abs((zs[1] - zs[0]) / 2e-6 - zd) < 1e-8 * max(1.0, abs(zd))
-
 
 # ------------------------------------------------------------------ the rigid map and its checks
 
@@ -170,7 +133,8 @@ def test_drop_cases_are_the_specified_pre_impact_states(drop_cases):
         d.qpos[:], d.qvel[:] = c.qpos, c.qvel
         mujoco.mj_forward(m, d)
         kin.update(d)
-        z, zd = switching_surface(kin, c.landing)
+        sole = kin.points[f"sole_{c.landing}"]
+        z, zd = sole.p[2], sole.v[2]
         assert 0.5e-3 - 1e-12 <= z <= 1e-3 + 1e-12 and 0.1 <= -zd <= 0.6 and np.isclose(-zd, c.vz)
         assert np.allclose(kin.frames[f"foot_{c.landing}"].R[:, 2], [0, 0, 1], atol=1e-12)  # flat
         Jold, _ = kin.foot_jacobian(other(c.landing))

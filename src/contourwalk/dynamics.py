@@ -65,25 +65,3 @@ class StanceSolver:
     def decoupling_condition(self) -> float:
         """Condition number of the last [J_st; J_y] (a near-singular decoupling matrix)."""
         return float(np.linalg.cond(self.A))
-
-
-def constrained_forward(biped: Biped, data: mujoco.MjData, kin: Kinematics, stance: str,
-                        u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Forward dynamics with the stance foot rigidly fixed: (q̈, λ) for hinge torques u.
-
-        [M  -J_stᵀ] [q̈]   [Bᵀu - bias]
-        [J_st  0  ] [λ] = [-J̇_st q̇   ]
-    """
-    m = biped.model
-    nv = m.nv
-    M = np.zeros((nv, nv))
-    mujoco.mj_fullM(m, data, M)
-    Jst, dst = kin.foot_jacobian(stance)
-    K = np.zeros((nv + 6, nv + 6))
-    K[:nv, :nv] = M
-    K[:nv, nv:] = -Jst.T
-    K[nv:, :nv] = Jst
-    rhs = np.concatenate([-data.qfrc_bias, -dst])
-    rhs[6:nv] += u
-    sol = np.linalg.solve(K, rhs)
-    return sol[:nv], sol[nv:]

@@ -1,5 +1,4 @@
-"""Hybrid part of the model (Sec. II): the switching surface of eq. (3) and the rigid impact map
-of eq. (2), checked against its own assumptions.
+"""The rigid impact map of eq. (2), checked against its own assumptions.
 
 At touchdown the swing foot lands flat and becomes fixed (a 6-D inelastic constraint on the
 landing foot's sole), the old stance foot leaves the ground (no impulse on it), then the
@@ -9,7 +8,7 @@ coordinates swap (stance <- swing).  With J the landing foot's 6 x nv Jacobian a
     q̇⁺  = q̇⁻ + M⁻¹ Jᵀ Λ = (I - M⁻¹Jᵀ(JM⁻¹Jᵀ)⁻¹J) q̇⁻
 
 in MuJoCo's floating-base coordinates (where the swap is only a relabelling, see
-:func:`paper_reset_map`).
+:func:`contourwalk.reset.paper_reset_map`).
 """
 
 from __future__ import annotations
@@ -20,20 +19,8 @@ import mujoco
 import numpy as np
 
 from . import foot
-from .coords import paper_q, q11_dofs
 from .kinematics import Kinematics
 from .model import Biped, other
-
-
-def switching_surface(kin: Kinematics, swing: str) -> tuple[float, float]:
-    """(z_sw, ż_sw) of eq. (3): the swing sole's height (m) and vertical speed (m/s)."""
-    pt = kin.points[f"sole_{swing}"]
-    return float(pt.p[2]), float(pt.v[2])
-
-
-def on_switching_surface(z_sw: float, zdot_sw: float, tol: float = 0.0) -> bool:
-    """S_q of eq. (3): z_sw = 0 (within tol, m) and ż_sw < 0."""
-    return z_sw <= tol and zdot_sw < 0.0
 
 
 @dataclass
@@ -112,20 +99,3 @@ def rigid_impact(biped: Biped, data: mujoco.MjData, landing: str, mu: float | No
         res.violations.append(f"old stance foot driven into the ground ({res.old_stance_vz_min:.3f} m/s)")
     res.assumptions_hold = not res.violations
     return res
-
-
-def paper_reset_map(biped: Biped, data: mujoco.MjData, stance: str):
-    """Δ_L (or Δ_R) of eq. (2) in the paper's coordinates: (q⁻, q̇⁻) -> (q⁺, q̇⁺), all in R^11
-    (q11: the paper's 9 plus the swing ankle).  ``stance`` is the pre-impact stance leg.
-
-    The impact is computed in MuJoCo's coordinates and the swap is the relabelling
-    q⁺ = q11 of the new stance leg.  Returns (q_pre, qd_pre, q_post, qd_post, ImpactResult).
-    """
-    new = other(stance)
-    res = rigid_impact(biped, data, landing=new)
-    d_pre, d_post = q11_dofs(biped, stance), q11_dofs(biped, new)
-    q_pre = np.concatenate([paper_q(biped, data.qpos, stance),
-                            data.qpos[[biped.qadr[f"ankle_pitch_{new}"], biped.qadr[f"ankle_roll_{new}"]]]])
-    q_post = np.concatenate([paper_q(biped, data.qpos, new),
-                             data.qpos[[biped.qadr[f"ankle_pitch_{stance}"], biped.qadr[f"ankle_roll_{stance}"]]]])
-    return q_pre, res.qvel_pre[d_pre], q_post, res.qvel_post[d_post], res

@@ -3,7 +3,6 @@ summary.json, log.npz, the three figures and the video.  Used by ``contourwalk r
 
 from __future__ import annotations
 
-import io
 import json
 import sys
 import time
@@ -20,7 +19,7 @@ from .manifold import ManifoldEvaluator
 from .model import Biped
 from .scenario import Scenario
 from .sim import SimOptions, Simulation
-from .yamlio import atomic_write_bytes, atomic_write_text
+from .yamlio import atomic_write_text
 
 
 def make_controller(scn: Scenario, plant: Biped, gait: Gait):
@@ -112,25 +111,8 @@ def no_mujoco_log_file() -> None:
 
 
 def save_log(path: Path, sim: Simulation) -> None:
-    """log.npz: per-step arrays + impacts, written atomically."""
-    arrays = sim.log.arrays()
-    imp = sim.impacts
-    nv = sim.m.nv
-    arrays["impact_t"] = np.array([i.t for i in imp])
-    arrays["impact_landing"] = np.array([i.landing for i in imp], dtype="U1")
-    arrays["impact_qvel_pre"] = np.array([i.qvel_pre for i in imp]).reshape(-1, nv)
-    arrays["impact_qvel_post_analytic"] = np.array([i.qvel_post_analytic for i in imp]).reshape(-1, nv)
-    arrays["impact_qvel_post_mujoco"] = np.array(
-        [i.qvel_post_mujoco if i.qvel_post_mujoco is not None else np.full(nv, np.nan) for i in imp]).reshape(-1, nv)
-    arrays["impact_impulse_analytic"] = np.array([i.impulse_analytic for i in imp]).reshape(-1, 6)
-    # names users know from the issue: time, q, qdot, contact wrench
-    arrays["time"] = arrays.pop("t")
-    arrays["q"] = arrays.pop("qpos")
-    arrays["qdot"] = arrays.pop("qvel")
-    arrays["contact_wrench"] = arrays.pop("wrench")
-    buf = io.BytesIO()
-    np.savez_compressed(buf, **arrays)
-    atomic_write_bytes(path, buf.getvalue())
+    """log.npz: per-step arrays + impacts, written atomically (contourwalk.log)."""
+    sim.log.save(path, sim.impacts)
 
 
 def build_simulation(scn: Scenario, duration: float | None = None) -> Simulation:

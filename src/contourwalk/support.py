@@ -94,17 +94,19 @@ class Support:
         m, f = self.biped.model, self._contact_force
         px, py, pz = data.site_xpos[self.biped.sole[side]].tolist()
         Fx = Fy = Fz = Tx = Ty = Tz = 0.0
-        for i, (g1, g2) in enumerate(c.geom.tolist()):
-            if g1 != g and g2 != g:
-                continue
+        mine = [i for i, (g1, g2) in enumerate(c.geom.tolist()) if g1 == g or g2 == g]
+        if mine:
+            frames, points, geom2 = c.frame.tolist(), c.pos.tolist(), c.geom[:, 1].tolist()
+        for i in mine:
             mujoco.mj_contactForce(m, data, i, f)  # contact frame: [normal, t1, t2; torques]
-            s = 1.0 if g2 == g else -1.0  # the force acts on geom2, its opposite on geom1
-            n0, n1, n2, a0, a1, a2, b0, b1, b2 = c.frame[i].tolist()  # rows: normal, t1, t2 (world)
+            s = 1.0 if geom2[i] == g else -1.0  # the force acts on geom2, its opposite on geom1
+            n0, n1, n2, a0, a1, a2, b0, b1, b2 = frames[i]  # rows: normal, t1, t2 (world)
             f0, f1, f2, t0, t1, t2 = f.tolist()
             fx = s * (n0 * f0 + a0 * f1 + b0 * f2)
             fy = s * (n1 * f0 + a1 * f1 + b1 * f2)
             fz = s * (n2 * f0 + a2 * f1 + b2 * f2)
-            rx, ry, rz = (v - p for v, p in zip(c.pos[i].tolist(), (px, py, pz)))
+            x, y, z = points[i]
+            rx, ry, rz = x - px, y - py, z - pz
             Fx, Fy, Fz = Fx + fx, Fy + fy, Fz + fz
             Tx += s * (n0 * t0 + a0 * t1 + b0 * t2) + ry * fz - rz * fy
             Ty += s * (n1 * t0 + a1 * t1 + b1 * t2) + rz * fx - rx * fz
