@@ -4,6 +4,7 @@ its keyframes are the states they say; its comments cite files that exist."""
 
 import re
 import shutil
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -94,9 +95,9 @@ def test_stand_keyframe_stands_on_both_feet(biped):
 
 
 def test_mjcf_cites_files_that_exist():
-    root = MJCF_DIR.parent
+    root = Path(__file__).resolve().parents[1]  # the repository
     cited = set()
-    for f in MJCF_DIR.glob("*.xml"):
+    for f in (root / "mjcf").glob("*.xml"):
         for comment in re.findall(r"<!--(.*?)-->", f.read_text(), flags=re.DOTALL):
             cited |= set(re.findall(r"[\w./-]+\.(?:md|xml|py|yaml)\b", comment))
     assert "mjcf/README.md" in cited and "docs/impact.md" in cited
