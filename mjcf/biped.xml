@@ -20,17 +20,20 @@
       <default class="visual">
         <geom type="capsule" contype="0" conaffinity="0" group="1" density="0" rgba="0.55 0.6 0.7 1"/>
       </default>
-      <default class="foot">
-        <!-- feet are the only colliding geoms: contype 1 against the floor's conaffinity 1 -->
-        <geom type="box" contype="1" conaffinity="0" group="2" density="0" condim="6"
-              friction="0.8 0.02 0.001" solref="0.002 2.5" solimp="0.99 0.999 0.0005 0.5 2"
-              rgba="0.25 0.25 0.3 1"/>
-      </default>
       <default class="pitch">
         <joint axis="0 1 0"/>
       </default>
       <default class="roll">
         <joint axis="1 0 0"/>
+      </default>
+    </default>
+    <!-- the ground contact, feet and floor alike (scene.xml's floor uses it): mu = 0.8 and the
+         solref/solimp chosen from `contourwalk impact-check` (docs/impact.md) -->
+    <default class="contact">
+      <geom condim="6" friction="0.8 0.02 0.001" solref="0.002 2.5" solimp="0.99 0.999 0.0005 0.5 2"/>
+      <default class="foot">
+        <!-- feet are the only colliding geoms: contype 1 against the floor's conaffinity 1 -->
+        <geom type="box" contype="1" conaffinity="0" group="2" density="0" rgba="0.25 0.25 0.3 1"/>
       </default>
     </default>
   </default>

@@ -1,6 +1,6 @@
 <!-- The world around the biped: floor, light, a tracking camera, solver options.  Timestep,
      contact and solver parameters are the project's defaults, chosen from `contourwalk impact-check`
-     (docs/impact.md); the floor carries the same contact parameters as the feet, so that this file
+     (docs/impact.md); the floor has the feet's contact parameters (class "contact"), and this file
      alone is the model `contourwalk run` simulates (mjcf/README.md). -->
 <mujoco model="contourwalk_scene">
   <include file="biped.xml"/>
@@ -23,8 +23,8 @@
 
   <worldbody>
     <light name="sun" pos="0 0 5" dir="0.2 0.3 -1" directional="true" diffuse="0.7 0.7 0.7"/>
-    <geom name="floor" type="plane" size="0 0 0.05" material="grid" contype="0" conaffinity="1"
-          condim="6" friction="0.8 0.02 0.001" solref="0.002 2.5" solimp="0.99 0.999 0.0005 0.5 2"/>
+    <!-- the ground contact of biped.xml's class "contact", the feet's -->
+    <geom name="floor" class="contact" type="plane" size="0 0 0.05" material="grid" contype="0" conaffinity="1"/>
     <!-- keeps its offset from the centre of mass: the view of src/contourwalk/render.py's "follow" camera (3.4 m from
          a point 0.8 m up, azimuth 105 deg, elevation -12 deg) at the initial state, whole robot in frame -->
     <camera name="track" mode="trackcom" pos="0.66 -3.21 1.51" xyaxes="0.966 0.259 0 -0.054 0.201 0.978"/>

@@ -101,5 +101,5 @@ def test_mjcf_cites_files_that_exist():
         for comment in re.findall(r"<!--(.*?)-->", f.read_text(), flags=re.DOTALL):
             cited |= set(re.findall(r"[\w./-]+\.(?:md|xml|py|yaml)\b", comment))
     assert "mjcf/README.md" in cited and "docs/impact.md" in cited
-    missing = [c for c in cited if not (root / c).exists()]
+    missing = [c for c in cited if not (root / c).exists() and not (root / "mjcf" / c).exists()]
     assert missing == []
