@@ -44,7 +44,7 @@ def test_cop_from_wrench():
     assert np.allclose(rows, [[0.03, 0.02], [-0.02, -0.02]])
 
 
-def test_forward_offset_compiles_where_foot_says():
+def test_forward_offset_compiles_where_foot_says(biped):
     """The compiled sole geom's bottom face is foot.sole_corners, and the sole site stays under the ankle."""
     b = Biped(P)
     m = b.model
@@ -62,7 +62,7 @@ def test_forward_offset_compiles_where_foot_says():
     R = d.xmat[b.foot["L"]].reshape(3, 3)
     centre = d.site_xpos[s] + R @ np.append(foot.sole_center(P, "L"), 0.0)
     assert np.allclose(d.geom_xpos[g] - R @ [0, 0, m.geom_size[g][2]], centre)
-    assert b.hash() != Biped().hash()
+    assert b.hash() != biped.hash()
 
 
 @pytest.mark.parametrize("value", [-0.01, 0.06, float("nan")])

@@ -61,8 +61,8 @@ def test_frame_indices_one_frame_per_period():
         frame_indices(np.array([0.0, 1.0, 0.5]), 30)
 
 
-def test_render_video_writes_a_moving_nonblank_mp4(tmp_path):
-    b = Biped()
+def test_render_video_writes_a_moving_nonblank_mp4(biped, tmp_path):
+    b = biped
     q, t, s_d = scripted_run(b)
     path = tmp_path / "videos" / "run.mp4"
     info = render_or_skip(b.model, q, t, path, s_d_values=s_d, fps=FPS)  # 640 x 480
@@ -85,8 +85,8 @@ def test_render_video_writes_a_moving_nonblank_mp4(tmp_path):
     assert blue.min() > 400, "the s_d marker (blue) is not visible"
 
 
-def test_render_video_rejects_bad_shapes(tmp_path):
-    b = Biped()
+def test_render_video_rejects_bad_shapes(biped, tmp_path):
+    b = biped
     q, t, _ = scripted_run(b)
     with pytest.raises(ValueError):
         render_video(b.model, q[:, :-1], t, tmp_path / "x.mp4")
@@ -125,10 +125,10 @@ def test_no_backend_gives_a_one_line_hint():
 
 
 @pytest.mark.parametrize("camera", ["follow", "track"])
-def test_the_camera_frames_the_whole_robot(tmp_path, camera):
+def test_the_camera_frames_the_whole_robot(biped, tmp_path, camera):
     """The trunk (orange) is in every frame and touches no border (a camera that cut the trunk off
     at the top, as the scene's "track" camera once did, fails)."""
-    b = Biped()
+    b = biped
     q, t, s_d = scripted_run(b)
     path = tmp_path / f"{camera}.mp4"
     render_or_skip(b.model, q, t, path, s_d_values=s_d, fps=10, width=320, height=240, camera=camera)
