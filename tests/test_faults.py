@@ -309,12 +309,12 @@ def test_ctrl_c_keeps_a_whole_summary_and_log(tmp_path):
     t0 = time.time()
     while time.time() - t0 < 60:
         buf += os.read(p.stderr.fileno(), 4096)
-        if b" sim [" in buf and b"steps" in buf and b" 0.00/" not in buf.split(b"\r")[-1]:
+        if b"  sim |" in buf and b"steps" in buf and b" 0.00/" not in buf.split(b"\r")[-1]:
             break
     time.sleep(0.5)
     p.send_signal(signal.SIGINT)
     stdout, stderr = p.communicate(timeout=60)
-    assert p.returncode == 1, (stdout, buf + stderr)
+    assert p.returncode == 130, (stdout, buf + stderr)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["stop_reason"] == "interrupted"
     assert 0.0 < summary["sim_time"] < 60.0

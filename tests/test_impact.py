@@ -171,8 +171,8 @@ def test_impact_check_command_prints_the_table(capsys):
     assert impactcheck.main(["--quick", "--timesteps", "0.001", "--cases", "4"]) == 0
     out = capsys.readouterr().out
     assert "qvel med" in out and "tc=0.02 z=1" in out and "4 touchdown cases" in out
-    with pytest.raises(SystemExit):
-        impactcheck.main(["--cases", "0"])
+    assert impactcheck.main(["--cases", "0"]) == 2  # one line, exit 2, like every command
+    assert capsys.readouterr().err == "contourwalk: --cases: expected a positive number of cases, got 0\n"
 
 
 def test_invalid_rows_are_refused_not_run():

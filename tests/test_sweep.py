@@ -47,7 +47,7 @@ def test_grid_sweep_on_two_local_workers(tmp_path, capsys):
     rc = cli.main(["sweep", "--config", str(path), "--out", str(out), "--workers", "2"])
     cap = capsys.readouterr()
     assert rc == 0, cap.err
-    assert "sweep [" in cap.err and "4/4 runs" in cap.err  # the progress bar
+    assert "  sweep: " in cap.err and "4/4 [" in cap.err and "ok 1, failed 3" in cap.err  # the progress bar
     assert "tiny: 1/4 runs succeeded" in cap.out
     rows = read_results(out / "results.csv")
     check_rows(rows)
@@ -137,19 +137,13 @@ def test_an_interrupted_sweep_keeps_its_rows(tmp_path, monkeypatch):
     sw = load_sweep(write(tmp_path / "s.yaml", {
         "name": "int", "base": "base.yaml", "duration": 0.05,
         "parameters": {"seed": {"values": [1, 2, 3, 4, 5, 6]}}}))
-    real_wait = sweep_mod.wait
-    calls = []
+    real = sweep_mod.as_completed
 
-    def wait_then_interrupt(fs, **kw):
-        if calls:
-            raise KeyboardInterrupt
-        done, pending = real_wait(fs, **kw)
-        while not done:
-            done, pending = real_wait(fs, **kw)
-        calls.append(len(done))
-        return done, pending
+    def first_then_interrupt(fs, **kw):
+        yield next(real(fs, **kw))
+        raise KeyboardInterrupt
 
-    monkeypatch.setattr(sweep_mod, "wait", wait_then_interrupt)
+    monkeypatch.setattr(sweep_mod, "as_completed", first_then_interrupt)
     res = run_sweep(sw, out_dir=tmp_path / "o", workers=1, progress=False)
     assert res.summary["interrupted"] and res.summary["runs"] == 6
     rows = read_results(tmp_path / "o" / "results.csv")

@@ -140,9 +140,10 @@ def test_bad_command_line(tmp_path, capsys):
     rc, _, err = run_cli(capsys, "run", "--config", path, "--duration", "-1", "--no-video")
     assert rc == 2 and err.strip() == "contourwalk: --duration: expected a positive number of seconds, got -1.0"
     rc, _, err = run_cli(capsys, "sweep")
-    assert rc == 2 and err.startswith("contourwalk: contourwalk sweep: ") and "--config" in err
+    assert rc == 2 and err.startswith("contourwalk: sweep: ") and "--config" in err and len(err.splitlines()) == 1
     rc, _, err = run_cli(capsys, "fly")
-    assert rc == 2 and "unknown command 'fly'" in err
+    assert rc == 2 and err.startswith("contourwalk: argument COMMAND: invalid choice: 'fly' (choose from 'run', ")
+    assert len(err.splitlines()) == 1
 
 
 def test_the_installed_command(tmp_path):

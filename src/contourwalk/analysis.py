@@ -15,6 +15,9 @@ def lyapunov_W(kp: np.ndarray, kd: np.ndarray) -> np.ndarray:
     return sla.solve_continuous_lyapunov(A.T, -np.eye(2 * n))
 
 
+MIN_INITIAL_ERROR = 1e-4  # ‖y(0)‖ below this (m, rad): no transient to fit a decay rate to
+
+
 def fit_decay_rate(t: np.ndarray, ynorm: np.ndarray) -> float:
     """λ (1/s) fitted to ‖y(t)‖ ≈ ‖y(0)‖ (1 + λ t) e^(-λ t), the critically damped response of a
     double pole at -λ from rest (ẏ(0) = 0), by least squares on the log of the ratio, over the
@@ -22,7 +25,7 @@ def fit_decay_rate(t: np.ndarray, ynorm: np.ndarray) -> float:
     step a curved walking pattern leaves a steady error of ≈ (Kd/Kp)(dt/2)·(pattern acceleration),
     40-90 µm here, about 0.1-0.25 % of the paper scenario's ‖y(0)‖."""
     y0 = ynorm[0]
-    if y0 <= 0:
+    if not y0 > MIN_INITIAL_ERROR:
         return float("nan")
     # the transient: from the start until ‖y‖ first falls below 1 % of ‖y(0)‖
     below = np.nonzero(ynorm < 1e-2 * y0)[0]
@@ -34,8 +37,10 @@ def fit_decay_rate(t: np.ndarray, ynorm: np.ndarray) -> float:
     def resid(lam):
         return np.log(np.maximum((1 + lam[0] * tt) * np.exp(-lam[0] * tt), 1e-300)) - np.log(r)
 
-    sol = least_squares(resid, x0=[20.0], bounds=([0.1], [1e3]))
-    return float(sol.x[0])
+    lo, hi = 0.1, 1e3
+    sol = least_squares(resid, x0=[20.0], bounds=([lo], [hi]))
+    lam = float(sol.x[0])
+    return float("nan") if not lo * 1.01 < lam < hi * 0.99 else lam  # at a bound: nothing was fitted
 
 
 def step_starts(stance: np.ndarray) -> np.ndarray:
@@ -46,7 +51,7 @@ def step_starts(stance: np.ndarray) -> np.ndarray:
 def summarize(log: dict, impacts: list, *, scenario: str, support: str, stop_reason: str,
               stop_message: str, wall_time: float, kp: np.ndarray, kd: np.ndarray,
               impact_guard: float = 0.1, timestep: float | None = None) -> dict:
-    t = log["t"]
+    t = log["time"]
     y, yd = log["y"], log["ydot"]
     n = len(t)
     out: dict = {"scenario": scenario, "support": support}
@@ -84,7 +89,8 @@ def summarize(log: dict, impacts: list, *, scenario: str, support: str, stop_rea
     # decay rate: the first step (until the first impact)
     end = int(np.searchsorted(t, imp_t[0])) if len(imp_t) else n
     ynorm = np.linalg.norm(y[:end], axis=1)
-    out["output_decay_rate"] = fit_decay_rate(t[:end] - t[0], ynorm) if end > 10 else None
+    rate = fit_decay_rate(t[:end] - t[0], ynorm) if end > 10 else float("nan")
+    out["output_decay_rate"] = rate if np.isfinite(rate) else None
     out["designed_pole"] = float(-kd[0] / 2) if np.allclose(kd**2, 4 * kp) else None
     # V = xᵀ W x at each step's start (eq. 15), just after the switch
     W = lyapunov_W(kp, kd)
@@ -114,7 +120,7 @@ def summarize(log: dict, impacts: list, *, scenario: str, support: str, stop_rea
         out["cop_margin_needed_min"] = float(np.min(cn)) if len(cn) else None
         out["cop_needed_outside_fraction"] = float(np.mean(cn < 0)) if len(cn) else None
         out["friction_ratio_needed_max"] = float(np.max(fn)) if len(fn) else None
-    fz = log["wrench"][:, 2]
+    fz = log["contact_wrench"][:, 2]
     out["stance_normal_force_min"] = float(np.min(fz))  # N; negative: the foot would have lifted off
     out["stance_unloaded_fraction"] = float(np.mean(~np.isfinite(log["cop_margin"])))
     fr = log["friction_ratio"][np.isfinite(log["friction_ratio"])]

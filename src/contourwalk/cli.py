@@ -1,14 +1,8 @@
-"""The ``contourwalk`` command-line tool.
+"""The ``contourwalk`` command-line tool: one argparse parser with a subparser per command.
 
-    contourwalk run [--config FILE] [--out DIR] [--video PATH] [--duration S] [--no-video] [--no-figures]
-    contourwalk sweep --config SWEEP.yaml [--workers N] [--scheduler ADDRESS] [--out DIR]
-    contourwalk compare [--config FILE] [--out DIR] [--duration S]
-    contourwalk impact-check [...]
-    contourwalk gait optimize [--out FILE] [--config FILE]
-    contourwalk gait check FILE
-
-Bad input (a missing or malformed file, an unknown key, a bad value) prints one line
-``contourwalk: <file>: <key>: <what was expected>`` on stderr and exits with status 2.
+Bad input (a missing or malformed file, an unknown key, a bad value, a bad option) prints one line
+``contourwalk: <file>: <key>: <what was expected>`` on stderr and exits with status 2; Ctrl-C exits
+with status 130.
 """
 
 from __future__ import annotations
@@ -16,6 +10,8 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+
+from . import __version__
 
 
 def _die(msg: str, code: int = 2) -> int:
@@ -26,56 +22,91 @@ def _die(msg: str, code: int = 2) -> int:
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, exit 2 (argparse prints usage + message)
-        self.exit(2, f"contourwalk: {self.prog}: {message}\n")
+        prog = self.prog.removeprefix("contourwalk").strip()
+        self.exit(2, f"contourwalk: {prog + ': ' if prog else ''}{message}\n")
 
 
-def cmd_run(argv) -> int:
-    p = _Parser(prog="contourwalk run", description="Run a scenario (default: the paper's, Sec. VI.B).")
-    p.add_argument("--config", help="scenario YAML (default: the shipped scenarios/paper.yaml)")
-    p.add_argument("--out", help="output folder (default: runs/<scenario>/)")
-    p.add_argument("--video", help="video path (default: videos/<scenario>.mp4)")
-    p.add_argument("--duration", type=float, help="simulated seconds (overrides the scenario)")
-    p.add_argument("--no-video", action="store_true", help="do not render a video")
-    p.add_argument("--no-figures", action="store_true", help="do not draw the figures")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
-    a = p.parse_args(argv)
+def _shipped() -> str:
+    from .paths import shipped_scenarios
+
+    return ", ".join(shipped_scenarios())
+
+
+def _duration(value: float | None) -> float | None:
+    """--duration: positive and capped like the file's ``duration``."""
+    from .errors import ConfigError
+    from .schema import MAX_DURATION
+
+    if value is not None and not 0 < value <= MAX_DURATION:
+        what = "a positive number of seconds" if not value > 0 else f"at most {MAX_DURATION:g} s"
+        raise ConfigError(None, "--duration", f"expected {what}, got {value}")
+    return value
+
+
+def _writable_dir(path, option: str) -> None:
+    """Refuse, before any simulation, a folder that cannot be made or written."""
+    import tempfile
+    from pathlib import Path
+
+    from .errors import ConfigError
+
+    p = Path(path)
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+        tempfile.TemporaryFile(dir=p).close()
+    except OSError as exc:
+        raise ConfigError(None, option, f"cannot write to {p}: {exc.strerror or exc}") from None
+
+
+def _video_path(path) -> None:
+    from pathlib import Path
+
+    from .errors import ConfigError
+
+    p = Path(path)
+    if p.suffix.lower() != ".mp4":
+        raise ConfigError(None, "--video", f"expected a .mp4 file, got {str(p)!r}")
+    _writable_dir(p.parent if str(p.parent) else ".", "--video")
+
+
+# ---------------------------------------------------------------------- commands
+def cmd_run(a) -> int:
+    from pathlib import Path
+
     if not a.no_video:
         from .render import configure_gl
 
         configure_gl()
+    _duration(a.duration)
     from .runner import no_mujoco_log_file, run_scenario
     from .scenario import default_scenario_path, load_scenario
 
     no_mujoco_log_file()
     scn = load_scenario(a.config or default_scenario_path())
-    res = run_scenario(scn, out_dir=a.out, video=False if a.no_video else (a.video or None),
-                       duration=a.duration, progress=not a.quiet, figures=not a.no_figures)
-    s = res.summary
-    print(f"{s['scenario']}: {s['stop_reason']} after {s['sim_time']:.2f} s simulated, {s['steps']} steps, "
-          f"{s['wall_time']:.1f} s wall")
-    if s.get("contour_error_max_last_5s") is not None:
-        print(f"  last 5 s: |y_h| <= {s['contour_error_max_last_5s'] * 1e3:.2f} mm, "
-              f"|x_h - s_d| <= {s['position_error_max_last_5s'] * 1e3:.2f} mm; "
-              f"decay rate {s['output_decay_rate'] or float('nan'):.1f} 1/s (designed 29)")
-    print(f"  wrote {res.out_dir}/summary.json, log.npz" + ("" if a.no_figures else ", contour.png, position.png, "
-                                                                         "pattern.png")
-          + (f"; video {res.video}" if res.video else ""))
-    return 0 if s["stop_reason"] == "completed" else 1
+    out = Path(a.out) if a.out else Path("runs") / scn.name
+    _writable_dir(out, "--out")
+    video = None if a.no_video else Path(a.video or Path("videos") / f"{scn.name}.mp4")
+    if video is not None:
+        _video_path(video)
+    res = run_scenario(scn, out_dir=out, video=video or False, duration=a.duration, progress=not a.quiet,
+                       figures=not a.no_figures, camera=a.camera)
+    for line in res.report_lines():
+        print(line)
+    return res.exit_status()
 
 
-def cmd_sweep(argv) -> int:
-    p = _Parser(prog="contourwalk sweep",
-                description="Many runs of a scenario over a grid or a seeded random sample of its parameters.")
-    p.add_argument("--config", required=True, help="sweep YAML (see contourwalk.sweep)")
-    p.add_argument("--out", help="output folder (default: runs/sweeps/<sweep>/)")
-    p.add_argument("--workers", type=int, help="local worker processes (default: one per core; 0: in this process)")
-    p.add_argument("--scheduler", help="Dask scheduler address (tcp://host:port), or 'local' for a local Dask "
-                                       "cluster of --workers processes")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
-    a = p.parse_args(argv)
+def cmd_view(a) -> int:
+    from .viewer import view
+
+    return view(config=a.config, log=a.log, duration=_duration(a.duration))
+
+
+def cmd_sweep(a) -> int:
     from .sweep import load_sweep, run_sweep
 
     sw = load_sweep(a.config)
+    if a.out:
+        _writable_dir(a.out, "--out")
     res = run_sweep(sw, out_dir=a.out, workers=a.workers, scheduler=a.scheduler, progress=not a.quiet)
     s = res.summary
     reasons = ", ".join(f"{k} {v}" for k, v in sorted(s["stop_reasons"].items()))
@@ -86,64 +117,162 @@ def cmd_sweep(argv) -> int:
     return 130 if s["interrupted"] else 0
 
 
-def cmd_compare(argv) -> int:
-    p = _Parser(prog="contourwalk compare",
-                description="The contouring controller and the velocity-tracking baseline on one scenario.")
-    p.add_argument("--config", help="scenario YAML (default: the shipped scenarios/compare.yaml)")
-    p.add_argument("--out", help="output folder (default: runs/compare/<scenario>/)")
-    p.add_argument("--duration", type=float, help="simulated seconds (overrides the scenario)")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
-    a = p.parse_args(argv)
-    if a.duration is not None and not a.duration > 0:
-        return _die(f"--duration: expected a positive number of seconds, got {a.duration}")
+def cmd_compare(a) -> int:
+    from pathlib import Path
+
+    video = None
+    if a.video:
+        from .render import configure_gl
+
+        configure_gl()
+        video = Path(a.video)
+        _video_path(video)
+    _duration(a.duration)
     from .compare import run_compare
     from .runner import no_mujoco_log_file
 
+    if a.out:
+        _writable_dir(a.out, "--out")
     no_mujoco_log_file()
-    rep = run_compare(a.config, out_dir=a.out, duration=a.duration, progress=not a.quiet)
+    rep = run_compare(a.config, out_dir=a.out, duration=a.duration, progress=not a.quiet, video=video,
+                      camera=a.camera)
     w = rep["window"]
     for name, r in rep["controllers"].items():
         print(f"{name:>10}: {r['stop_reason']} after {r['sim_time']:.2f} s, {r['steps']} steps; last {w:g} s: "
-              f"mean y_h {r.get('contour_error_mean_last', float('nan')) * 1e3:+7.2f} mm, "
-              f"mean x_h - s_d {r.get('position_error_mean_last', float('nan')) * 1e3:+7.2f} mm")
-    print(f"  wrote {rep['out_dir']}/compare.png, compare.json, contouring/, baseline/")
+              f"mean y_h {_mm(r.get('contour_error_mean_last'))}, "
+              f"mean x_h - s_d {_mm(r.get('position_error_mean_last'))}")
+    print(f"  wrote {rep['out_dir']}/compare.png, compare.json, contouring/, baseline/"
+          + (f"; video {rep['video']}" if rep.get("video") else ""))
+    if any(r["stop_reason"] == "interrupted" for r in rep["controllers"].values()):
+        return 130
     return 0 if all(r["stop_reason"] == "completed" for r in rep["controllers"].values()) else 1
 
 
-def cmd_impact_check(argv) -> int:
-    from .impactcheck import main
-
-    return main(argv)
+def _mm(x) -> str:
+    return "n/a" if x is None else f"{x * 1e3:+7.2f} mm"
 
 
-def cmd_gait(argv) -> int:
-    p = _Parser(prog="contourwalk gait", description="Gait optimization and checks.")
-    p.add_argument("action", choices=("optimize", "check"))
-    a, rest = p.parse_known_args(argv)
-    from . import gaitopt
+def cmd_impact_check(a) -> int:
+    from .impactcheck import impact_check
 
-    return gaitopt.optimize_main(rest) if a.action == "optimize" else gaitopt.check_main(rest)
+    return impact_check(a)
 
 
-COMMANDS = {"run": cmd_run, "sweep": cmd_sweep, "compare": cmd_compare, "impact-check": cmd_impact_check,
-            "gait": cmd_gait}
+def cmd_gait_optimize(a) -> int:
+    from .gaitopt import optimize_command
+
+    return optimize_command(a)
+
+
+def cmd_gait_check(a) -> int:
+    from .gaitopt import check_command
+
+    return check_command(a)
+
+
+# ---------------------------------------------------------------------- the parser
+def _scenario_help() -> str:
+    return f"scenario file, or a shipped scenario by name ({_shipped()}); default: paper"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="contourwalk", description="Straight-line contouring control of a 3-D biped in MuJoCo.",
+                epilog="`contourwalk COMMAND --help` for a command's options; docs/scenario.md for the files' keys.")
+    p.add_argument("--version", action="version", version=f"contourwalk {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser, required=True)
+
+    r = sub.add_parser("run", help="run a scenario (default: the paper's, Sec. VI.B)",
+                       description="Run a scenario and write runs/<name>/ (summary.json, log.npz, figures) and "
+                                   f"videos/<name>.mp4.  Shipped scenarios: {_shipped()}.")
+    r.add_argument("--config", metavar="FILE|NAME", help=_scenario_help())
+    r.add_argument("--out", metavar="DIR", help="output folder (default: runs/<scenario>/)")
+    r.add_argument("--video", metavar="PATH.mp4", help="video path (default: videos/<scenario>.mp4)")
+    r.add_argument("--camera", choices=("follow", "side"), help="video camera (default: the scenario's "
+                                                                "video.camera, follow)")
+    r.add_argument("--duration", type=float, metavar="S", help="simulated seconds (overrides the scenario)")
+    r.add_argument("--no-video", action="store_true", help="do not render a video")
+    r.add_argument("--no-figures", action="store_true", help="do not draw the figures")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.set_defaults(func=cmd_run)
+
+    c = sub.add_parser("compare", help="the contouring controller against the velocity-tracking baseline",
+                       description="Run one scenario with the contouring controller and with the baseline (same "
+                                   "pushes); write compare.png, compare.json and both runs.")
+    c.add_argument("--config", metavar="FILE|NAME", help="scenario file or shipped name (default: compare)")
+    c.add_argument("--out", metavar="DIR", help="output folder (default: runs/compare/<scenario>/)")
+    c.add_argument("--duration", type=float, metavar="S", help="simulated seconds (overrides the scenario)")
+    c.add_argument("--video", metavar="PATH.mp4", help="also render both runs side by side into this video")
+    c.add_argument("--camera", choices=("follow", "side"), help="video camera (default: the scenario's)")
+    c.add_argument("--quiet", action="store_true", help="no progress bar")
+    c.set_defaults(func=cmd_compare)
+
+    s = sub.add_parser("sweep", help="many runs of a scenario over a grid or a random sample of its keys",
+                       description="Many runs of a scenario over a grid or a seeded random sample of its "
+                                   "parameters (docs/robustness.md, scenarios/sweep_push.yaml).")
+    s.add_argument("--config", required=True, metavar="SWEEP.yaml", help="sweep file (docs/scenario.md)")
+    s.add_argument("--out", metavar="DIR", help="output folder (default: runs/sweeps/<sweep>/)")
+    s.add_argument("--workers", type=int, help="local worker processes (default: one per core; 0: in this process)")
+    s.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler address (tcp://host:port), or 'local' "
+                                                          "for a local Dask cluster of --workers processes")
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
+    s.set_defaults(func=cmd_sweep)
+
+    v = sub.add_parser("view", help="MuJoCo's interactive viewer: a live run or the replay of a log",
+                       description="Open mujoco.viewer: a scenario live at real time (--config), or the replay of "
+                                   "a run's log.npz with the contour and the s_d marker (--log).  Needs a display.")
+    g = v.add_mutually_exclusive_group()
+    g.add_argument("--config", metavar="FILE|NAME", help=_scenario_help())
+    g.add_argument("--log", metavar="runs/X/log.npz", help="replay a log")
+    v.add_argument("--duration", type=float, metavar="S", help="simulated seconds of a live run")
+    v.set_defaults(func=cmd_view)
+
+    ic = sub.add_parser("impact-check", help="MuJoCo's touchdowns against the rigid impact map",
+                        description="Compare MuJoCo's touchdowns with the analytic rigid impact map over timestep x "
+                                    "contact parameters (gravity off, no actuation, old stance foot without "
+                                    "contact); docs/impact.md.")
+    ic.add_argument("--timesteps", type=float, nargs="+", metavar="DT",
+                    help="timesteps in s (default: those of docs/impact.md's table)")
+    ic.add_argument("--cases", type=int, default=48, help="touchdown cases (default: %(default)s)")
+    ic.add_argument("--seed", type=int, default=0, help="seed of the cases (default: %(default)s)")
+    ic.add_argument("--quick", action="store_true", help="8 cases, and only the project's and MuJoCo's defaults")
+    ic.add_argument("--defaults-only", action="store_true",
+                    help="only the project's default contact parameters and timestep")
+    ic.set_defaults(func=cmd_impact_check)
+
+    gp = sub.add_parser("gait", help="gait optimization and checks",
+                        description="Optimize a gait, or check one (docs/gait.md).")
+    gsub = gp.add_subparsers(dest="action", metavar="ACTION", parser_class=_Parser, required=True)
+    go = gsub.add_parser("optimize", help="optimize a hybrid-invariant Bezier gait",
+                         description="Optimize a Bezier walking pattern (Sec. VI.A) with hybrid invariance (A1-A3); "
+                                     "exit 1 when the result violates a constraint.")
+    go.add_argument("--out", metavar="FILE", help="gait file to write (default: controllers/gaits/default.yaml)")
+    go.add_argument("--config", metavar="FILE", help="optimizer settings (default: controllers/gaits/optimize.yaml)")
+    go.add_argument("--quiet", action="store_true", help="no progress lines")
+    go.set_defaults(func=cmd_gait_optimize)
+    gc = gsub.add_parser("check", help="every residual and margin of a gait",
+                         description="Print every residual and margin of a gait; exit 1 naming a violated one.")
+    gc.add_argument("file", metavar="GAIT", help="gait file, or a shipped gait by name (default, handmade, ...)")
+    gc.add_argument("--config", metavar="FILE", help="bounds to check against (default: "
+                                                     "controllers/gaits/optimize.yaml)")
+    gc.set_defaults(func=cmd_gait_check)
+    return p
+
+
+def parse_args(argv) -> argparse.Namespace:
+    """The parsed command line (SystemExit(2) with one line on a usage error)."""
+    return build_parser().parse_args(argv)
 
 
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    if not argv or argv[0] in ("-h", "--help"):
-        print(__doc__.strip())
-        return 0 if argv else 2
-    cmd, rest = argv[0], argv[1:]
-    if cmd not in COMMANDS:
-        return _die(f"unknown command {cmd!r} (expected one of: {', '.join(COMMANDS)})")
     from .errors import ConfigError
 
     try:
-        return int(COMMANDS[cmd](rest) or 0)
+        a = parse_args([str(x) for x in argv])
+        return int(a.func(a) or 0)
     except ConfigError as exc:
         return _die(str(exc))
-    except SystemExit as exc:  # argparse: usage errors (status 2, already printed) and --help (0)
+    except SystemExit as exc:  # argparse: usage errors (status 2, already printed) and --help/--version (0)
         return exc.code if isinstance(exc.code, int) else 2
     except KeyboardInterrupt:
         return _die("interrupted", 130)

@@ -1,6 +1,6 @@
 """The paper's contouring controller beside the baseline it improves on, on one scenario.
 
-``contourwalk compare [--config FILE] [--out DIR] [--duration S]`` runs the scenario twice, with
+``contourwalk compare [--config FILE|NAME] [--out DIR] [--duration S] [--video PATH]`` runs the scenario twice, with
 ``controller.type: contouring`` and ``controller.type: baseline`` (velocity tracking without
 global-position feedback, controllers/baseline.py), with the same pushes, noise and initial state,
 and writes into the output folder (default runs/compare/<scenario>/):
@@ -18,14 +18,13 @@ commands differ, its logged errors do not), so the numbers compare like for like
 from __future__ import annotations
 
 import copy
-import io
-import json
 from pathlib import Path
 
 import numpy as np
 
-from .scenario import default_compare_path, scenario_from_dict
-from .yamlio import atomic_write_bytes, atomic_write_text, load_yaml
+from .atomic import write_json
+from .scenario import default_compare_path, resolve_scenario_path, scenario_from_dict
+from .yamlio import load_yaml
 
 CONTROLLERS = ("contouring", "baseline")
 COLORS = {"contouring": "C0", "baseline": "C3"}
@@ -61,15 +60,17 @@ def error_metrics(t: np.ndarray, y: np.ndarray, pushes: list[dict], window: floa
 
 
 def run_compare(config: str | Path | None = None, out_dir: str | Path | None = None,
-                duration: float | None = None, progress: bool = True, window: float = 1.0) -> dict:
-    """Run the scenario with both controllers; write the figure and compare.json; return the latter."""
-    from .runner import _jsonable, run_scenario
+                duration: float | None = None, progress: bool = True, window: float = 1.0,
+                video: str | Path | None = None, camera: str | None = None) -> dict:
+    """Run the scenario with both controllers; write the figure, compare.json and (``video``) one mp4 of the
+    two runs, contouring then baseline; return compare.json's content."""
+    from .runner import run_scenario, status
 
-    path = Path(config) if config else default_compare_path()
+    path = resolve_scenario_path(config) if config else default_compare_path()
     data = load_yaml(path)
     base = scenario_from_dict(copy.deepcopy(data), str(path))  # validated once, as written
     out = Path(out_dir) if out_dir is not None else Path("runs") / "compare" / base.name
-    results, logs = {}, {}
+    results, logs, runs = {}, {}, {}
     for ctype in CONTROLLERS:
         d = copy.deepcopy(data)
         d.setdefault("controller", {})
@@ -81,25 +82,58 @@ def run_compare(config: str | Path | None = None, out_dir: str | Path | None = N
             print(f"  {ctype}:", flush=True)
         res = run_scenario(scn, out_dir=out / ctype, video=False, figures=False, progress=progress,
                            duration=duration)
-        arrays = res.sim.log.arrays()
-        logs[ctype] = {"t": arrays["t"], "y": arrays["y"], "hip": arrays["qpos"][:, :2], "s_d": arrays["s_d"][:, 0],
+        runs[ctype] = res
+        lg = res.log
+        logs[ctype] = {"t": lg["time"], "y": lg["y"], "hip": lg["q"][:, :2], "s_d": lg["s_d"][:, 0],
                        "impacts": [i.t for i in res.sim.impacts]}
         s = res.summary
         results[ctype] = {"stop_reason": s["stop_reason"], "stop_message": s["stop_message"],
                           "sim_time": s["sim_time"], "steps": s["steps"],
-                          **error_metrics(arrays["t"], arrays["y"], scn.pushes, window)}
+                          **error_metrics(lg["time"], lg["y"], scn.pushes, window)}
+        if res.interrupted:
+            break
     report = {"scenario": base.name, "source": str(path), "window": window,
               "pushes": base.pushes, "controllers": results, "out_dir": str(out)}
+    write_json(out / "compare.json", report)
+    if any(r.interrupted for r in runs.values()):
+        return report
+    status("figure: compare.png ...", progress)
     write_compare_figure(out / "compare.png", logs, base.pushes, base.name)
-    atomic_write_text(out / "compare.json", json.dumps(_jsonable(report), indent=2) + "\n")
+    if video is not None:
+        report["video"] = compare_video(runs, Path(video), camera or base.video.get("camera", "follow"), progress)
+        write_json(out / "compare.json", report)
     return report
 
 
-def write_compare_figure(path: Path, logs: dict, pushes: list[dict], title: str = "") -> None:
-    import matplotlib
+def compare_video(runs: dict, path: Path, camera: str, progress: bool = True) -> str | None:
+    """One mp4: the contouring run, then the baseline's (each with its contour and s_d marker)."""
+    import sys
 
-    matplotlib.use("Agg")
+    from . import render
+
+    parts = []
+    try:
+        for ctype, res in runs.items():
+            part = path.with_name(f".{path.stem}.{ctype}{path.suffix}")
+            scn = res.scenario
+            render.render_video(res.sim.plant.model, res.log["q"], res.log["time"], part,
+                                s_d_values=res.log["s_d"][:, 0], fps=scn.video["fps"], width=scn.video["width"],
+                                height=scn.video["height"], camera=camera, progress=progress)
+            parts.append(part)
+        render.concatenate_videos(parts, path)
+        return str(path)
+    except render.RenderingUnavailable as exc:
+        print(f"contourwalk: video skipped: {exc}", file=sys.stderr)
+        return None
+    finally:
+        for p in parts:
+            p.unlink(missing_ok=True)
+
+
+def write_compare_figure(path: Path, logs: dict, pushes: list[dict], title: str = "") -> None:
     import matplotlib.pyplot as plt
+
+    from .figures import save_figure
 
     fig, ax = plt.subplots(3, 1, figsize=(8.5, 9.5))
     ax[0].axhline(0.0, color="k", lw=1.2, label=r"desired contour $\Gamma_d$ ($X_w$ axis)")
@@ -130,7 +164,4 @@ def write_compare_figure(path: Path, logs: dict, pushes: list[dict], title: str 
         a.grid(alpha=0.3)
         a.legend(fontsize=8, loc="best")
     fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    plt.close(fig)
-    atomic_write_bytes(path, buf.getvalue())
+    save_figure(fig, path, dpi=110)

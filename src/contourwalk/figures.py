@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import os
 from pathlib import Path
 
 import matplotlib
@@ -11,19 +12,24 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from .atomic import atomic_write
 from .outputs import PATTERN_NAMES
-from .yamlio import atomic_write_bytes
 
 PATTERN_LABELS = {"q9": r"$q_9$ (rad)", "theta_rh": r"$\theta_{r,h}$ (rad)", "theta_ph": r"$\theta_{p,h}$ (rad)",
                   "x_h2sw": r"$x_{h2sw}$ (m)", "y_h2sw": r"$y_{h2sw}$ (m)", "z_sw": r"$z_{sw}$ (m)",
                   "z_h": r"$z_h$ (m)"}
 
 
-def _save(fig, path: Path) -> None:
+def save_figure(fig, path: str | os.PathLike, dpi: int = 120) -> Path:
+    """Write a matplotlib figure as PNG, atomically, and close it."""
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=120)
-    plt.close(fig)
-    atomic_write_bytes(path, buf.getvalue())
+    try:
+        fig.savefig(buf, format="png", dpi=dpi)
+    finally:
+        plt.close(fig)
+    atomic_write(path, buf.getvalue())
+    return Path(path)
+
 
 
 def _impact_lines(ax, impacts_t):
@@ -48,8 +54,8 @@ def _error_panels(ax_lin, ax_log, t, err_m, impacts_t, label: str, color: str) -
 
 def contour_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
     """Fig. 2: the hip path (x_h, y_h) against the desired contour (X_w axis), and y_h(t)."""
-    t, y = log["t"], log["y"]
-    hip = log["qpos"][:, :2]  # pelvis position = hip H
+    t, y = log["time"], log["y"]
+    hip = log["q"][:, :2]  # pelvis position = hip H
     fig = plt.figure(figsize=(8, 8.5))
     gs = fig.add_gridspec(3, 1)
     ax0 = fig.add_subplot(gs[0])
@@ -64,27 +70,27 @@ def contour_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
     ax2 = fig.add_subplot(gs[2], sharex=ax1)
     _error_panels(ax1, ax2, t, y[:, 1], impacts_t, r"contour error $y_h$", "C0")
     fig.tight_layout()
-    _save(fig, path)
+    save_figure(fig, path)
 
 
 def position_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
     """Fig. 3: x_h(t) against s_d(t), and the position error x_h - s_d."""
-    t, y = log["t"], log["y"]
+    t, y = log["time"], log["y"]
     fig, ax = plt.subplots(3, 1, figsize=(8, 8.5), sharex=True)
     ax[0].plot(t, log["s_d"][:, 0], "k--", lw=1.4, label=r"desired $s_d(t)$")
-    ax[0].plot(t, log["qpos"][:, 0], color="C1", lw=1.2, label=r"hip $x_h(t)$")
+    ax[0].plot(t, log["q"][:, 0], color="C1", lw=1.2, label=r"hip $x_h(t)$")
     ax[0].set_ylabel("position along the contour (m)")
     ax[0].legend(loc="upper left", fontsize=9)
     ax[0].grid(alpha=0.3)
     ax[0].set_title(title or "Position tracking along the contour (cf. paper Fig. 3)")
     _error_panels(ax[1], ax[2], t, y[:, 0], impacts_t, r"$x_h - s_d$", "C1")
     fig.tight_layout()
-    _save(fig, path)
+    save_figure(fig, path)
 
 
 def pattern_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
     """Fig. 4: the seven walking-pattern errors h_c(q) - phi(theta)."""
-    t, y = log["t"], log["y"]
+    t, y = log["time"], log["y"]
     fig, axs = plt.subplots(4, 2, figsize=(10, 9), sharex=True)
     for i, name in enumerate(PATTERN_NAMES):
         ax = axs.flat[i]
@@ -104,7 +110,7 @@ def pattern_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
         ax.set_xlabel("t (s)")
     fig.suptitle(title or r"Walking-pattern errors $h_c(q) - \phi(\theta)$ (cf. paper Fig. 4); grey: touchdowns")
     fig.tight_layout()
-    _save(fig, path)
+    save_figure(fig, path)
 
 
 def write_figures(log: dict, impacts_t, out_dir: Path, name: str) -> list[Path]:

@@ -16,7 +16,7 @@ import numpy as np
 from .bezier import Bezier
 from .errors import ConfigError
 from .outputs import PATTERN_NAMES
-from .yamlio import Keys, atomic_write_yaml, load_yaml
+from .yamlio import atomic_write_yaml, load_yaml
 
 
 def _gait_dir() -> Path:
@@ -97,30 +97,12 @@ class Gait:
 
     @classmethod
     def from_dict(cls, data: dict, source: str | None = None) -> Gait:
-        k = Keys(data, source)
-        name = k.string("name", "gait")
-        order = k.number("order", integer=True, lo=2, hi=20)
-        theta0 = k.number("theta0")
-        theta_end = k.number("theta_end")
-        if theta_end <= theta0:
-            k.fail("theta_end", f"expected theta_end > theta0 ({theta0}), got {theta_end}")
-        ck = k.sub("coefficients")
-        rows = []
-        for i, rk in enumerate(ROW_KEYS):
-            row = ck.numbers(rk, order + 1)
-            if i in ZERO_ROWS and any(abs(x) > 1e-12 for x in row):
-                ck.fail(rk, "expected all zeros (phi_1 = phi_2 = phi_3 = 0, Sec. V)")
-            rows.append(row)
-        ck.done()
-        robot = k.raw("robot", {}) or {}
-        if not isinstance(robot, dict):
-            k.fail("robot", "expected a mapping")
-        model_hash = k.string("model_hash", "")
-        margins = k.raw("margins", {}) or {}
-        if not isinstance(margins, dict):
-            k.fail("margins", "expected a mapping")
-        notes = k.string("notes", "")
-        k.done()
+        from .schema import GaitFile, validate
+
+        f = validate(GaitFile, data, source)
+        rows = [getattr(f.coefficients, k) for k in ROW_KEYS]
+        name, theta0, theta_end, robot, model_hash, margins, notes = (f.name, f.theta0, f.theta_end, f.robot,
+                                                                      f.model_hash, f.margins, f.notes)
         return cls(np.array(rows), theta0, theta_end, name=name, robot=robot, model_hash=model_hash,
                    margins=margins, notes=notes)
 

@@ -33,8 +33,6 @@ all constraints computed in one pass.
 
 from __future__ import annotations
 
-import argparse
-import dataclasses
 import sys
 import time
 import warnings
@@ -48,12 +46,13 @@ from scipy.optimize import minimize
 
 from .coords import leg_ik, level_swing_ankle, place_on_stance_foot, q11_qadr
 from .errors import ConfigError
-from .gait import GAIT_DIR, MIRROR_ROW, Gait
+from .gait import GAIT_DIR, MIRROR_ROW, Gait, resolve_gait_path
 from .impact import cop_margin, rigid_impact, sole_corners
 from .kinematics import Kinematics
 from .model import HINGES, PAPER, Biped, ModelParams, other
 from .outputs import OUTPUT_NAMES, FootTilt, JointAngle, PointCoordinate, pattern_quantities
-from .yamlio import Keys, load_yaml
+from .schema import OptimizerFile, validate
+from .yamlio import load_yaml
 
 DEFAULT_CONFIG = GAIT_DIR / "optimize.yaml"
 DEFAULT_OUT = GAIT_DIR / "default.yaml"
@@ -71,47 +70,51 @@ FINE_GRID = 81  # phase samples for the cheap kinematic constraints (clearance, 
 # ----------------------------------------------------------------------------------- configuration
 
 
+_F = OptimizerFile()  # the defaults, from the schema (contourwalk.schema.OptimizerFile)
+
+
 @dataclass
 class OptimizerConfig:
-    """Settings of ``gait optimize`` and the bounds ``gait check`` holds a gait to (optimize.yaml)."""
+    """Settings of ``gait optimize`` and the bounds ``gait check`` holds a gait to (optimize.yaml), flattened;
+    keys, meaning and defaults: :class:`contourwalk.schema.OptimizerFile`."""
 
-    name: str = "default"
-    order: int = 6
-    y_std: float = -PAPER["w"] / 2  # m, phi_5(theta*): the landing foot's lateral offset from the hip
-    grid: int = 13  # phase samples over a step for torques, contact, limits
-    nominal_speed: float = 0.6  # m/s, the cost's speed
-    speeds: tuple[float, float] = (0.0, 0.7)  # m/s, ṡ_d range for the contact constraints
-    accelerations: tuple[float, float] = (0.0, 0.18)  # m/s², s̈_d range (the paper's s_d)
-    support: str = "held"  # "held": CoP reported; "contact": CoP inside the sole is a constraint
+    name: str = _F.name
+    order: int = _F.order
+    y_std: float = _F.y_std  # m, phi_5(theta*): the landing foot's lateral offset from the hip
+    grid: int = _F.grid
+    nominal_speed: float = _F.nominal_speed  # m/s
+    speeds: tuple[float, float] = tuple(_F.speeds)  # m/s, ṡ_d range for the contact constraints
+    accelerations: tuple[float, float] = tuple(_F.accelerations)  # m/s², s̈_d range
+    support: str = _F.support
     # bounds of the decision variables
-    theta_end: tuple[float, float] = (0.08, 0.25)
-    theta0: tuple[float, float] = (-0.25, -0.08)
-    z_h: tuple[float, float] = (0.60, 0.78)
-    touchdown_slope: tuple[float, float] = (-0.5, -0.05)  # dz_sw/dtheta(theta*), -: eq. (3)
-    hip_slope: tuple[float, float] = (-1.0, 1.0)  # dz_h/dtheta(theta*)
-    step_length: tuple[float, float] = (0.25, 0.40)  # m, theta* - theta_0 (a constraint)
+    theta_end: tuple[float, float] = tuple(_F.bounds.theta_end)
+    theta0: tuple[float, float] = tuple(_F.bounds.theta0)
+    z_h: tuple[float, float] = tuple(_F.bounds.z_h)
+    touchdown_slope: tuple[float, float] = tuple(_F.bounds.touchdown_slope)
+    hip_slope: tuple[float, float] = tuple(_F.bounds.hip_slope)
+    step_length: tuple[float, float] = tuple(_F.bounds.step_length)
     # constraints
-    clearance: float = 0.04  # m, z_sw at mid-step at least
-    knee_min: float = 0.2  # rad, knee flexion at least (no hyperextension, decoupling well conditioned)
-    joint_margin: float = 0.05  # rad, from the MJCF joint ranges
-    normal_force_min: float = 0.2  # fraction of the robot's weight
-    mu_margin: float = 0.2  # friction ratio <= mu - mu_margin (stance wrench and impact impulse)
-    cop_min: float = 0.0  # m, centre-of-pressure margin required with support: contact
-    bounded_max: float = 5e-3  # rad/m per unit θ̇⁻: |A3[theta_rh]| (and q9, theta_ph when y_std != -w/2)
-    equality_tol: float = 1e-8  # A1, A2, exact A3 rows, eq. (16), z_sw(theta*)
-    condition_max: float = 1e6  # cond([J_st; J_y]) over the step
-    # 1/m², weights w_r of S = sum_r w_r ∫_0^1 (d²phi_r/ds²)² ds in the cost (rows x_h2sw, y_h2sw, z_sw, z_h)
-    smoothness: tuple[float, float, float, float] = (0.0, 10.0, 0.0, 10.0)
+    clearance: float = _F.constraints.clearance
+    knee_min: float = _F.constraints.knee_min
+    joint_margin: float = _F.constraints.joint_margin
+    normal_force_min: float = _F.constraints.normal_force_min
+    mu_margin: float = _F.constraints.mu_margin
+    cop_min: float = _F.constraints.cop_min
+    bounded_max: float = _F.constraints.bounded_max
+    equality_tol: float = _F.constraints.equality_tol
+    condition_max: float = _F.constraints.condition_max
+    # weights of the rows SMOOTH_ROWS
+    smoothness: tuple[float, float, float, float] = tuple(getattr(_F.smoothness, r) for r in SMOOTH_ROWS)
     # initial guess
-    init_theta_end: float = 0.15
-    init_theta0: float = -0.15
-    init_z_h: float = 0.74
-    init_clearance: float = 0.06
-    init_touchdown_slope: float = -0.1
+    init_theta_end: float = _F.initial.theta_end
+    init_theta0: float = _F.initial.theta0
+    init_z_h: float = _F.initial.z_h
+    init_clearance: float = _F.initial.clearance
+    init_touchdown_slope: float = _F.initial.touchdown_slope
     # solver
-    maxiter: int = 100
-    ftol: float = 1e-7
-    fd_step: float = 1e-7
+    maxiter: int = _F.solver.maxiter
+    ftol: float = _F.solver.ftol
+    fd_step: float = _F.solver.fd_step
     model: dict = field(default_factory=dict)  # ModelParams overrides
     source: str | None = None
 
@@ -119,83 +122,29 @@ class OptimizerConfig:
         return Biped(ModelParams(**self.model)) if self.model else Biped()
 
     @classmethod
+    def from_file(cls, f: OptimizerFile, source: str | None = None) -> OptimizerConfig:
+        """The flattened settings of a validated optimizer file."""
+        kw: dict = {"source": source, "name": f.name, "order": f.order, "y_std": f.y_std, "grid": f.grid,
+                    "nominal_speed": f.nominal_speed, "speeds": tuple(f.speeds),
+                    "accelerations": tuple(f.accelerations), "support": f.support}
+        kw.update({k: tuple(v) for k, v in f.bounds.model_dump().items()})
+        kw.update(f.constraints.model_dump())
+        kw.update({f"init_{k}": v for k, v in f.initial.model_dump().items()})
+        kw.update(f.solver.model_dump())
+        kw["smoothness"] = tuple(getattr(f.smoothness, r) for r in SMOOTH_ROWS)
+        model = {} if f.model is None else f.model.model_dump(exclude_unset=True)
+        model = {k: tuple(v) if isinstance(v, list) else v for k, v in model.items()}
+        ModelParams(**model).validate(source)
+        kw["model"] = model
+        return cls(**kw)
+
+    @classmethod
     def load(cls, path: str | Path | None) -> OptimizerConfig:
         if path is None:
             path = DEFAULT_CONFIG
             if not Path(path).exists():
                 return cls()
-        data = load_yaml(path)
-        src = str(path)
-        k = Keys(data, src)
-        d = cls()
-        kw: dict = {"source": src}
-        kw["name"] = k.string("name", d.name)
-        kw["order"] = k.number("order", d.order, integer=True, lo=4, hi=12)
-        kw["y_std"] = k.number("y_std", d.y_std, lo=-0.4, hi=0.0)
-        kw["grid"] = k.number("grid", d.grid, integer=True, lo=5, hi=200)
-        kw["nominal_speed"] = k.number("nominal_speed", d.nominal_speed, positive=True)
-        kw["speeds"] = _pair(k, "speeds", d.speeds, nonneg=True)
-        kw["accelerations"] = _pair(k, "accelerations", d.accelerations)
-        kw["support"] = k.string("support", d.support, choices=("held", "contact"))
-        b = k.sub("bounds", {})
-        for name in ("theta_end", "theta0", "z_h", "touchdown_slope", "hip_slope", "step_length"):
-            kw[name] = _pair(b, name, getattr(d, name))
-        b.done()
-        if kw["touchdown_slope"][1] >= 0:
-            b.fail("touchdown_slope", "the upper bound must be negative (touchdown with a downward velocity, eq. 3)")
-        c = k.sub("constraints", {})
-        for name, opts in (("clearance", {"positive": True}), ("knee_min", {"positive": True}),
-                           ("joint_margin", {"nonneg": True}), ("normal_force_min", {"nonneg": True}),
-                           ("mu_margin", {"nonneg": True}), ("cop_min", {}), ("bounded_max", {"positive": True}),
-                           ("equality_tol", {"positive": True}), ("condition_max", {"positive": True})):
-            kw[name] = c.number(name, getattr(d, name), **opts)
-        c.done()
-        i = k.sub("initial", {})
-        for name in ("theta_end", "theta0", "z_h", "clearance", "touchdown_slope"):
-            kw["init_" + name] = i.number(name, getattr(d, "init_" + name))
-        i.done()
-        sm = k.sub("smoothness", {})
-        kw["smoothness"] = tuple(sm.number(r, d.smoothness[j], nonneg=True) for j, r in enumerate(SMOOTH_ROWS))
-        sm.done()
-        s = k.sub("solver", {})
-        kw["maxiter"] = s.number("maxiter", d.maxiter, integer=True, lo=1)
-        kw["ftol"] = s.number("ftol", d.ftol, positive=True)
-        kw["fd_step"] = s.number("fd_step", d.fd_step, positive=True)
-        s.done()
-        model = k.raw("model", {}) or {}
-        if not isinstance(model, dict):
-            k.fail("model", "expected a mapping of model parameters")
-        known = {f.name for f in dataclasses.fields(ModelParams)}
-        for key, val in model.items():
-            if key not in known:
-                raise ConfigError(src, f"model.{key}", f"unknown model parameter (expected one of: {', '.join(sorted(known))})")
-            if isinstance(val, list):
-                model[key] = tuple(val)
-        try:
-            ModelParams(**model).validate(src)
-        except TypeError as exc:
-            raise ConfigError(src, "model", str(exc)) from None
-        kw["model"] = model
-        k.done()
-        cfg = cls(**kw)
-        for name in ("theta_end", "theta0", "z_h", "touchdown_slope"):
-            lo, hi = getattr(cfg, name)
-            v = getattr(cfg, "init_" + name)
-            if not lo <= v <= hi:
-                raise ConfigError(src, f"initial.{name}", f"{v} is outside bounds.{name} = [{lo}, {hi}]")
-        return cfg
-
-
-def _pair(k: Keys, name: str, default, nonneg: bool = False) -> tuple[float, float]:
-    if not k.has(name):
-        k.raw(name)
-        return tuple(default)
-    v = k.numbers(name, 2)
-    if v[0] > v[1]:
-        k.fail(name, f"expected [low, high] with low <= high, got {v}")
-    if nonneg and v[0] < 0:
-        k.fail(name, f"expected numbers >= 0, got {v}")
-    return (v[0], v[1])
+        return cls.from_file(validate(OptimizerFile, load_yaml(path), str(path)), str(path))
 
 
 # ----------------------------------------------------------------------------------- model pieces
@@ -913,19 +862,22 @@ def optimize(cfg: OptimizerConfig, progress=print) -> OptimizationResult:
 # ----------------------------------------------------------------------------------- command line
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):
-        self.exit(2, f"contourwalk: {self.prog}: {message}\n")
-
-
 def optimize_main(argv=None) -> int:
     """``contourwalk gait optimize [--out FILE] [--config FILE]``: 0 when the result passes the check."""
-    p = _Parser(prog="contourwalk gait optimize",
-                description="Optimize a Bezier walking pattern (Sec. VI.A) with hybrid invariance (A1-A3).")
-    p.add_argument("--out", help=f"gait file to write (default: {DEFAULT_OUT})")
-    p.add_argument("--config", help=f"optimizer settings (default: {DEFAULT_CONFIG})")
-    p.add_argument("--quiet", action="store_true", help="no progress lines")
-    a = p.parse_args(argv)
+    from .cli import parse_args
+
+    return optimize_command(parse_args(["gait", "optimize", *(argv or [])]))
+
+
+def check_main(argv=None) -> int:
+    """``contourwalk gait check GAIT [--config FILE]``: 0 when every residual and margin holds, 1 otherwise."""
+    from .cli import parse_args
+
+    return check_command(parse_args(["gait", "check", *(argv or [])]))
+
+
+def optimize_command(a) -> int:
+    """The command on parsed options (contourwalk.cli)."""
     cfg = OptimizerConfig.load(a.config)
     out = Path(a.out) if a.out else DEFAULT_OUT
     res = optimize(cfg, progress=None if a.quiet else print)
@@ -939,23 +891,20 @@ def optimize_main(argv=None) -> int:
     return 0
 
 
-def check_main(argv=None) -> int:
-    """``contourwalk gait check FILE [--config FILE]``: 0 when every residual and margin holds, 1 otherwise."""
-    p = _Parser(prog="contourwalk gait check", description="Print every residual and margin of a gait file.")
-    p.add_argument("file", help="gait YAML file")
-    p.add_argument("--config", help=f"bounds to check against (default: {DEFAULT_CONFIG})")
-    a = p.parse_args(argv)
+def check_command(a) -> int:
+    """The command on parsed options (contourwalk.cli); ``a.file`` a gait file or a shipped gait's name."""
     cfg = OptimizerConfig.load(a.config)
-    gait = Gait.load(a.file)
+    path = resolve_gait_path(a.file)
+    gait = Gait.load(path)
     if gait.order < 2:
-        raise ConfigError(a.file, "order", "expected an order of at least 2")
+        raise ConfigError(str(path), "order", "expected an order of at least 2")
     b = cfg.biped()
     try:
         with np.errstate(all="ignore"):
             rows = check(gait, cfg, b)
     except (np.linalg.LinAlgError, ValueError) as exc:
-        raise ConfigError(a.file, None, f"the gait cannot be evaluated on this model ({exc})") from None
-    print(f"gait {gait.name} ({a.file}): order {gait.order}, theta0 {gait.theta0:.4f} m, "
+        raise ConfigError(str(path), None, f"the gait cannot be evaluated on this model ({exc})") from None
+    print(f"gait {gait.name} ({path}): order {gait.order}, theta0 {gait.theta0:.4f} m, "
           f"theta* {gait.theta_end:.4f} m, y_std {gait.y_std:.4f} m")
     print(format_table(rows))
     bad = [r for r in rows if not r.ok]

@@ -38,7 +38,6 @@ contact-parameter row.  See docs/impact.md for the table and the chosen defaults
 
 from __future__ import annotations
 
-import argparse
 import sys
 import time
 from dataclasses import dataclass, field
@@ -47,6 +46,7 @@ import mujoco
 import numpy as np
 
 from . import coords
+from .errors import ConfigError
 from .foot import cop_from_wrench
 from .impact import ImpactResult, rigid_impact, sole_corners
 from .kinematics import Kinematics
@@ -398,27 +398,24 @@ def format_table(rows: list[Row]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(
-        prog="contourwalk impact-check",
-        description="Compare MuJoCo's touchdowns with the analytic rigid impact map over timestep x "
-                    "contact parameters (gravity off, no actuation, old stance foot without contact).")
-    ap.add_argument("--timesteps", type=float, nargs="+", default=list(DEFAULT_TIMESTEPS),
-                    metavar="DT", help="timesteps in s (default: %(default)s)")
-    ap.add_argument("--cases", type=int, default=48, help="touchdown cases (default: %(default)s)")
-    ap.add_argument("--seed", type=int, default=0, help="seed of the cases (default: %(default)s)")
-    ap.add_argument("--quick", action="store_true",
-                    help="8 cases, and only the project's defaults and MuJoCo's defaults")
-    ap.add_argument("--defaults-only", action="store_true",
-                    help="only the project's default contact parameters and timestep")
-    args = ap.parse_args(argv)
-    if args.cases < 1 or any(not (0 < t <= 0.005) for t in args.timesteps):
-        ap.error("--cases must be positive and timesteps in (0, 0.005] s")
+    """``contourwalk impact-check [options]`` (the options: ``contourwalk impact-check --help``)."""
+    from .cli import main as cli_main
+
+    return cli_main(["impact-check", *(argv or [])])
+
+
+def impact_check(args) -> int:
+    """The command, on parsed options (contourwalk.cli); ConfigError for a bad option."""
+    timesteps = list(args.timesteps or DEFAULT_TIMESTEPS)
+    if args.cases < 1:
+        raise ConfigError(None, "--cases", f"expected a positive number of cases, got {args.cases}")
+    if any(not (0 < t <= 0.005) for t in timesteps):
+        raise ConfigError(None, "--timesteps", f"expected timesteps in (0, 0.005] s, got {timesteps}")
     base = ModelParams()
     default_set = ContactSet(tuple(base.contact_solref), tuple(base.contact_solimp))
     sets = list(DEFAULT_SETS)
     if default_set not in sets:
         sets.append(default_set)
-    timesteps = list(args.timesteps)
     n = args.cases
     if args.quick:
         n = min(n, 8)

@@ -156,9 +156,8 @@ class Log:
         return {name: val[:k] for name, val in vars(self).items()
                 if isinstance(val, np.ndarray) and name not in self.BLOCKS}
 
-    def save(self, path, impacts: list) -> None:
-        """log.npz: the per-step arrays (under their names in SAVED_AS) and per impact ``impact_*``,
-        written atomically."""
+    def saved(self, impacts: list) -> dict[str, np.ndarray]:
+        """What log.npz holds: the per-step arrays (under their names in SAVED_AS) and per impact ``impact_*``."""
         arrays = {SAVED_AS.get(k, k): v for k, v in self.arrays().items()}
         nv = self.qvel.shape[1]
         arrays["impact_t"] = np.array([i.t for i in impacts])
@@ -169,6 +168,10 @@ class Log:
             [i.qvel_post_mujoco if i.qvel_post_mujoco is not None else np.full(nv, np.nan) for i in impacts]
         ).reshape(-1, nv)
         arrays["impact_impulse_analytic"] = np.array([i.impulse_analytic for i in impacts]).reshape(-1, 6)
+        return arrays
+
+    def save(self, path, impacts: list, arrays: dict | None = None) -> None:
+        """log.npz (:meth:`saved`, or ``arrays`` already made by it), written atomically."""
         buf = io.BytesIO()
-        np.savez_compressed(buf, **arrays)
+        np.savez_compressed(buf, **(arrays if arrays is not None else self.saved(impacts)))
         atomic_write_bytes(path, buf.getvalue())

@@ -16,15 +16,17 @@ from __future__ import annotations
 import math
 import os
 import shutil
+import signal
 import subprocess
 import sys
-import tempfile
+import threading
 import time
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .atomic import atomic_path
 from .errors import ContourwalkError
 
 if TYPE_CHECKING:
@@ -51,6 +53,10 @@ LINE_MARGIN = 20.0  # the contour is drawn this far beyond the run's extent in x
 # slightly ahead and above; it moves along X_w only, so the robot's sway off the contour shows.
 FOLLOW_CAMERA = {"distance": 3.4, "azimuth": 105.0, "elevation": -12.0}
 FOLLOW_LOOKAT_Z = 0.8
+# The "side" camera: the same, from the robot's right at right angles to the contour and level, so that
+# the legs (one ahead of the other) are apart in the picture; the sway off the contour does not show.
+SIDE_CAMERA = {"distance": 3.6, "azimuth": 90.0, "elevation": -3.0}
+FREE_CAMERAS = {"follow": FOLLOW_CAMERA, "side": SIDE_CAMERA}
 
 
 class RenderingUnavailable(ContourwalkError):
@@ -133,6 +139,29 @@ def frame_indices(times: np.ndarray, fps: float) -> np.ndarray:
     return np.where(np.abs(t[lo] - target) <= np.abs(t[hi] - target), lo, hi)
 
 
+class _sigint_noted:
+    """Within the block a Ctrl-C is noted (``interrupted()``) before it raises KeyboardInterrupt as usual."""
+
+    def __enter__(self):
+        self.hit = False
+        self.old = None
+        if threading.current_thread() is threading.main_thread():
+            self.old = signal.getsignal(signal.SIGINT)
+
+            def note(signum, frame):
+                self.hit = True
+                if self.old is not signal.SIG_IGN:
+                    raise KeyboardInterrupt
+
+            signal.signal(signal.SIGINT, note)
+        return lambda: self.hit
+
+    def __exit__(self, *exc):
+        if self.old is not None:
+            signal.signal(signal.SIGINT, self.old)
+        return False
+
+
 def _ensure_ffmpeg() -> None:
     """mediapy needs an ffmpeg binary: the system's if on PATH, else the imageio-ffmpeg wheel's."""
     import mediapy
@@ -187,7 +216,7 @@ def _open_renderer(model: mujoco.MjModel, width: int, height: int):
 
 def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | os.PathLike, *,
                  s_d_values: np.ndarray | None = None, fps: float = 30, width: int = 640,
-                 height: int = 480, camera: str = "follow") -> dict:
+                 height: int = 480, camera: str = "follow", progress: bool = False) -> dict:
     """Render a recorded run to an mp4 at ``path`` and return what was done.
 
     ``model``: a ``mujoco.MjModel`` (or anything with a ``.model``, e.g. a ``Biped``).
@@ -231,46 +260,79 @@ def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | 
     x_range = (min(xs) - LINE_MARGIN, max(xs) + LINE_MARGIN)
 
     cam: str | mujoco.MjvCamera
-    follow = camera == "follow"
+    follow = camera in FREE_CAMERAS
     if follow:
         cam = mujoco.MjvCamera()
         mujoco.mjv_defaultFreeCamera(m, cam)
-        for k, v in FOLLOW_CAMERA.items():
+        for k, v in FREE_CAMERAS[camera].items():
             setattr(cam, k, v)
     elif mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera) < 0:
-        raise ValueError(f"the model has no camera named {camera!r} (and it is not 'follow')")
+        raise ValueError(f"the model has no camera named {camera!r} (and it is not one of {', '.join(FREE_CAMERAS)})")
     else:
         cam = camera
     opt = mujoco.MjvOption()
     opt.sitegroup[:] = 0  # the sites sit inside the links; hide them
 
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
     _ensure_ffmpeg()
-    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.stem}.", suffix=out.suffix or ".mp4")
-    os.close(fd)
-    os.chmod(tmp, 0o644)  # mkstemp makes it private; a video is an ordinary output file
     start = time.perf_counter()
-    try:
-        d = mujoco.MjData(m)
-        with _open_renderer(m, width, height) as renderer:
-            backend = backend_in_use()
-            with mediapy.VideoWriter(tmp, shape=(height, width), fps=fps) as writer:
-                for i in idx:
-                    d.qpos[:] = qpos[i]
-                    mujoco.mj_forward(m, d)
-                    if follow:
-                        cam.lookat[:] = (d.subtree_com[0][0], 0.0, FOLLOW_LOOKAT_Z)
-                    renderer.update_scene(d, camera=cam, scene_option=opt)
-                    renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
-                    renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
-                    _add_decorations(renderer.scene, x_range, None if s_d is None else float(s_d[i]))
-                    writer.add_image(renderer.render())
-        os.replace(tmp, out)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=int(idx.size), desc="  video", unit="frame", file=sys.stderr, mininterval=0.3)
+    with _sigint_noted() as interrupted:
+        try:
+            with atomic_path(path) as tmp:
+                d = mujoco.MjData(m)
+                with _open_renderer(m, width, height) as renderer:
+                    backend = backend_in_use()
+                    with mediapy.VideoWriter(tmp, shape=(height, width), fps=fps) as writer:
+                        for i in idx:
+                            d.qpos[:] = qpos[i]
+                            mujoco.mj_forward(m, d)
+                            if follow:
+                                cam.lookat[:] = (d.subtree_com[0][0], 0.0, FOLLOW_LOOKAT_Z)
+                            renderer.update_scene(d, camera=cam, scene_option=opt)
+                            renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
+                            renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
+                            _add_decorations(renderer.scene, x_range, None if s_d is None else float(s_d[i]))
+                            writer.add_image(renderer.render())
+                            if bar is not None:
+                                bar.update(1)
+        except Exception:
+            if interrupted():  # Ctrl-C also stopped ffmpeg: its broken pipe is the interrupt
+                raise KeyboardInterrupt from None
+            raise
+        finally:
+            if bar is not None:
+                bar.close()
+    out = Path(path)
     seconds = time.perf_counter() - start
     return {"path": str(out), "frames": int(idx.size), "backend": backend, "seconds": seconds,
             "fps": fps, "render_fps": idx.size / seconds if seconds > 0 else float("inf"),
             "width": width, "height": height}
+
+
+def _ffmpeg_exe() -> str:
+    exe = shutil.which("ffmpeg")
+    if exe is None:
+        import imageio_ffmpeg
+
+        exe = imageio_ffmpeg.get_ffmpeg_exe()
+    return exe
+
+
+def concatenate_videos(parts: list[Path], path: str | os.PathLike) -> Path:
+    """The mp4 files ``parts`` (same size and rate) one after the other in ``path`` (no re-encoding)."""
+    with atomic_path(path) as tmp:
+        listing = tmp.with_suffix(".txt")
+        try:
+            listing.write_text("".join(f"file '{Path(p).resolve()}'\n" for p in parts))
+            res = subprocess.run([_ffmpeg_exe(), "-y", "-loglevel", "error", "-f", "concat", "-safe", "0",
+                                  "-i", str(listing), "-c", "copy", "-f", "mp4", str(tmp)],
+                                 capture_output=True, text=True, check=False)
+        finally:
+            listing.unlink(missing_ok=True)
+        if res.returncode != 0:
+            raise RuntimeError(f"ffmpeg could not join the videos: {res.stderr.strip()[:200]}")
+    return Path(path)

@@ -1,11 +1,11 @@
 """A scenario from file to results: build the plant, gait, s_d and controller, run, and write
-summary.json, log.npz, the three figures and the video.  Used by ``contourwalk run``."""
+summary.json, log.npz, the three figures and the video.  Used by ``contourwalk run`` and the API."""
 
 from __future__ import annotations
 
-import json
+import importlib
+import io
 import sys
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -13,23 +13,48 @@ import mujoco
 import numpy as np
 
 from .analysis import summarize
+from .atomic import atomic_write, write_json
 from .errors import ConfigError
 from .gait import Gait, resolve_gait_path
 from .manifold import ManifoldEvaluator
 from .model import Biped
 from .scenario import Scenario
 from .sim import SimOptions, Simulation
-from .yamlio import atomic_write_text
+
+
+def controller_class(type_: str, source: str | None = None):
+    """The class a scenario's ``controller.type`` names: ``contouring``, ``baseline`` or ``module:Class``
+    (a subclass of contourwalk.controllers.base.Controller, constructed as ``Class(biped, gait, s_d, kp=, kd=)``)."""
+    from contourwalk.controllers.base import Controller
+
+    if type_ == "contouring":
+        from contourwalk.controllers.contouring import ContouringController
+
+        return ContouringController
+    if type_ == "baseline":
+        from contourwalk.controllers.baseline import VelocityTrackingController
+
+        return VelocityTrackingController
+    mod_name, _, cls_name = type_.partition(":")
+    try:
+        mod = importlib.import_module(mod_name)
+    except ImportError as exc:
+        raise ConfigError(source, "controller.type", f"cannot import {mod_name!r} ({exc}); the module must be "
+                                                     "importable (on sys.path / PYTHONPATH)") from None
+    cls = getattr(mod, cls_name, None)
+    if not (isinstance(cls, type) and issubclass(cls, Controller)):
+        raise ConfigError(source, "controller.type", f"expected {cls_name!r} in {mod_name} to be a subclass of "
+                                                     "contourwalk.controllers.base.Controller")
+    return cls
 
 
 def make_controller(scn: Scenario, plant: Biped, gait: Gait):
     """The scenario's controller, with its own model when the scenario asks for a mismatch."""
-    from contourwalk.controllers import make as make_ctrl
-
     scale = scn.controller.get("model_mass_scale", 1.0)
     cbiped = plant if scale == 1.0 else Biped(plant.params.replace(mass_scale=plant.params.mass_scale * scale))
-    ctrl = make_ctrl(scn.controller["type"], cbiped, gait, scn.s_d, kp=scn.controller["kp"],
-                     kd=scn.controller["kd"], check_condition_every=50)
+    cls = controller_class(scn.controller["type"], scn.source)
+    kw = {"check_condition_every": 50} if scn.controller["type"] in ("contouring", "baseline") else {}
+    ctrl = cls(cbiped, gait, scn.s_d, kp=scn.controller["kp"], kd=scn.controller["kd"], **kw)
     return ctrl, cbiped
 
 
@@ -66,36 +91,93 @@ def initial_state(scn: Scenario, plant: Biped, gait: Gait):
 
 @dataclass
 class RunResult:
+    """A finished run: ``summary`` (summary.json's keys), ``log`` (log.npz's arrays, by the same names),
+    where the files went, and figures on demand."""
+
     sim: Simulation
     summary: dict
-    out_dir: Path
+    out_dir: Path | None
     video: Path | None
     files: list[Path]
+    scenario: Scenario | None = None
+
+    @property
+    def log(self) -> dict[str, np.ndarray]:
+        """log.npz's arrays: ``time``, ``q``, ``qdot``, ``u``, ``y``, ... (README, "What a run gives")."""
+        if getattr(self, "_log", None) is None:
+            self._log = log_arrays(self.sim)
+        return self._log
+
+    @property
+    def interrupted(self) -> bool:
+        return self.summary.get("stop_reason") == "interrupted"
+
+    def figures(self, out_dir: str | Path | None = None) -> list[Path]:
+        """Draw contour.png, position.png, pattern.png (into ``out_dir``, default the run's folder)."""
+        from .figures import write_figures
+
+        out = Path(out_dir) if out_dir is not None else (self.out_dir or Path("."))
+        name = self.summary.get("scenario", "run")
+        return write_figures(self.log, [i.t for i in self.sim.impacts], out, name)
+
+    def report_lines(self) -> list[str]:
+        """What ``contourwalk run`` prints: only figures that hold for this run, else n/a."""
+        return report_lines(self.summary, self.out_dir, self.files, self.video)
+
+    def exit_status(self) -> int:
+        """0 completed, 130 interrupted, 1 any other stop."""
+        r = self.summary.get("stop_reason")
+        return 0 if r == "completed" else (130 if r == "interrupted" else 1)
+
+
+def _fmt(x, scale: float = 1.0, unit: str = "", spec: str = ".2f") -> str:
+    return "n/a" if x is None else f"{x * scale:{spec}}{unit}"
+
+
+def report_lines(s: dict, out_dir, files, video) -> list[str]:
+    lines = [(f"{s['scenario']}: {s['stop_reason']} after {s['sim_time']:.2f} s simulated, {s['steps']} steps, "
+              f"{s['wall_time']:.1f} s wall")]
+    if s.get("contour_error_max_last_5s") is not None:
+        w = min(5.0, s["sim_time"])
+        rate = s.get("output_decay_rate")
+        pole = s.get("designed_pole")
+        designed = f" (designed {-pole:.3g})" if pole is not None else " (designed: n/a, gains not one double pole)"
+        lines.append(f"  last {w:g} s: |y_h| <= {_fmt(s['contour_error_max_last_5s'], 1e3, ' mm')}, "
+                     f"|x_h - s_d| <= {_fmt(s['position_error_max_last_5s'], 1e3, ' mm')}; "
+                     f"decay rate {_fmt(rate, 1.0, ' 1/s', '.1f')}{designed}")
+    names = ", ".join(Path(f).name for f in files)
+    lines.append(f"  wrote {out_dir}/: {names}" + (f"; video {video}" if video else ""))
+    return lines
 
 
 class Progress:
-    """A one-line progress bar on stderr."""
+    """The simulation's progress bar (tqdm, on stderr): simulated seconds, steps, wall time."""
 
-    def __init__(self, enabled: bool = True, stream=None):
-        self.enabled = enabled
-        self.stream = stream or sys.stderr
-        self._last = 0.0
-        self._t0 = time.perf_counter()
+    def __init__(self, enabled: bool = True, desc: str = "  sim"):
+        self.enabled, self.desc = enabled, desc
+        self.bar = None
 
     def __call__(self, t, total, steps, done=False):
         if not self.enabled:
             return
-        now = time.perf_counter()
-        if not done and now - self._last < 0.2:
-            return
-        self._last = now
-        frac = min(1.0, t / total) if total > 0 else 1.0
-        n = int(30 * frac)
-        bar = "#" * n + "-" * (30 - n)
-        self.stream.write(f"\r  sim [{bar}] {t:6.2f}/{total:.2f} s  steps {steps:3d}  wall {now - self._t0:6.1f} s")
+        if self.bar is None:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=round(total, 3), desc=self.desc, unit="s", file=sys.stderr, leave=True,
+                            bar_format="{desc} |{bar:30}| {n:.2f}/{total:.2f} s simulated, {postfix} "
+                                       "[{elapsed}<{remaining}]", mininterval=0.2)
+        self.bar.n = round(min(t, total), 3)
+        self.bar.set_postfix_str(f"steps {steps}", refresh=False)
+        self.bar.refresh() if done else self.bar.update(0)
         if done:
-            self.stream.write("\n")
-        self.stream.flush()
+            self.bar.close()
+            self.bar = None
+
+
+def status(msg: str, enabled: bool = True) -> None:
+    """A progress line on stderr (figures, video)."""
+    if enabled:
+        print(f"  {msg}", file=sys.stderr, flush=True)
 
 
 def no_mujoco_log_file() -> None:
@@ -110,9 +192,15 @@ def no_mujoco_log_file() -> None:
         c.set()
 
 
-def save_log(path: Path, sim: Simulation) -> None:
-    """log.npz: per-step arrays + impacts, written atomically (contourwalk.log)."""
-    sim.log.save(path, sim.impacts)
+def log_arrays(sim: Simulation) -> dict[str, np.ndarray]:
+    """The run's log by log.npz's names: per-step arrays (``time``, ``q``, ``qdot``, ``contact_wrench``, ...)
+    and per impact ``impact_*`` (contourwalk.log)."""
+    return sim.log.saved(sim.impacts)
+
+
+def save_log(path: Path, sim: Simulation, arrays: dict | None = None) -> None:
+    """log.npz: :func:`log_arrays`, written atomically."""
+    sim.log.save(path, sim.impacts, arrays)
 
 
 def build_simulation(scn: Scenario, duration: float | None = None) -> Simulation:
@@ -137,71 +225,68 @@ def build_simulation(scn: Scenario, duration: float | None = None) -> Simulation
 
 def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None | bool = None,
                  duration: float | None = None, progress: bool = True, figures: bool = True,
-                 log: bool = True) -> RunResult:
+                 log: bool = True, camera: str | None = None, write: bool = True) -> RunResult:
     """Run ``scn`` and write its results.  ``video``: a path, None (default videos/<name>.mp4) or False;
-    ``log=False`` skips log.npz.
+    ``log=False`` skips log.npz; ``write=False`` writes nothing (the result holds it all).
 
     Every file is written atomically; log.npz and summary.json are written before the figures and
-    the video, so an interrupt while those render still leaves both whole.
+    the video.  A run interrupted (Ctrl-C) keeps both and draws nothing more.  A Ctrl-C while the
+    figures or the video render propagates (KeyboardInterrupt) after summary.json is whole.
     """
     sim = build_simulation(scn, duration)
     plant, ctrl = sim.plant, sim.ctrl
     sim.run(progress=Progress(progress))
-    out_dir = Path(out_dir) if out_dir is not None else Path("runs") / scn.name
-    out_dir.mkdir(parents=True, exist_ok=True)
-    arrays = sim.log.arrays()
+    arrays = log_arrays(sim)
     summary = summarize(arrays, sim.impacts, scenario=scn.name, support=scn.support, stop_reason=sim.stop_reason,
                         stop_message=sim.stop_message, wall_time=sim.wall_time, kp=ctrl.kp, kd=ctrl.kd,
                         timestep=plant.model.opt.timestep)
-    summary["gait"] = ctrl.gait.name
+    gait = getattr(ctrl, "gait", None)
+    summary["gait"] = getattr(gait, "name", None)
     summary["controller"] = ctrl.name
     summary["timestep"] = plant.model.opt.timestep
     summary["control_dt"] = scn.controller["control_dt"] or plant.model.opt.timestep
-    files = []
+    res = RunResult(sim, summary, None, None, [], scn)
+    res._log = arrays
+    if not write:
+        return res
+    out_dir = Path(out_dir) if out_dir is not None else Path("runs") / scn.name
+    out_dir.mkdir(parents=True, exist_ok=True)
+    res.out_dir = out_dir
+    files = res.files
     if log:
-        save_log(out_dir / "log.npz", sim)
+        save_log(out_dir / "log.npz", sim, arrays)
         files.append(out_dir / "log.npz")
-
-    def write_summary():
-        atomic_write_text(out_dir / "summary.json", json.dumps(_jsonable(summary), indent=2) + "\n")
-
-    write_summary()
+    write_json(out_dir / "summary.json", summary)
     files.append(out_dir / "summary.json")
-    if figures and len(arrays["t"]) > 1:
-        from .figures import write_figures
-
-        files += write_figures(arrays, [i.t for i in sim.impacts], out_dir, scn.name)
-    video_path = None
-    if video is not False and len(arrays["t"]) > 1:
+    if sim.stop_reason == "interrupted" or len(arrays["time"]) < 2:
+        return res
+    if figures:
+        status("figures: contour.png, position.png, pattern.png ...", progress)
+        files += write_figures_for(arrays, sim, out_dir, scn.name)
+    if video is not False:
         video_path = Path(video) if video else Path("videos") / f"{scn.name}.mp4"
-        summary["video"] = _render(plant, arrays, scn, video_path)
-        if summary["video"].get("error"):
-            video_path = None
-        write_summary()
-    return RunResult(sim, summary, out_dir, video_path, files)
+        summary["video"] = _render(plant, arrays, scn, video_path, camera or scn.video.get("camera", "follow"),
+                                   progress)
+        if not summary["video"].get("error"):
+            res.video = video_path
+        write_json(out_dir / "summary.json", summary)
+    return res
 
 
-def _render(plant: Biped, log: dict, scn: Scenario, path: Path) -> dict:
+def write_figures_for(arrays: dict, sim: Simulation, out_dir: Path, name: str) -> list[Path]:
+    from .figures import write_figures
+
+    return write_figures(arrays, [i.t for i in sim.impacts], out_dir, name)
+
+
+def _render(plant: Biped, log: dict, scn: Scenario, path: Path, camera: str = "follow", progress: bool = True) -> dict:
     from . import render
 
     try:
-        info = render.render_video(plant.model, log["qpos"], log["t"], path, s_d_values=log["s_d"][:, 0],
-                                   fps=scn.video["fps"], width=scn.video["width"], height=scn.video["height"])
+        info = render.render_video(plant.model, log["q"], log["time"], path, s_d_values=log["s_d"][:, 0],
+                                   fps=scn.video["fps"], width=scn.video["width"], height=scn.video["height"],
+                                   camera=camera, progress=progress)
         return {"path": str(path), **{k: v for k, v in info.items() if isinstance(v, (int, float, str))}}
     except render.RenderingUnavailable as exc:
         print(f"contourwalk: video skipped: {exc}", file=sys.stderr)
         return {"error": str(exc)}
-
-
-def _jsonable(x):
-    if isinstance(x, dict):
-        return {k: _jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, (np.floating, float)):
-        return None if not np.isfinite(x) else float(x)
-    if isinstance(x, np.integer):
-        return int(x)
-    if isinstance(x, np.ndarray):
-        return _jsonable(x.tolist())
-    return x

@@ -47,16 +47,20 @@ import os
 import signal
 import sys
 import time
-from concurrent.futures import FIRST_COMPLETED, Executor, wait
+from concurrent.futures import Executor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from .atomic import atomic_write, write_json
 from .errors import ConfigError
-from .yamlio import Keys, atomic_write_bytes, atomic_write_text, load_yaml
+from .paths import SCENARIO_DIR, resolve_scenario_path
+from .scenario import set_path
+from .schema import ParameterSpec, SuccessSection, SweepFile, validate
+from .yamlio import load_yaml
 
-DEFAULT_SUCCESS = {"contour_error": 0.02, "position_error": 0.05, "window": 1.0}
+DEFAULT_SUCCESS = SuccessSection().model_dump()
 ROW_FIELDS = ("success", "stop_reason", "sim_time", "steps", "contour_error_final", "position_error_final",
               "contour_error_max_window", "position_error_max_window", "wall_time", "cpu_time", "message")
 CHECKPOINT_EVERY = 10.0  # s of wall time between rewrites of results.csv while the sweep runs
@@ -88,29 +92,6 @@ def _is_number(x) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
 
 
-def set_path(data: dict, path: str, value, source: str | None = None, key: str | None = None) -> None:
-    """Set ``data[a][b][c] = value`` for ``path = "a.b.c"`` (an integer part indexes a list);
-    missing mappings on the way are created."""
-    parts = path.split(".")
-    node = data
-    where = key or path
-    for i, p in enumerate(parts):
-        last = i == len(parts) - 1
-        if isinstance(node, list):
-            if not p.isdigit() or int(p) >= len(node):
-                raise ConfigError(source, where, f"{'.'.join(parts[:i]) or 'the scenario'} is a list of "
-                                                 f"{len(node)}: expected an index below {len(node)}, got {p!r}")
-            p = int(p)
-        elif not isinstance(node, dict):
-            raise ConfigError(source, where, f"{'.'.join(parts[:i])} is {node!r}, not a mapping")
-        if last:
-            node[p] = value
-        else:
-            if isinstance(node, dict) and node.get(p) is None:
-                node[p] = {}
-            node = node[p]
-
-
 def apply_point(base: dict, point: dict) -> dict:
     data = copy.deepcopy(base)
     for path, value in point.items():
@@ -118,120 +99,66 @@ def apply_point(base: dict, point: dict) -> dict:
     return data
 
 
-def _grid_values(pk: Keys, path: str) -> list:
-    kinds = [k for k in ("values", "linspace") if pk.has(k)]
-    if len(kinds) != 1:
-        pk.fail(None, "expected values: [...] or linspace: [lo, hi, n] for a grid")
-    if kinds[0] == "values":
-        v = pk.raw("values")
-        if not isinstance(v, list) or not v:
-            pk.fail("values", f"expected a non-empty list, got {v!r}")
-        return v
-    lo, hi, n = pk.numbers("linspace", 3)
-    if n < 1 or int(n) != n:
-        pk.fail("linspace", f"expected [lo, hi, n] with n a positive integer, got n = {n:g}")
+def _grid_values(spec: ParameterSpec) -> list:
+    if spec.values is not None:
+        return spec.values
+    lo, hi, n = spec.linspace
     return [float(f"{x:.12g}") for x in np.linspace(lo, hi, int(n))]  # 0.94, not 0.9400000000000001
 
 
-def _random_sampler(pk: Keys):
-    kinds = [k for k in ("values", "uniform", "integers") if pk.has(k)]
-    if len(kinds) != 1:
-        pk.fail(None, "expected one of uniform: [lo, hi], integers: [lo, hi], values: [...] for a random sample")
-    kind = kinds[0]
-    if kind == "values":
-        v = pk.raw("values")
-        if not isinstance(v, list) or not v:
-            pk.fail("values", f"expected a non-empty list, got {v!r}")
+def _random_sampler(spec: ParameterSpec):
+    if spec.values is not None:
+        v = spec.values
         return lambda rng: v[int(rng.integers(len(v)))]
-    lo, hi = pk.numbers(kind, 2)
-    if hi < lo or (kind == "integers" and (hi <= lo or int(lo) != lo or int(hi) != hi)):
-        pk.fail(kind, f"expected lo < hi{' (integers)' if kind == 'integers' else ''}, got [{lo:g}, {hi:g}]")
-    if kind == "uniform":
+    if spec.uniform is not None:
+        lo, hi = spec.uniform
         return lambda rng: float(rng.uniform(lo, hi))
+    lo, hi = spec.integers
     return lambda rng: int(rng.integers(int(lo), int(hi)))
 
 
 def resolve_base(name: str, sweep_dir: Path | None) -> Path:
-    from .scenario import SCENARIO_DIR
-
+    """The sweep's base scenario: a file relative to the sweep file, else a shipped scenario (by name, or by
+    its file name when the sweep file was copied elsewhere)."""
     p = Path(name)
     if p.suffix in (".yaml", ".yml"):
-        if not p.is_absolute() and sweep_dir is not None:
-            p = sweep_dir / p
-        return p
-    return SCENARIO_DIR / f"{name}.yaml"
+        local = p if p.is_absolute() or sweep_dir is None else sweep_dir / p
+        if local.exists() or p.is_absolute():
+            return local
+        shipped = SCENARIO_DIR / p.name
+        return shipped if len(p.parts) == 1 and shipped.exists() else local
+    return resolve_scenario_path(name)
 
 
 def sweep_from_dict(data: dict, source: str | None = None) -> Sweep:
     from .scenario import scenario_from_dict
 
-    k = Keys(data, source)
-    name = k.string("name", Path(source).stem if source else "sweep")
-    if not name or any(c in name for c in "/\\") or name.startswith("."):
-        k.fail("name", f"expected a plain name usable as a folder name, got {name!r}")
-    base_path = resolve_base(k.string("base"), Path(source).parent if source else None)
-    duration = k.number("duration", None, positive=True, hi=3600.0, allow_none=True)
-    sample = k.string("sample", "grid", choices=("grid", "random"))
-    samples = k.number("samples", None, integer=True, lo=1, hi=1_000_000, allow_none=True)
-    seed = k.number("seed", 0, integer=True, nonneg=True)
-    if sample == "random" and samples is None:
-        k.fail("samples", "missing (required for sample: random)")
-    if sample == "grid" and samples is not None:
-        k.fail("samples", "only for sample: random (a grid runs every combination)")
-    pk = k.sub("parameters")
-    paths = list(pk.data)
-    if not paths:
-        pk.fail(None, "expected at least one parameter (a dotted key path into the scenario)")
-    specs = {}
-    for path in paths:
-        if not isinstance(path, str) or not path or any(not part for part in path.split(".")):
-            pk.fail(str(path), "expected a dotted key path such as disturbances.push.magnitude")
-        specs[path] = pk.sub(path)
-    pk.done()
-    if sample == "grid":
-        axes = {}
-        for path, spk in specs.items():
-            axes[path] = _grid_values(spk, path)
-            spk.done()
+    f: SweepFile = validate(SweepFile, data, source)
+    name = f.name or (Path(source).stem if source else "sweep")
+    base_path = resolve_base(f.base, Path(source).parent if source else None)
+    paths = list(f.parameters)
+    if f.sample == "grid":
+        axes = {path: _grid_values(spec) for path, spec in f.parameters.items()}
         points = [dict(zip(axes, combo)) for combo in itertools.product(*axes.values())]
         if len(points) > 1_000_000:
-            pk.fail(None, f"the grid has {len(points)} points; at most 1000000")
+            raise ConfigError(source, "parameters", f"the grid has {len(points)} points; at most 1000000")
     else:
-        samplers = {}
-        for path, spk in specs.items():
-            samplers[path] = _random_sampler(spk)
-            spk.done()
-        rng = np.random.default_rng(seed)
-        points = [{path: f(rng) for path, f in samplers.items()} for _ in range(samples)]
-    sk = k.sub("success", {})
-    success = {"contour_error": sk.number("contour_error", DEFAULT_SUCCESS["contour_error"], positive=True),
-               "position_error": sk.number("position_error", DEFAULT_SUCCESS["position_error"], positive=True),
-               "window": sk.number("window", DEFAULT_SUCCESS["window"], positive=True)}
-    sk.done()
-    plk = k.sub("plot", {})
-    plot = tuple(plk.string(a) for a in ("x", "y") if plk.has(a))
-    plk.done()
-    for a in plot:
-        if a not in specs:
-            k.fail("plot", f"expected one of the parameters ({', '.join(specs)}), got {a!r}")
-    setk = k.sub("set", {})
-    fixed = dict(setk.data)
-    for path in fixed:
-        setk.raw(path)
-    setk.done()
-    k.done()
+        samplers = {path: _random_sampler(spec) for path, spec in f.parameters.items()}
+        rng = np.random.default_rng(f.seed)
+        points = [{path: fn(rng) for path, fn in samplers.items()} for _ in range(f.samples)]
+    plot = tuple(a for a in (f.plot.x, f.plot.y) if a is not None)
     base = load_yaml(base_path)
     scenario_from_dict(copy.deepcopy(base), str(base_path))  # the base must be valid on its own
-    for path, value in fixed.items():
-        if not isinstance(path, str) or not path:
-            k.fail("set", f"expected dotted key paths, got {path!r}")
+    for path, value in f.set.items():
+        if not path:
+            raise ConfigError(source, "set", f"expected dotted key paths, got {path!r}")
         set_path(base, path, copy.deepcopy(value), source, f"set.{path}")
     try:
         scenario_from_dict(copy.deepcopy(base), str(base_path))
     except ConfigError as exc:
         raise ConfigError(source, "set", f"the base with these changes is not a valid scenario: {exc}") from None
     # a path that is not a scenario key fails the same way for every value: say so here, naming it
-    for path in specs:
+    for path in paths:
         first = points[0][path]
         trial = copy.deepcopy(base)
         set_path(trial, path, first, source, f"parameters.{path}")
@@ -241,9 +168,11 @@ def sweep_from_dict(data: dict, source: str | None = None) -> Sweep:
             if exc.key and (exc.key == path or exc.key.startswith(path + ".") or path.startswith(exc.key)) and \
                     "unknown key" in exc.message:
                 raise ConfigError(source, f"parameters.{path}", f"not a scenario key: {exc}") from None
-    return Sweep(name=name, source=source, base_path=base_path, base=base, parameters={p: dict(s.data) for p, s in
-                 specs.items()}, points=points, duration=duration, success=success, plot=plot or tuple(paths[:2]),
-                 sample=sample, seed=seed)
+    success = f.success.model_dump()
+    return Sweep(name=name, source=source, base_path=base_path, base=base,
+                 parameters={p: spec.model_dump(exclude_none=True) for p, spec in f.parameters.items()},
+                 points=points, duration=f.duration, success=success, plot=plot or tuple(paths[:2]),
+                 sample=f.sample, seed=f.seed)
 
 
 def load_sweep(path: str | Path) -> Sweep:
@@ -253,7 +182,7 @@ def load_sweep(path: str | Path) -> Sweep:
 # ---------------------------------------------------------------------- one run
 def _row_from_sim(sim, success: dict) -> dict:
     log = sim.log.arrays()
-    t, y = log["t"], log["y"]
+    t, y = log["t"], log["y"]  # the loop's own names (log.npz: time, y)
     row = {"stop_reason": sim.stop_reason, "steps": len(sim.impacts), "message": sim.stop_message,
            "wall_time": sim.wall_time}
     if len(t) == 0:
@@ -273,8 +202,10 @@ def _row_from_sim(sim, success: dict) -> dict:
 
 def run_task(task: dict) -> dict:
     """Run one sweep point; return its row.  Never raises."""
+    global _IN_RUN
     t0, c0 = time.perf_counter(), time.process_time()
     row = {"index": task.get("index"), **task.get("params", {}), "success": False}
+    _IN_RUN = True
     try:
         from .runner import build_simulation, no_mujoco_log_file
         from .scenario import scenario_from_dict
@@ -290,43 +221,48 @@ def run_task(task: dict) -> dict:
         row.update(stop_reason="interrupted", message="interrupted")
     except BaseException as exc:  # noqa: BLE001 - a sweep records every failure as a row
         row.update(stop_reason="error", message=f"{type(exc).__name__}: {exc}")
+    finally:
+        _IN_RUN = False
     row["wall_time"] = time.perf_counter() - t0
     row["cpu_time"] = time.process_time() - c0  # this process's CPU: what the run cost, whatever else runs
     return row
 
 
-def _ignore_sigint() -> None:
-    """Local workers leave Ctrl-C to the parent, which stops the sweep and keeps its rows."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+_IN_RUN = False  # a worker process: a run is in progress
+
+
+def _worker_sigint(signum, frame) -> None:
+    """A local worker stops its run at a Ctrl-C (the run ends as interrupted); idle, it leaves the Ctrl-C
+    to the parent, which stops the sweep and keeps its rows."""
+    if _IN_RUN:
+        raise KeyboardInterrupt
+
+
+def _init_worker() -> None:
+    signal.signal(signal.SIGINT, _worker_sigint)
 
 
 # ---------------------------------------------------------------------- the sweep
 class SweepProgress:
-    """A one-line progress bar on stderr: runs done, successes, failures, rate and ETA."""
+    """The sweep's progress bar (tqdm, on stderr): runs done, successes, failures, rate and ETA."""
 
-    def __init__(self, total: int, enabled: bool = True, stream=None):
+    def __init__(self, total: int, enabled: bool = True):
         self.total, self.enabled = total, enabled
-        self.stream = stream or sys.stderr
-        self.t0 = time.perf_counter()
-        self._last = 0.0
+        self.bar = None
+        if enabled:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, desc="  sweep", unit="run", file=sys.stderr, mininterval=0.25)
 
     def __call__(self, done: int, ok: int, final: bool = False) -> None:
-        if not self.enabled:
+        if self.bar is None:
             return
-        now = time.perf_counter()
-        if not final and now - self._last < 0.25:
-            return
-        self._last = now
-        el = now - self.t0
-        rate = done / el * 60 if el > 0 else 0.0
-        eta = (self.total - done) / (done / el) if done and el > 0 else float("nan")
-        n = int(30 * done / self.total) if self.total else 30
-        eta_s = "--" if not math.isfinite(eta) else f"{eta / 60:.0f}m{eta % 60:02.0f}s"
-        self.stream.write(f"\r  sweep [{'#' * n}{'-' * (30 - n)}] {done}/{self.total} runs  ok {ok}  "
-                          f"failed {done - ok}  {rate:6.1f} runs/min  ETA {eta_s}   ")
+        self.bar.n = done
+        self.bar.set_postfix_str(f"ok {ok}, failed {done - ok}", refresh=False)
+        self.bar.refresh()
         if final:
-            self.stream.write("\n")
-        self.stream.flush()
+            self.bar.close()
+            self.bar = None
 
 
 @dataclass
@@ -343,7 +279,7 @@ def _local_executor(workers: int) -> Executor:
 
     for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ.setdefault(var, "1")  # one core per run: the matrices are small
-    return ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"), initializer=_ignore_sigint)
+    return ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"), initializer=_init_worker)
 
 
 def _dask_executor(address: str, workers: int):
@@ -402,6 +338,7 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, workers: int | No
     own_executor = executor is None
     n_workers = workers
     last_write = time.perf_counter()
+    futures: dict = {}
     try:
         if workers == 0 and executor is None:
             for task in tasks:
@@ -414,17 +351,15 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, workers: int | No
                 executor, close, n_workers = _dask_executor(scheduler, workers)
             elif own_executor:
                 executor = _local_executor(workers)
-            pending = {executor.submit(run_task, task): task for task in tasks}
-            while pending:
-                done, _ = wait(list(pending), timeout=1.0, return_when=FIRST_COMPLETED)
-                for fut in done:
-                    task = pending.pop(fut)
-                    try:
-                        row = fut.result()
-                    except BaseException as exc:  # noqa: BLE001 - a worker died: a failed row
-                        row = {"index": task["index"], **task["params"], "success": False,
-                               "stop_reason": "worker_error", "message": f"{type(exc).__name__}: {exc}"}
-                    rows.append(row)
+            futures = {executor.submit(run_task, task): task for task in tasks}
+            for fut in as_completed(futures):
+                task = futures[fut]
+                try:
+                    row = fut.result()
+                except BaseException as exc:  # noqa: BLE001 - a worker died: a failed row
+                    row = {"index": task["index"], **task["params"], "success": False,
+                           "stop_reason": "worker_error", "message": f"{type(exc).__name__}: {exc}"}
+                rows.append(row)
                 bar(len(rows), sum(r["success"] for r in rows))
                 if time.perf_counter() - last_write > CHECKPOINT_EVERY:
                     _write_csv(out / "results.csv", sweep, rows)
@@ -433,7 +368,7 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, workers: int | No
         interrupted = True
     finally:
         if executor is not None and own_executor:
-            _shutdown(executor, interrupted)
+            _shutdown(executor, futures, interrupted)
         if close is not None:
             close()
     bar(len(rows), sum(r["success"] for r in rows), final=True)
@@ -449,22 +384,17 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, workers: int | No
         except KeyboardInterrupt:
             summary["interrupted"] = True
     summary["files"] = [f.name for f in files]
-    from .runner import _jsonable
-
-    atomic_write_text(files[1], json.dumps(_jsonable(summary), indent=2) + "\n")
+    write_json(files[1], summary)
     return SweepResult(rows, summary, out, files)
 
 
-def _shutdown(executor: Executor, interrupted: bool) -> None:
-    if not interrupted:
-        executor.shutdown(wait=True)
-        return
-    executor.shutdown(wait=False, cancel_futures=True)
-    procs = getattr(executor, "_processes", None) or {}  # local pool: stop the runs in progress
-    for p in list(procs.values()):
-        p.terminate()
-    for p in list(procs.values()):
-        p.join(timeout=5)
+def _shutdown(executor: Executor, futures, interrupted: bool) -> None:
+    """Wait for the runs; after a Ctrl-C cancel the queued ones (the local workers' runs in progress got the
+    Ctrl-C too and end at once, _worker_sigint)."""
+    if interrupted:
+        for f in futures:
+            f.cancel()
+    executor.shutdown(wait=not interrupted)
 
 
 def _summary(sweep: Sweep, rows: list[dict], wall: float, workers: int, scheduler, interrupted: bool,
@@ -504,7 +434,7 @@ def _write_csv(path: Path, sweep: Sweep, rows: list[dict]) -> None:
     w.writerow(cols)
     for r in sorted(rows, key=lambda r: r["index"]):
         w.writerow([_csv_value(r.get(c)) for c in cols])
-    atomic_write_text(path, buf.getvalue())
+    atomic_write(path, buf.getvalue())
 
 
 def read_results(path: str | Path) -> list[dict]:
@@ -535,10 +465,9 @@ def _axis(values: list):
 
 
 def write_success_plot(path: Path, sweep: Sweep, rows: list[dict]) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
+    from .figures import save_figure
 
     fig, ax = plt.subplots(figsize=(8.5, 5))
     xs = sweep.plot[0]
@@ -569,7 +498,4 @@ def write_success_plot(path: Path, sweep: Sweep, rows: list[dict]) -> None:
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), title="outcome", title_fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    plt.close(fig)
-    atomic_write_bytes(path, buf.getvalue())
+    save_figure(fig, path, dpi=110)

@@ -1,6 +1,6 @@
 """Desired position trajectories s_d(t) along the contour (Sec. III.1, VI.B), from a scenario file.
 
-Three forms, none of which runs user code:
+Four forms (keys and defaults: contourwalk.schema, docs/scenario.md), none of which runs user code:
 
 - ``paper``: s_d(t) = A e^(-b (t + c)) + v t + d, with the paper's A = 2.3 m, b = 0.3 1/s,
   c = 0.5 s, v = 0.6 m/s, d = -2.2 m (Sec. VI.B) as defaults;
@@ -17,13 +17,14 @@ derivatives allow, and ṡ_d is the derivative of s_d).
 
 from __future__ import annotations
 
-import itertools
 import math
 
 import numpy as np
 
 from .errors import ConfigError
-from .yamlio import Keys
+from .schema import ConstantSd, PaperSd, PeriodicSd, PiecewiseSd
+
+_PAPERSD, _CONSTANTSD, _PERIODICSD = PaperSd(), ConstantSd(), PeriodicSd()  # the defaults
 
 
 class Trajectory:
@@ -68,7 +69,7 @@ class Trajectory:
 class PaperTrajectory(Trajectory):
     kind = "paper"
 
-    def __init__(self, A=2.3, b=0.3, c=0.5, v=0.6, d=-2.2):
+    def __init__(self, A=_PAPERSD.A, b=_PAPERSD.b, c=_PAPERSD.c, v=_PAPERSD.v, d=_PAPERSD.d):
         self.A, self.b, self.c, self.v, self.d = A, b, c, v, d
 
     def __call__(self, t):
@@ -82,7 +83,7 @@ class PaperTrajectory(Trajectory):
 class ConstantSpeed(Trajectory):
     kind = "constant"
 
-    def __init__(self, v=0.4, s0=0.0):
+    def __init__(self, v=_CONSTANTSD.v, s0=_CONSTANTSD.s0):
         self.v, self.s0 = v, s0
 
     def __call__(self, t):
@@ -95,7 +96,8 @@ class ConstantSpeed(Trajectory):
 class PeriodicSpeed(Trajectory):
     kind = "periodic"
 
-    def __init__(self, v=0.4, amplitude=0.1, period=4.0, s0=0.0):
+    def __init__(self, v=_PERIODICSD.v, amplitude=_PERIODICSD.amplitude, period=_PERIODICSD.period,
+                 s0=_PERIODICSD.s0):
         self.v, self.a, self.T, self.s0 = v, amplitude, period, s0
 
     def __call__(self, t):
@@ -112,7 +114,8 @@ class PiecewiseSpeed(Trajectory):
 
     kind = "piecewise"
 
-    def __init__(self, speeds, blend=0.5, s0=0.0):
+    def __init__(self, speeds, blend=PiecewiseSd.model_fields["blend"].default,
+                 s0=PiecewiseSd.model_fields["s0"].default):
         self.speeds = [(float(t), float(v)) for t, v in speeds]
         self.blend = float(blend)
         self.s0 = float(s0)
@@ -149,39 +152,18 @@ class PiecewiseSpeed(Trajectory):
                 "s0": self.s0}
 
 
-def _speed_table(k: Keys) -> list:
-    v = k.raw("speeds", None)
-    ok = (isinstance(v, list) and v and all(isinstance(p, list) and len(p) == 2 and all(
-        isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in p) for p in v))
-    if not ok:
-        k.fail("speeds", f"expected a list of [t, v] pairs (s, m/s), got {v!r}")
-    ts = [p[0] for p in v]
-    if ts[0] != 0:
-        k.fail("speeds", f"expected the first pair to start at t = 0, got {ts[0]!r}")
-    if any(b <= a for a, b in itertools.pairwise(ts)):
-        k.fail("speeds", f"expected increasing times, got {ts}")
-    return v
+def trajectory_from_section(section, duration: float, source: str | None = None) -> Trajectory:
+    """s_d from a validated ``s_d`` section (contourwalk.schema), checked over [0, duration]."""
+    kw = section.model_dump(exclude={"type"})
+    tr = {"paper": PaperTrajectory, "constant": ConstantSpeed, "periodic": PeriodicSpeed,
+          "piecewise": PiecewiseSpeed}[section.type](**kw)
+    tr.check(duration, source, "s_d")
+    return tr
 
 
 def trajectory_from_config(data, source: str | None, duration: float) -> Trajectory:
-    """Build and check s_d from the scenario's ``s_d`` mapping."""
-    k = Keys(data if data is not None else {"type": "paper"}, source, "s_d.")
-    kind = k.string("type", "paper", choices=("paper", "constant", "periodic", "piecewise"))
-    if kind == "paper":
-        tr = PaperTrajectory(A=k.number("A", 2.3), b=k.number("b", 0.3, nonneg=True), c=k.number("c", 0.5),
-                             v=k.number("v", 0.6), d=k.number("d", -2.2))
-    elif kind == "constant":
-        tr = ConstantSpeed(v=k.number("v", 0.4), s0=k.number("s0", 0.0))
-    elif kind == "piecewise":
-        speeds = _speed_table(k)
-        blend = k.number("blend", 0.5, nonneg=True)
-        gaps = [b[0] - a[0] for a, b in itertools.pairwise(speeds)]
-        if gaps and blend > min(gaps):
-            k.fail("blend", f"expected at most the shortest segment ({min(gaps):g} s), got {blend:g}")
-        tr = PiecewiseSpeed(speeds, blend=blend, s0=k.number("s0", 0.0))
-    else:
-        tr = PeriodicSpeed(v=k.number("v", 0.4), amplitude=k.number("amplitude", 0.1),
-                           period=k.number("period", 4.0, positive=True), s0=k.number("s0", 0.0))
-    k.done()
-    tr.check(duration, source, "s_d")
-    return tr
+    """Build and check s_d from a scenario's ``s_d`` mapping (None: the paper's)."""
+    from .schema import ScenarioFile, validate
+
+    f = validate(ScenarioFile, {"s_d": data if data is not None else {}}, source)
+    return trajectory_from_section(f.s_d, duration, source)

@@ -1,0 +1,130 @@
+"""The command line: one parser, each subcommand's own --help, one-line errors before any simulation,
+shipped scenarios by name, the viewer's headless error and its replay scene, the printed figures."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from scenario_files import scenario, write
+
+from contourwalk import __version__, cli
+from contourwalk.paths import shipped_scenarios
+
+NO_PUSH = {"disturbances.push": None, "initial.errors": {"contour": 0.0}}
+
+
+def run_cli(capsys, *args):
+    rc = cli.main([str(a) for a in args])
+    cap = capsys.readouterr()
+    return rc, cap.out, cap.err
+
+
+def test_version(capsys):
+    rc, out, _ = run_cli(capsys, "--version")
+    assert rc == 0 and out.strip() == f"contourwalk {__version__}"
+
+
+@pytest.mark.parametrize("cmd, own", [(["run"], "--no-figures"), (["sweep"], "--scheduler"),
+                                      (["compare"], "baseline"), (["view"], "--log"),
+                                      (["impact-check"], "--defaults-only"), (["gait", "optimize"], "--quiet"),
+                                      (["gait", "check"], "GAIT")])
+def test_every_subcommand_has_its_own_help(capsys, cmd, own):
+    rc, out, _ = run_cli(capsys, *cmd, "--help")
+    assert rc == 0 and f"usage: contourwalk {' '.join(cmd)}" in out and own in out
+
+
+def test_run_help_lists_the_shipped_scenarios(capsys):
+    _, out, _ = run_cli(capsys, "run", "--help")
+    names = shipped_scenarios()
+    assert {"paper", "compare"} <= set(names) and "sweep_push" not in names
+    assert all(n in " ".join(out.split()) for n in names)
+
+
+def test_shipped_scenarios_by_name_from_any_directory(tmp_path, monkeypatch):
+    from contourwalk.scenario import load_scenario
+
+    monkeypatch.chdir(tmp_path)
+    assert load_scenario("compare").name == "compare"
+    assert load_scenario("scenarios/compare.yaml").name == "compare"
+    with pytest.raises(Exception, match="no shipped scenario of that name"):
+        load_scenario("nonesuch")
+
+
+@pytest.mark.parametrize("args, expected", [
+    (["--duration", "1e9"], "contourwalk: --duration: expected at most 3600 s, got 1000000000.0"),
+    (["--duration", "0"], "contourwalk: --duration: expected a positive number of seconds, got 0.0"),
+    (["--video", "x.gif"], "contourwalk: --video: expected a .mp4 file, got 'x.gif'"),
+    (["--out", "/proc/foo"], "contourwalk: --out: cannot write to /proc/foo: "),
+])
+def test_bad_options_fail_before_simulating(tmp_path, capsys, args, expected):
+    path = write(tmp_path / "s.yaml", scenario(**NO_PUSH))
+    base = ["run", "--config", path, "--quiet", "--no-figures"]
+    if "--out" not in args:
+        base += ["--out", tmp_path / "o"]
+    if "--video" not in args:
+        base += ["--no-video"]
+    rc, out, err = run_cli(capsys, *base, *args)
+    assert rc == 2 and err.startswith(expected) and len(err.splitlines()) == 1, err
+    assert out == "" and not (tmp_path / "o" / "summary.json").exists()
+
+
+def test_gait_check_errors_and_names(capsys):
+    rc, _, err = run_cli(capsys, "gait", "check")
+    assert rc == 2 and err.startswith("contourwalk: gait check: the following arguments are required: GAIT")
+    assert "contourwalk: contourwalk" not in err
+    rc, out, _ = run_cli(capsys, "gait", "check", "default")  # the name a scenario's `gait:` accepts
+    assert rc == 0 and "gait check: all residuals and margins hold" in out
+
+
+def test_printed_figures_hold(tmp_path, capsys):
+    """Zero initial errors: no decay rate to fit (n/a, not the fit's bound); a 0.3 s run says 'last 0.3 s';
+    the designed pole is the scenario's, not a constant."""
+    path = write(tmp_path / "s.yaml", scenario(**NO_PUSH, **{"controller.kp": 400.0, "controller.kd": 40.0}))
+    rc, out, _ = run_cli(capsys, "run", "--config", path, "--out", tmp_path / "o", "--no-video", "--no-figures",
+                         "--quiet", "--duration", "0.3")
+    assert rc == 0, out
+    assert "last 0.3 s:" in out and "decay rate n/a (designed 20)" in out and "29" not in out
+
+
+def test_view_without_a_display(tmp_path, capsys, monkeypatch):
+    monkeypatch.delenv("MUJOCO_GL", raising=False)
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    rc, _, err = run_cli(capsys, "view", "--config", "paper")
+    assert rc == 2 and err == ("contourwalk: view: no display (DISPLAY is not set); the viewer needs one "
+                               "(for a video: contourwalk run)\n")
+    rc, _, err = run_cli(capsys, "view", "--log", tmp_path / "nope.npz")
+    assert rc == 2 and err == f"contourwalk: {tmp_path / 'nope.npz'}: file not found\n"
+
+
+def test_view_replay_scene(tmp_path):
+    """The replay's scene: the logged configuration, the contour and the s_d marker."""
+    import mujoco
+
+    from contourwalk.runner import run_scenario
+    from contourwalk.scenario import load_scenario
+    from contourwalk.viewer import load_replay
+
+    scn = load_scenario(write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=0.2)))
+    res = run_scenario(scn, out_dir=tmp_path / "r", video=False, figures=False, progress=False)
+    rp = load_replay(tmp_path / "r" / "log.npz")
+    scene = mujoco.MjvScene(rp.model, maxgeom=50)
+    k = len(rp.time) // 2
+    rp.show(k, scene)
+    assert np.array_equal(rp.data.qpos, res.log["q"][k])
+    assert scene.ngeom == 4  # the contour strip; the s_d tick, pole and ball
+    poles = [scene.geoms[i] for i in range(scene.ngeom) if scene.geoms[i].type == mujoco.mjtGeom.mjGEOM_CYLINDER]
+    assert len(poles) == 1 and poles[0].pos[0] == pytest.approx(res.log["s_d"][k, 0])
+
+
+def test_the_installed_command_runs_from_another_directory(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "contourwalk.cli", "run", "--config", "compare", "--duration", "0.05",
+                        "--no-video", "--no-figures", "--quiet", "--out", str(tmp_path / "o")],
+                       cwd=tmp_path, capture_output=True, text=True, timeout=120, check=False,
+                       env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "o" / "summary.json").exists()

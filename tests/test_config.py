@@ -1,0 +1,114 @@
+"""The user files' schemas (contourwalk.schema): one source for validation, defaults and docs/scenario.md;
+the YAML reader refuses what it used to accept silently."""
+
+from __future__ import annotations
+
+import pytest
+from scenario_files import scenario, write
+
+from contourwalk import cli, schema
+from contourwalk.errors import ConfigError
+from contourwalk.scenario import load_scenario, scenario_from_dict
+from contourwalk.yamlio import parse_yaml
+
+REFERENCE = schema.__file__.rsplit("/src/", 1)[0] + "/docs/scenario.md"
+
+
+def one_line_error(capsys, *args):
+    rc = cli.main([str(a) for a in args])
+    err = capsys.readouterr().err
+    assert rc == 2 and len(err.splitlines()) == 1 and "Traceback" not in err, (rc, err)
+    return err.strip()
+
+
+def test_the_key_reference_is_up_to_date():
+    """docs/scenario.md is generated from the schemas: regenerate it with
+    `python -m contourwalk.schema > docs/scenario.md`."""
+    with open(REFERENCE, encoding="utf-8") as f:
+        assert f.read() == schema.reference()
+
+
+def test_the_reference_lists_every_key():
+    text = schema.reference()
+    for key in ("`initial.errors.contour`", "`model.foot_length`", "`controller.control_dt`", "`s_d.speeds`",
+                "`disturbances.push.magnitude`", "`video.camera`", "`parameters.<path>.linspace`",
+                "`constraints.clearance`", "`coefficients.z_h`"):
+        assert key in text, key
+
+
+@pytest.mark.parametrize("overrides, key, expected", [
+    # the alternatives are the schema's keys, not the keys the file happens to have
+    ({"initial.errors.contuor": 0.01}, "initial.errors.contuor", "(expected one of: position, contour, q9,"),
+    ({"model.foot_lenght": 0.2}, "model.foot_lenght", "(expected one of: foot_length, foot_width,"),
+    ({"disturbances.push.strength": 3}, "disturbances.push.strength", "start, duration)"),
+    ({"s_d": {"type": "constant", "v0": 1}}, "s_d.v0", "(expected one of: type, v, s0)"),
+])
+def test_unknown_nested_keys_list_the_schemas_alternatives(tmp_path, capsys, overrides, key, expected):
+    path = write(tmp_path / "s.yaml", scenario(**overrides))
+    err = one_line_error(capsys, "run", "--config", path, "--no-video", "--quiet")
+    assert err.startswith(f"contourwalk: {path}: {key}: unknown key ") and expected in err, err
+
+
+def test_unknown_key_in_a_minimal_file(tmp_path, capsys):
+    path = write(tmp_path / "s.yaml", "model:\n  foot_lenght: 0.2\n")
+    err = one_line_error(capsys, "run", "--config", path, "--no-video", "--quiet")
+    assert "model.foot_lenght: unknown key (expected one of: foot_length, foot_width" in err
+    assert "none" not in err
+
+
+@pytest.mark.parametrize("text", ["", "# only a comment\n", "\n\n   \n"])
+def test_an_empty_scenario_file_is_an_error(tmp_path, capsys, text):
+    path = write(tmp_path / "empty.yaml", text)
+    err = one_line_error(capsys, "run", "--config", path, "--no-video", "--quiet")
+    assert err == f"contourwalk: {path}: the file is empty (expected a mapping of keys; docs/scenario.md)"
+
+
+def test_a_duplicate_key_is_an_error(tmp_path, capsys):
+    path = write(tmp_path / "dup.yaml", "name: d\nduration: 2\ncontroller:\n  kp: 841\n  kp: 400\n")
+    err = one_line_error(capsys, "run", "--config", path, "--no-video", "--quiet")
+    assert err == f"contourwalk: {path}: kp: duplicate key (line 5; first on line 4)"
+    with pytest.raises(ConfigError, match="duration: duplicate key"):
+        parse_yaml("duration: 1\nduration: 2\n", "x.yaml")
+
+
+def test_exponent_without_a_dot_is_a_number():
+    assert parse_yaml("a: 1e-3\nb: 2E+2\nc: '1e-3'\n") == {"a": 1e-3, "b": 200.0, "c": "1e-3"}
+
+
+def test_defaults_come_from_the_schema():
+    """A file with one key runs the schema's defaults (the paper's), and the shipped paper.yaml says the same."""
+    s = scenario_from_dict({"name": "x"})
+    f = schema.ScenarioFile()
+    assert s.duration == f.duration and s.support == f.support and s.phase == f.initial.phase
+    assert (s.controller["kp"] == f.controller.kp).all() and s.s_d.params()["type"] == "paper"
+    assert s.video == {"fps": 30, "width": 640, "height": 480, "camera": "follow"}
+    paper = load_scenario("paper")
+    assert paper.duration == 15.0 and paper.errors[1] == 0.02
+
+
+def test_keyword_overrides():
+    s = scenario_from_dict({"name": "x"}, duration=2.0, controller__kp=400.0, **{"initial.errors.contour": 0.01})
+    assert s.duration == 2.0 and s.controller["kp"][0] == 400.0 and s.errors[1] == 0.01
+    with pytest.raises(ConfigError, match="controller.kpp: unknown key"):
+        scenario_from_dict({"name": "x"}, controller__kpp=1)
+
+
+def test_optimizer_defaults_are_the_schemas():
+    from contourwalk.gaitopt import OptimizerConfig
+
+    cfg, f = OptimizerConfig(), schema.OptimizerFile()
+    assert cfg.clearance == f.constraints.clearance and cfg.theta_end == tuple(f.bounds.theta_end)
+    assert cfg.init_z_h == f.initial.z_h and cfg.maxiter == f.solver.maxiter
+
+
+def test_a_new_model_parameter_is_a_scenario_key():
+    """The model section is made from ModelParams: every field is a key with ModelParams' default."""
+    import dataclasses
+
+    from contourwalk.model import ModelParams
+
+    names = [f.name for f in dataclasses.fields(ModelParams)]
+    assert list(schema.ModelSection.model_fields) == names
+    for n in names:
+        d = schema.ModelSection.model_fields[n].default
+        assert d == (list(getattr(ModelParams(), n)) if isinstance(d, list) else getattr(ModelParams(), n))
