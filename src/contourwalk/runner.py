@@ -4,7 +4,6 @@ summary.json, log.npz, the three figures and the video.  Used by ``contourwalk r
 from __future__ import annotations
 
 import importlib
-import io
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -13,7 +12,7 @@ import mujoco
 import numpy as np
 
 from .analysis import summarize
-from .atomic import atomic_write, write_json
+from .atomic import write_json
 from .errors import ConfigError
 from .gait import Gait, resolve_gait_path
 from .manifold import ManifoldEvaluator
