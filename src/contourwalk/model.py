@@ -74,15 +74,15 @@ class ModelParams:
     foot_thickness: float = _MJCF["foot_thickness"]  # ankle joint height above the sole
     foot_inset: float = _MJCF["foot_inset"]  # lateral shift of the sole's centre towards the midline
     foot_forward: float = _MJCF["foot_forward"]  # the sole's centre forward of the ankle along the foot's x axis
-    foot_mass: float = _MJCF["foot_mass"]
-    timestep: float = _MJCF["timestep"]
-    contact_solref: tuple[float, float] = _MJCF["contact_solref"]  # (timeconst s, dampratio) or (-k, -b)
-    contact_solimp: tuple[float, ...] = _MJCF["contact_solimp"]
+    foot_mass: float = _MJCF["foot_mass"]  # each foot's mass (solid-box inertia)
+    timestep: float = _MJCF["timestep"]  # physics step (docs/impact.md)
+    contact_solref: tuple[float, float] = _MJCF["contact_solref"]  # (timeconst s, dampratio) or (-k, -b) of feet and floor
+    contact_solimp: tuple[float, ...] = _MJCF["contact_solimp"]  # (dmin, dmax, width[, midpoint, power]) of feet and floor
     friction: float = _MJCF["friction"]  # sliding friction coefficient mu of feet and floor
-    weld_solref: tuple[float, float] = _MJCF["weld_solref"]
-    weld_solimp: tuple[float, ...] = _MJCF["weld_solimp"]
+    weld_solref: tuple[float, float] = _MJCF["weld_solref"]  # the stance weld of support: held
+    weld_solimp: tuple[float, ...] = _MJCF["weld_solimp"]  # the stance weld of support: held
     mass_scale: float = 1.0  # scales the paper's link masses (plant/model mismatch studies)
-    gravity: float = _MJCF["gravity"]
+    gravity: float = _MJCF["gravity"]  # magnitude, along -Z
 
     def replace(self, **kw) -> ModelParams:
         return dataclasses.replace(self, **kw)
