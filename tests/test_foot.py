@@ -69,3 +69,20 @@ def test_forward_offset_compiles_where_foot_says(biped):
 def test_foot_forward_validated(value):
     with pytest.raises(ConfigError, match="foot_forward"):
         ModelParams(foot_forward=value).validate()
+
+
+@pytest.mark.parametrize("side", ["L", "R"])
+def test_cop_rows_are_the_margin_constraint(side):
+    """A w ≤ 0 exactly when the CoP is `margin` inside the sole; −A w / F_z are the edge distances."""
+    rng = np.random.default_rng(1)
+    F = np.column_stack([rng.normal(0, 50, 400), rng.normal(0, 50, 400), rng.uniform(10, 500, 400)])
+    T = rng.normal(0, 30, (400, 3))
+    cop = foot.cop_from_wrench(F, T)
+    w = np.hstack([F, T])
+    d = foot.edge_distances(P, side, cop)
+    assert np.allclose(-(w @ foot.cop_rows(P, side).T) / F[:, 2:], d)
+    margin = foot.cop_margin(P, side, cop)
+    assert np.allclose(np.where(margin >= 0, d.min(axis=1), margin), margin)
+    for m in (0.0, 0.01):
+        inside = np.all(w @ foot.cop_rows(P, side, m).T <= 0, axis=1)
+        assert 20 < inside.sum() < 380 and np.array_equal(inside, margin >= m)

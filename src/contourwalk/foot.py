@@ -1,4 +1,5 @@
-"""The sole: a rectangle in the foot's frame, and a ground wrench's centre of pressure on it.
+"""The sole: a rectangle in the foot's frame, a ground wrench's centre of pressure on it, its margin
+to the edges, and the same as linear rows in the wrench (for constraints).
 
 Coordinates are the foot body's axes with the origin at the sole site (the point on the sole plane
 under the ankle, ``sole_L``/``sole_R``).  The rectangle's centre is at (foot_forward, ∓foot_inset)
@@ -58,3 +59,24 @@ def cop_margin(params: ModelParams, side, cop_xy: np.ndarray) -> float | np.ndar
         inside = (dx >= 0) & (dy >= 0)
         margin = np.where(inside, np.minimum(dx, dy), -np.hypot(np.minimum(dx, 0.0), np.minimum(dy, 0.0)))
     return float(margin) if margin.ndim == 0 else margin
+
+
+def edge_distances(params: ModelParams, side, cop_xy: np.ndarray) -> np.ndarray:
+    """Distances (m) of a centre of pressure to the sole's four edges, positive inside:
+    (toe, heel, left, right) = (x_max − x, x − x_min, y_max − y, y − y_min); (4,) or (n, 4)."""
+    rel = np.asarray(cop_xy, dtype=float) - sole_center(params, side)
+    (hx, hy) = half_size(params)
+    return np.stack([hx - rel[..., 0], hx + rel[..., 0], hy - rel[..., 1], hy + rel[..., 1]], axis=-1)
+
+
+def cop_rows(params: ModelParams, side: str, margin: float = 0.0) -> np.ndarray:
+    """A (4, 6): for a wrench w = [F; T] in the foot's axes about the sole site with F_z > 0,
+    A w ≤ 0 exactly when its centre of pressure is at least ``margin`` (m) inside every edge;
+    −(A w)/F_z are then the edge distances less the margin (the order of :func:`edge_distances`)."""
+    (cx, cy), (hx, hy) = sole_center(params, side), half_size(params) - margin
+    A = np.zeros((4, 6))
+    A[0, [2, 4]] = [-(cx + hx), -1.0]  # x ≤ x_max:  −T_y − x_max F_z ≤ 0
+    A[1, [2, 4]] = [cx - hx, 1.0]  # x ≥ x_min:  T_y + x_min F_z ≤ 0
+    A[2, [2, 3]] = [-(cy + hy), 1.0]  # y ≤ y_max:  T_x − y_max F_z ≤ 0
+    A[3, [2, 3]] = [cy - hy, -1.0]  # y ≥ y_min:  −T_x + y_min F_z ≤ 0
+    return A
