@@ -9,7 +9,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from contourwalk.model import MJCF_DIR, SCENE_XML, Biped, ModelParams, mjcf_defaults
+from contourwalk.model import MJCF_DIR, SCENE_XML, Biped, ModelParams, mjcf_defaults, mjcf_paper_parameters
 from contourwalk.runner import build_simulation
 from contourwalk.scenario import default_scenario_path, load_scenario
 
@@ -64,6 +64,17 @@ def test_defaults_come_from_the_mjcf(tmp_path):
     edited = mjcf_defaults(tmp_path / "scene.xml")
     assert edited["friction"] == 0.7 and {k: v for k, v in edited.items() if k != "friction"} == {
         k: v for k, v in defaults.items() if k != "friction"}
+
+
+def test_the_mjcf_has_the_papers_robot(biped):
+    """Sec. VI: m1 = 3, m2 = 6, mT = 20 kg; l1 = l2 = l3/2 = 0.4 m, w = 0.3 m; the legs mirror each other."""
+    assert mjcf_paper_parameters() == {"m1": 3.0, "m2": 6.0, "mT": 20.0, "l1": 0.4, "l2": 0.4, "l3": 0.8, "w": 0.3}
+    m = biped.model
+    for name in ("thigh", "shin", "foot"):
+        left, right = m.body(f"{name}_L").id, m.body(f"{name}_R").id
+        assert np.array_equal(m.body_pos[right], m.body_pos[left] * [1, -1, 1])
+        assert np.array_equal(m.body_ipos[right], m.body_ipos[left] * [1, -1, 1])
+        assert m.body_mass[right] == m.body_mass[left]
 
 
 def key(m: mujoco.MjModel, name: str) -> int:

@@ -31,8 +31,20 @@ SIDES = ("L", "R")
 LEG_JOINTS = ("hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
 HINGES = ("trunk",) + tuple(f"{j}_{s}" for s in SIDES for j in LEG_JOINTS)
 
-# Paper parameters (Sec. VI): masses in kg, lengths in m.
-PAPER = {"m1": 3.0, "m2": 6.0, "mT": 20.0, "l1": 0.4, "l2": 0.4, "l3": 0.8, "w": 0.3}
+
+def mjcf_paper_parameters(path: Path = SCENE_XML) -> dict[str, float]:
+    """The paper's parameters (Sec. VI) as the MJCF writes them: link masses m1 (lower limb), m2
+    (upper limb), mT (trunk) in kg; lengths l1 (lower limb), l2 (upper limb), l3 (trunk) and the hip
+    width w in m."""
+    spec = mujoco.MjSpec.from_file(str(path))
+    body = spec.body
+    return {"m1": float(body("shin_L").mass), "m2": float(body("thigh_L").mass),
+            "mT": float(body("trunk").mass), "l1": 0.0 - float(body("foot_L").pos[2]),
+            "l2": 0.0 - float(body("shin_L").pos[2]), "l3": float(spec.site("trunk_top").pos[2]),
+            "w": 2 * float(body("thigh_L").pos[1])}
+
+
+PAPER = mjcf_paper_parameters()  # m1 = 3, m2 = 6, mT = 20 kg; l1 = l2 = 0.4, l3 = 0.8, w = 0.3 m
 
 
 def other(side: str) -> str:
@@ -133,7 +145,7 @@ def build_spec(params: ModelParams) -> mujoco.MjSpec:
         g = spec.geom(f"foot_{side}")
         g.size = [p.foot_length / 2, p.foot_width / 2, p.foot_thickness / 2]
         g.pos = [p.foot_forward, -sgn * p.foot_inset, -p.foot_thickness / 2]
-        g.friction = [p.friction, 0.02, 0.001]
+        g.friction = [p.friction, float(g.friction[1]), float(g.friction[2])]  # torsional, rolling: the MJCF's
         g.solref = list(p.contact_solref)
         g.solimp = list(p.contact_solimp)
         b = spec.body(f"foot_{side}")
@@ -153,7 +165,7 @@ def build_spec(params: ModelParams) -> mujoco.MjSpec:
             bb.mass = bb.mass * p.mass_scale
     spec.body("trunk").mass = spec.body("trunk").mass * p.mass_scale
     floor = spec.geom("floor")
-    floor.friction = [p.friction, 0.02, 0.001]
+    floor.friction = [p.friction, float(floor.friction[1]), float(floor.friction[2])]
     floor.solref = list(p.contact_solref)
     floor.solimp = list(p.contact_solimp)
     return spec
