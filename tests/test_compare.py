@@ -76,3 +76,25 @@ def test_baseline_keeps_its_offsets(compared):
     c = report["controllers"]["contouring"]
     assert abs(r["contour_error_mean_last"]) > 5 * max(abs(c["contour_error_mean_last"]), 1e-3)
     assert abs(r["position_error_mean_last"]) > 5 * max(abs(c["position_error_mean_last"]), 1e-3)
+
+
+def test_compare_writes_one_video_of_both_runs(tmp_path, capsys):
+    """`contourwalk compare --video`: the contouring run, then the baseline's, in one mp4."""
+    import os
+
+    import mediapy
+    from scenario_files import scenario, write
+
+    from contourwalk.render import RenderingUnavailable, probe_gl
+
+    if probe_gl() is None and not os.environ.get("CI"):
+        pytest.skip(str(RenderingUnavailable("no OpenGL")))
+    path = write(tmp_path / "c.yaml", scenario(**{"disturbances.push": None}, duration=0.5,
+                                               video={"fps": 10, "width": 160, "height": 120}))
+    rc = cli.main(["compare", "--config", str(path), "--out", str(tmp_path / "o"), "--video",
+                   str(tmp_path / "both.mp4"), "--camera", "side", "--quiet"])
+    assert rc == 0, capsys.readouterr().err
+    with mediapy.VideoReader(str(tmp_path / "both.mp4")) as r:
+        assert r.num_images == 2 * 5 and r.shape == (120, 160)  # 0.5 s logged (0 ... 0.499 s) at 10 fps: 5 frames, twice
+    assert json.loads((tmp_path / "o" / "compare.json").read_text())["video"] == str(tmp_path / "both.mp4")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["both.mp4", "c.yaml", "o"]

@@ -141,3 +141,71 @@ def test_the_camera_frames_the_whole_robot(biped, tmp_path, camera):
                              orange[:, :, :edge].reshape(len(video), -1), orange[:, :, -edge:].reshape(len(video), -1)],
                             axis=1)
     assert border.sum() == 0, "the trunk reaches the edge of the frame: it is cut off"
+
+
+def _leg_separation(m, q, camera):
+    """The smallest image distance (tan of the angle) over a walk between the two knees and the two feet."""
+    import mujoco
+
+    from contourwalk.render import aim, make_camera
+
+    d = mujoco.MjData(m)
+    cam = make_camera(m, camera)
+    scn, opt, pert = mujoco.MjvScene(m, 1000), mujoco.MjvOption(), mujoco.MjvPerturb()
+    ids = {n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n) for n in ("shin_L", "shin_R", "foot_L", "foot_R")}
+    knees, feet = [], []
+    for row in q[::20]:
+        d.qpos[:] = row
+        mujoco.mj_forward(m, d)
+        aim(cam, d)
+        mujoco.mjv_updateScene(m, d, opt, pert, cam, mujoco.mjtCatBit.mjCAT_ALL, scn)
+        gc = scn.camera[0]
+        pos, fwd, up = np.array(gc.pos), np.array(gc.forward), np.array(gc.up)
+        right = np.cross(fwd, up)
+
+        def img(p, pos=pos, right=right, up=up, fwd=fwd):
+            v = p - pos
+            return np.array([v @ right, v @ up]) / (v @ fwd)
+
+        knees.append(np.linalg.norm(img(d.xpos[ids["shin_L"]]) - img(d.xpos[ids["shin_R"]])))
+        feet.append(np.linalg.norm(img(d.xpos[ids["foot_L"]]) - img(d.xpos[ids["foot_R"]])))
+    return min(knees), min(feet)
+
+
+def test_the_side_view_shows_the_legs_apart():
+    """Over two seconds of walking the side camera never brings the knees or the feet as close in the picture
+    as the follow camera does (knees: at least 1.5 times as far apart at their closest)."""
+    import contourwalk as cw
+
+    res = cw.run("paper", duration=2.0)
+    knees_f, feet_f = _leg_separation(res.sim.m, res.log["q"], "follow")
+    knees_s, feet_s = _leg_separation(res.sim.m, res.log["q"], "side")
+    assert knees_s > 1.5 * knees_f and feet_s > feet_f, (knees_s, knees_f, feet_s, feet_f)
+
+
+def test_ctrl_c_while_the_video_renders_is_an_interruption(biped, tmp_path, monkeypatch):
+    """A SIGINT also stops ffmpeg, so the encoder fails with a broken pipe: that is reported as the interrupt
+    (KeyboardInterrupt, exit 130 in the CLI), and no file is left behind."""
+    import signal
+
+    import mediapy
+
+    q, t, s_d = scripted_run(biped)
+    real_add, real_exit = mediapy.VideoWriter.add_image, mediapy.VideoWriter.__exit__
+    calls = []
+
+    def add_image(self, image):
+        calls.append(1)
+        if len(calls) == 3:
+            signal.raise_signal(signal.SIGINT)  # what the terminal sends to the whole process group
+        return real_add(self, image)
+
+    def exit_(self, *exc):
+        real_exit(self, *exc)
+        raise RuntimeError("Error writing '...': [Errno 32] Broken pipe")  # ffmpeg got the SIGINT too
+
+    monkeypatch.setattr(mediapy.VideoWriter, "add_image", add_image)
+    monkeypatch.setattr(mediapy.VideoWriter, "__exit__", exit_)
+    with pytest.raises(KeyboardInterrupt):
+        render_or_skip(biped.model, q, t, tmp_path / "v.mp4", s_d_values=s_d, fps=10, width=160, height=120)
+    assert list(tmp_path.iterdir()) == []

@@ -150,3 +150,24 @@ def test_an_interrupted_sweep_keeps_its_rows(tmp_path, monkeypatch):
     assert 1 <= len(rows) < 6 and all(r["stop_reason"] == "completed" for r in rows)
     assert json.loads((tmp_path / "o" / "summary.json").read_text())["runs_done"] == len(rows)
     assert not [p for p in (tmp_path / "o").iterdir() if p.name.endswith(".tmp")]
+
+
+def test_success_plot_axes_have_units():
+    from contourwalk.sweep import axis_label
+
+    assert axis_label("disturbances.push.magnitude") == "disturbances.push.magnitude (N)"
+    assert axis_label("disturbances.push.0.start") == "disturbances.push.0.start (s)"
+    assert axis_label("controller.kp") == "controller.kp (1/s²)"
+    assert axis_label("initial.errors.theta_rh") == "initial.errors.theta_rh (rad)"
+    assert axis_label("controller.model_mass_scale") == "controller.model_mass_scale"  # a ratio
+
+
+def test_a_copied_sweep_file_finds_its_shipped_base(tmp_path):
+    """`base: compare.yaml` next to the shipped sweep file; a copy elsewhere resolves it to the shipped one."""
+    from contourwalk.paths import SCENARIO_DIR
+
+    copy = write(tmp_path / "mine.yaml", (SCENARIO_DIR / "sweep_push.yaml").read_text())
+    sw = load_sweep(copy)
+    assert sw.base_path == SCENARIO_DIR / "compare.yaml" and len(sw.points) == 54
+    sw = load_sweep(write(tmp_path / "named.yaml", {"base": "paper", "parameters": {"seed": {"values": [1]}}}))
+    assert sw.base_path == SCENARIO_DIR / "paper.yaml"

@@ -53,9 +53,10 @@ LINE_MARGIN = 20.0  # the contour is drawn this far beyond the run's extent in x
 # slightly ahead and above; it moves along X_w only, so the robot's sway off the contour shows.
 FOLLOW_CAMERA = {"distance": 3.4, "azimuth": 105.0, "elevation": -12.0}
 FOLLOW_LOOKAT_Z = 0.8
-# The "side" camera: the same, from the robot's right at right angles to the contour and level, so that
-# the legs (one ahead of the other) are apart in the picture; the sway off the contour does not show.
-SIDE_CAMERA = {"distance": 3.6, "azimuth": 90.0, "elevation": -3.0}
+# The "side" camera: the same, from the robot's right at right angles to the contour and 20° above, so
+# that the stride shows and the far leg appears above the near one (the legs' images stay apart: twice
+# as far apart at the knees as with "follow" at their closest, tests/test_render.py).
+SIDE_CAMERA = {"distance": 3.6, "azimuth": 90.0, "elevation": -20.0}
 FREE_CAMERAS = {"follow": FOLLOW_CAMERA, "side": SIDE_CAMERA}
 
 
@@ -200,6 +201,26 @@ def _add_decorations(scene: mujoco.MjvScene, x_range: tuple[float, float], s_d: 
                   [s_d, 0.0, MARKER_POLE_HEIGHT], MARKER_RGBA)
 
 
+def make_camera(m, camera: str):
+    """``camera``'s MjvCamera ("follow", "side": free cameras, see :func:`aim`), or a model camera's name."""
+    import mujoco
+
+    if camera in FREE_CAMERAS:
+        cam = mujoco.MjvCamera()
+        mujoco.mjv_defaultFreeCamera(m, cam)
+        for k, v in FREE_CAMERAS[camera].items():
+            setattr(cam, k, v)
+        return cam
+    if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera) < 0:
+        raise ValueError(f"the model has no camera named {camera!r} (and it is not one of {', '.join(FREE_CAMERAS)})")
+    return camera
+
+
+def aim(cam, d) -> None:
+    """A free camera looks at (x of the centre of mass, 0, FOLLOW_LOOKAT_Z): it moves along X_w only."""
+    cam.lookat[:] = (d.subtree_com[0][0], 0.0, FOLLOW_LOOKAT_Z)
+
+
 def _open_renderer(model: mujoco.MjModel, width: int, height: int):
     import mujoco
 
@@ -259,17 +280,8 @@ def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | 
         xs += [float(np.nanmin(s_d[idx])), float(np.nanmax(s_d[idx]))]
     x_range = (min(xs) - LINE_MARGIN, max(xs) + LINE_MARGIN)
 
-    cam: str | mujoco.MjvCamera
-    follow = camera in FREE_CAMERAS
-    if follow:
-        cam = mujoco.MjvCamera()
-        mujoco.mjv_defaultFreeCamera(m, cam)
-        for k, v in FREE_CAMERAS[camera].items():
-            setattr(cam, k, v)
-    elif mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera) < 0:
-        raise ValueError(f"the model has no camera named {camera!r} (and it is not one of {', '.join(FREE_CAMERAS)})")
-    else:
-        cam = camera
+    cam = make_camera(m, camera)
+    follow = not isinstance(cam, str)
     opt = mujoco.MjvOption()
     opt.sitegroup[:] = 0  # the sites sit inside the links; hide them
 
@@ -291,7 +303,7 @@ def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | 
                             d.qpos[:] = qpos[i]
                             mujoco.mj_forward(m, d)
                             if follow:
-                                cam.lookat[:] = (d.subtree_com[0][0], 0.0, FOLLOW_LOOKAT_Z)
+                                aim(cam, d)
                             renderer.update_scene(d, camera=cam, scene_option=opt)
                             renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
                             renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0

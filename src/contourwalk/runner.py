@@ -3,6 +3,7 @@ summary.json, log.npz, the three figures and the video.  Used by ``contourwalk r
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import sys
 from dataclasses import dataclass
@@ -202,20 +203,27 @@ def save_log(path: Path, sim: Simulation, arrays: dict | None = None) -> None:
     sim.log.save(path, sim.impacts, arrays)
 
 
-def build_simulation(scn: Scenario, duration: float | None = None) -> Simulation:
+def build_simulation(scn: Scenario, duration: float | None = None, controller=None) -> Simulation:
     """The plant, gait, controller and initial state of ``scn``, ready to ``run()``.
 
-    ``duration`` overrides the scenario's (s_d is checked over the new length).  The controller is
-    ``sim.ctrl``, the gait ``sim.ctrl.gait``.  Raises ConfigError for what the files cannot give.
+    ``duration`` overrides the scenario's (s_d is checked over the new length; ``scn`` is not changed).
+    ``controller``: a controller object of the caller's instead of the scenario's (it sees the plant).
+    The controller is ``sim.ctrl``.  Raises ConfigError for what the files cannot give.
     """
     if duration is not None:
-        if not duration > 0:
-            raise ConfigError(None, "--duration", f"expected a positive number of seconds, got {duration}")
-        scn.duration = float(duration)
+        from .schema import MAX_DURATION
+
+        if not 0 < duration <= MAX_DURATION:
+            raise ConfigError(None, "--duration", f"expected a positive number of seconds up to {MAX_DURATION:g}, "
+                                                  f"got {duration}")
+        scn = dataclasses.replace(scn, duration=float(duration))
         scn.s_d.check(scn.duration, scn.source, "s_d")
     plant = Biped(scn.model)
     gait = load_gait_for(scn, plant)
-    ctrl, cbiped = make_controller(scn, plant, gait)
+    if controller is None:
+        ctrl, cbiped = make_controller(scn, plant, gait)
+    else:
+        ctrl, cbiped = controller, plant
     qpos0, qvel0 = initial_state(scn, plant, gait)
     opts = SimOptions(duration=scn.duration, support=scn.support, control_dt=scn.controller["control_dt"],
                       push=scn.pushes or None, noise_q=scn.noise_q, noise_qd=scn.noise_qd, seed=scn.noise_seed)
@@ -224,7 +232,7 @@ def build_simulation(scn: Scenario, duration: float | None = None) -> Simulation
 
 def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None | bool = None,
                  duration: float | None = None, progress: bool = True, figures: bool = True,
-                 log: bool = True, camera: str | None = None, write: bool = True) -> RunResult:
+                 log: bool = True, camera: str | None = None, write: bool = True, controller=None) -> RunResult:
     """Run ``scn`` and write its results.  ``video``: a path, None (default videos/<name>.mp4) or False;
     ``log=False`` skips log.npz; ``write=False`` writes nothing (the result holds it all).
 
@@ -232,16 +240,17 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     the video.  A run interrupted (Ctrl-C) keeps both and draws nothing more.  A Ctrl-C while the
     figures or the video render propagates (KeyboardInterrupt) after summary.json is whole.
     """
-    sim = build_simulation(scn, duration)
+    sim = build_simulation(scn, duration, controller)
     plant, ctrl = sim.plant, sim.ctrl
     sim.run(progress=Progress(progress))
     arrays = log_arrays(sim)
+    kp, kd = getattr(ctrl, "kp", scn.controller["kp"]), getattr(ctrl, "kd", scn.controller["kd"])
     summary = summarize(arrays, sim.impacts, scenario=scn.name, support=scn.support, stop_reason=sim.stop_reason,
-                        stop_message=sim.stop_message, wall_time=sim.wall_time, kp=ctrl.kp, kd=ctrl.kd,
+                        stop_message=sim.stop_message, wall_time=sim.wall_time, kp=kp, kd=kd,
                         timestep=plant.model.opt.timestep)
     gait = getattr(ctrl, "gait", None)
     summary["gait"] = getattr(gait, "name", None)
-    summary["controller"] = ctrl.name
+    summary["controller"] = getattr(ctrl, "name", type(ctrl).__name__)
     summary["timestep"] = plant.model.opt.timestep
     summary["control_dt"] = scn.controller["control_dt"] or plant.model.opt.timestep
     res = RunResult(sim, summary, None, None, [], scn)

@@ -270,9 +270,10 @@ SdSection = Annotated[Annotated[PaperSd, Tag("paper")] | Annotated[ConstantSd, T
 
 
 # ---------------------------------------------------------------------- initial state
+OUTPUT_UNITS = ("m", "m", "rad", "rad", "rad", "m", "m", "m", "m", "-", "-")  # of the 11 outputs y
 ErrorsSection = create_model(
     "ErrorsSection", __base__=Section, __doc__="y(0): the outputs' initial errors (m, rad, -); ẏ(0) = 0.",
-    **{k: (float, Field(0.0, ge=-0.2, le=0.2, description=f"output {i} ({OUTPUT_NAMES[i]})"))
+    **{k: (float, Field(0.0, ge=-0.2, le=0.2, description=f"output {i}, {OUTPUT_NAMES[i]} ({OUTPUT_UNITS[i]})"))
        for i, k in enumerate(ERROR_KEYS)})
 
 
@@ -291,9 +292,9 @@ class PushSection(Section):
     force: Annotated[list[float], Field(min_length=3, max_length=3)] | None = Field(
         None, description="[Fx, Fy, Fz] (N, world axes); or give magnitude")
     magnitude: float | None = Field(None, ge=0, le=MAX_PUSH, description="N; with direction_deg, elevation_deg")
-    direction_deg: float = Field(0.0, ge=-360.0, le=360.0, description="in the ground plane from +X_w towards +Y_w "
-                                                                       "(0 forward, 90 to the left)")
-    elevation_deg: float = Field(0.0, ge=-90.0, le=90.0, description="upwards")
+    direction_deg: float = Field(0.0, ge=-360.0, le=360.0, description="deg: in the ground plane from +X_w towards "
+                                                                       "+Y_w (0 forward, 90 to the left)")
+    elevation_deg: float = Field(0.0, ge=-90.0, le=90.0, description="deg: upwards")
     start: float = Field(..., ge=0, description="s")
     duration: float = Field(..., ge=0, le=MAX_DURATION, description="s")
 
@@ -366,7 +367,7 @@ class ScenarioFile(Section):
     duration: float = Field(15.0, gt=0, le=MAX_DURATION, description="simulated time (s)")
     support: Literal["held", "contact"] = Field("held", description="held: the stance foot welded at touchdown; "
                                                                     "contact: contacts alone")
-    seed: int = Field(0, ge=0, description="seed of the noise")
+    seed: int = Field(0, ge=0, description="seed of the noise (-)")
     gait: str = Field("default", description="a gait in controllers/gaits by name, or a gait file "
                                              "(relative to the scenario)")
     gait_model_check: Literal["strict", "warn"] = Field("strict", description="strict: refuse a gait made for "
@@ -622,6 +623,31 @@ class GaitFile(Section):
             if i < 3 and any(abs(x) > 1e-12 for x in row):
                 fail("expected all zeros (phi_1 = phi_2 = phi_3 = 0, Sec. V)", f"coefficients.{k}")
         return self
+
+
+# ---------------------------------------------------------------------- units
+_UNIT = re.compile(r"^(m/s²|m/s|1/s²|1/s|rad/m|N·m|N|kg|rad|deg|s|m|-)(?:$|[:;, ])|\((m/s²|m/s|1/s²|1/s|N|kg|rad|deg|s|m|-)"
+                   r"(?:[;,)][^)]*)?\)")
+
+
+def key_unit(path: str, schema: type[BaseModel] | None = None) -> str | None:
+    """The unit of a dotted scenario key (``disturbances.push.magnitude`` -> ``N``), from its description;
+    None when it has none (or the key is not in the schema)."""
+    node: Any = schema or ScenarioFile
+    field = None
+    for part in path.split("."):
+        if part.isdigit():
+            continue
+        models = _submodels(node) if not (isinstance(node, type) and issubclass(node, BaseModel)) else [node]
+        field = next((m.model_fields[part] for m in models if part in m.model_fields), None)
+        if field is None:
+            return None
+        node = field.annotation
+    m = _UNIT.search(field.description or "") if field is not None else None
+    if m is None:
+        return None
+    unit = m.group(1) or m.group(2)
+    return None if unit == "-" else unit
 
 
 # ---------------------------------------------------------------------- errors

@@ -464,6 +464,14 @@ def _axis(values: list):
     return np.array([idx[json.dumps(v) if not isinstance(v, str) else v] for v in values], float), cats
 
 
+def axis_label(path: str) -> str:
+    """A parameter's axis label: its key path and its unit (from the schema), e.g. ``disturbances.push.start (s)``."""
+    from .schema import key_unit
+
+    unit = key_unit(path)
+    return f"{path} ({unit})" if unit else path
+
+
 def write_success_plot(path: Path, sweep: Sweep, rows: list[dict]) -> None:
     import matplotlib.pyplot as plt
 
@@ -475,7 +483,7 @@ def write_success_plot(path: Path, sweep: Sweep, rows: list[dict]) -> None:
     if len(sweep.plot) > 1:
         ys = sweep.plot[1]
         yv, ycats = _axis([r.get(ys) for r in rows])
-        ylabel = ys
+        ylabel = axis_label(ys)
     else:  # one parameter: the final contour error against it
         yv = np.array([r.get("contour_error_max_window") or np.nan for r in rows], float) * 1e3
         ycats, ylabel = None, f"max |y_h| over the last {sweep.success['window']:g} s (mm)"
@@ -489,7 +497,7 @@ def write_success_plot(path: Path, sweep: Sweep, rows: list[dict]) -> None:
         ax.set_xticks(range(len(xcats)), xcats)
     if ycats:
         ax.set_yticks(range(len(ycats)), ycats)
-    ax.set_xlabel(xs)
+    ax.set_xlabel(axis_label(xs))
     ax.set_ylabel(ylabel)
     ok = sum(o == "success" for o in outcomes)
     ax.set_title(f"sweep {sweep.name}: {ok}/{len(rows)} runs succeed "
