@@ -18,7 +18,7 @@ import numpy as np
 from contourwalk.dynamics import StanceSolver
 from contourwalk.errors import ConfigError
 from contourwalk.fastpath import FastLinearization
-from contourwalk.gait import Gait
+from contourwalk.gait import Gait, GaitFamily
 from contourwalk.kinematics import Kinematics
 from contourwalk.model import Biped
 from contourwalk.outputs import OUTPUT_NAMES, OutputFunction
@@ -59,18 +59,26 @@ class ContouringController(Controller):
     name = "contouring"
     output_names = OUTPUT_NAMES
 
-    def __init__(self, biped: Biped, gait: Gait, s_d: Trajectory, kp=KP_PAPER, kd=KD_PAPER,
-                 check_condition_every: int = 0, reference: bool = False):
+    def __init__(self, biped: Biped, gait: Gait | GaitFamily, s_d: Trajectory, kp=KP_PAPER, kd=KD_PAPER,
+                 check_condition_every: int = 0, reference: bool = False, wrench_constraint=None):
         self.biped = biped
+        self.family = gait if isinstance(gait, GaitFamily) else None
+        self.s_d = s_d
+        if self.family is not None:  # the first step's blend: for the speed at the start
+            gait = self.family.at(s_d(0.0)[1])
         self.gait = gait
         self.s_d = s_d
+        # contourwalk.contact_qp.WrenchConstraint or None (the paper's unconstrained law)
+        self.wrench_constraint = wrench_constraint
+        self.v_pd = np.zeros(11)  # the PD law's v of the last call (v differs where the QP was active)
         self.kp = np.broadcast_to(np.asarray(kp, dtype=float), (11,)).copy()
         self.kd = np.broadcast_to(np.asarray(kd, dtype=float), (11,)).copy()
         check_gains(self.kp, self.kd)
         self.kin = Kinematics(biped)
-        self.outputs = OutputFunction(biped, gait.phis())
+        sway = gait.sigmas() if gait.has_sway else None
+        self.outputs = OutputFunction(biped, gait.phis(), sway)
         self.solver = StanceSolver(biped)
-        self.fast = FastLinearization(biped, gait.phis())
+        self.fast = FastLinearization(biped, gait.phis(), sway)
         self.fast.set_gains(self.kp, self.kd)
         self.kp.setflags(write=False)  # the fast path holds them as its PD matrix
         self.kd.setflags(write=False)
@@ -86,6 +94,36 @@ class ContouringController(Controller):
     def phase_fraction(self) -> float:
         return (self.diagnostics.theta - self.gait.theta0) / self.gait.step_length
 
+    def set_gait(self, gait: Gait) -> None:
+        """Track another walking pattern from now on (a gait family's blend for the coming step)."""
+        self.gait = gait
+        sway = gait.sigmas() if gait.has_sway else None
+        self.outputs.set_pattern(gait.phis(), sway)
+        self.fast.set_pattern(gait.phis(), sway)
+
+    def reset(self, data, stance: str, x_st: float, y_st: float, t: float) -> None:
+        Controller.set_stance(self, stance, x_st, y_st, t)  # (the first step keeps the initial gait)
+
+    def set_stance(self, stance: str, x_st: float, y_st: float, t: float) -> None:
+        """A new step: with a gait family, the blend for the hip speed the step will have (ṡ_d at
+        the step's planned middle, from the current speed and the gait's step length)."""
+        super().set_stance(stance, x_st, y_st, t)
+        if self.family is not None:
+            self.set_gait(self.family.at(self.touchdown_speed(t, self.gait.step_length)))
+
+    def touchdown_speed(self, t: float, distance: float) -> float:
+        """ṡ_d (m/s) when s_d has advanced ``distance`` (m) from time t (s): the hip speed at the coming
+        touchdown, the moment a gait family's member is most speed-sensitive (the CoP's jump between
+        the feet is made by the pattern's lateral acceleration, which scales with the speed squared)."""
+        s0 = self.s_d(t)[0]
+        tt = t
+        for _ in range(2000):  # 10 ms steps, at most 20 s ahead
+            tt += 0.01
+            s, v, _ = self.s_d(tt)
+            if s - s0 >= distance:
+                return float(v)
+        return float(self.s_d(tt)[1])
+
     def command(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:
         """v = -Kp y - Kd ẏ (eq. 13): the commanded output accelerations."""
         return -self.kp * y - self.kd * yd
@@ -97,6 +135,11 @@ class ContouringController(Controller):
         y, yd, J, drift = fast.outputs(data, self.stance, self.x_st, self.s_d(t))
         v = fast.pd() if self._pd_command else self.command(t, y, yd)
         qacc, u, wrench = fast.solve(data, self.stance, v)  # eq. (12)
+        if self.wrench_constraint is not None:
+            self.v_pd[:] = v
+            v_c = self.wrench_constraint.project(data, self.stance, v, wrench, fast.A, fast.A[:6])
+            if v_c is not None:  # the contact cannot supply what v needs: the nearest v it can
+                qacc, u, wrench = fast.solve(data, self.stance, v_c)
         dg = self.diagnostics  # (as _record, inline: this runs at every physics step)
         dg.y, dg.ydot, dg.v, dg.drift, dg.J, dg.qacc, dg.wrench = y, yd, fast.v, drift, J, qacc, wrench
         dg.theta, dg.theta_dot = fast.theta, fast.theta_dot
@@ -114,6 +157,12 @@ class ContouringController(Controller):
         y, yd, J, drift = self.outputs.evaluate(kin, self.stance, self.x_st, t, self.s_d(t))
         v = self.command(t, y, yd)
         qacc, u, wrench = self.solver.solve(data, kin, self.stance, J, v - drift)  # eq. (12)
+        if self.wrench_constraint is not None:
+            self.v_pd[:] = v
+            v_c = self.wrench_constraint.project(data, self.stance, v, wrench, self.solver.A, self.solver.A[:6])
+            if v_c is not None:
+                v = v_c
+                qacc, u, wrench = self.solver.solve(data, kin, self.stance, J, v - drift)
         return self._record(y, yd, v, drift, J, qacc, wrench, self.outputs.theta, self.outputs.theta_dot, u)
 
     def _record(self, y, yd, v, drift, J, qacc, wrench, theta, theta_dot, u) -> np.ndarray:

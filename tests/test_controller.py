@@ -102,12 +102,13 @@ def test_lyapunov_decreases_to_a_floor(paper):
 
 
 def test_contact_support_reports_where_the_foot_fails(tmp_path):
-    """With contacts alone and the default feet (centred under the ankle), the needed centre of
+    """With contacts alone, the unconstrained paper law and the default feet (centred under the ankle), the needed centre of
     pressure lies at the midline, 0.15 m inside the stance ankle, outside a 0.12 m wide foot:
     the summary must say so (negative cop_margin_min) and the run must not claim a clean walk."""
     data = load_yaml(default_scenario_path())
     data["support"] = "contact"
     data["duration"] = 2.0
+    data["controller"]["wrench_constraint"] = False  # the paper's unconstrained law on the paper's gait
     scn = scenario_from_dict(data, "paper-contact.yaml")
     run_scenario(scn, out_dir=tmp_path, video=False, progress=False, figures=False)
     s = json.loads((tmp_path / "summary.json").read_text())

@@ -119,9 +119,9 @@ def test_bad_gait_file(tmp_path, capsys):
     g = gait_file(tmp_path / "g.yaml", q9=[0.1] * 6)
     rc, _, err = run_cli(capsys, "run", "--config", path, "--out", tmp_path / "o", "--no-video", "--duration", "0.01")
     assert rc == 2 and err.startswith(f"contourwalk: {g}: coefficients.q9: expected all zeros")
-    g = gait_file(tmp_path / "g.yaml", speed=3)
+    g = gait_file(tmp_path / "g.yaml", pace=3)
     rc, _, err = run_cli(capsys, "run", "--config", path, "--out", tmp_path / "o", "--no-video", "--duration", "0.01")
-    assert rc == 2 and err.startswith(f"contourwalk: {g}: speed: unknown key")
+    assert rc == 2 and err.startswith(f"contourwalk: {g}: pace: unknown key")
 
 
 def test_malformed_mjcf(tmp_path, capsys, monkeypatch):

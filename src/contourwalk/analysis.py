@@ -135,4 +135,28 @@ def summarize(log: dict, impacts: list, *, scenario: str, support: str, stop_rea
         out["weld_force_z_max"] = float(np.max(ww[:, 2]))
         out["weld_pull_down_100N_fraction"] = float(np.mean(ww[:, 2] < -100.0))
     out["torque_max"] = float(np.max(np.abs(log["u"])))
+    out.update(ground_measures(log, imp_t, last))
+    return out
+
+
+def ground_measures(log: dict, impact_times: np.ndarray, last: np.ndarray, settle: float = 0.02) -> dict:
+    """What walking on the ground alone is judged by: the hip's mean lateral offset over each pair of
+    consecutive steps (the straight line tracked on average when the hip sways), the measured CoP
+    margin outside ``settle`` s after each touchdown, and the slip and rotation within each step."""
+    t, stance = log["t"], log["stance"]
+    y_h = log["qpos"][:, 1]  # the hip H is the pelvis' origin
+    starts = step_starts(stance)
+    bounds = list(starts) + [len(t)]
+    out: dict = {}
+    # |mean of y_h| over two consecutive whole steps, for pairs that lie in the last 5 s
+    offs = [abs(float(np.mean(y_h[bounds[k]:bounds[k + 2]]))) for k in range(len(bounds) - 2)
+            if bounds[k + 2] < len(t) and last[bounds[k]]]
+    out["hip_path_offset_max_last_5s"] = max(offs) if offs else None
+    settled = np.ones(len(t), bool)
+    for ti in impact_times:
+        settled &= ~((t >= ti) & (t < ti + settle))
+    cm = log["cop_margin"][settled]
+    cm = cm[np.isfinite(cm)]
+    out["cop_margin_min_settled"] = float(np.min(cm)) if len(cm) else None
+    out["stance_slip_max_per_step"] = float(np.max(log["slip"]))  # slip is measured from each landing
     return out

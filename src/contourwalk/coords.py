@@ -198,11 +198,13 @@ def leg_ik(d: np.ndarray, l_upper: float, l_lower: float, clip: bool = False) ->
     return float(roll), float(alpha), float(beta)
 
 
-def inverse_map(biped: Biped, xbar_h: float, ybar_h: float, h_c: np.ndarray, stance: str) -> np.ndarray:
+def inverse_map(biped: Biped, xbar_h: float, ybar_h: float, h_c: np.ndarray, stance: str,
+                clip: bool = False) -> np.ndarray:
     """D: (x̄_h, ȳ_h, h_c) -> q ∈ R^9, for q9 = theta_r,h = theta_p,h = 0 (pelvis level, trunk upright).
 
     h_c = [q9, theta_rh, theta_ph, x_h2sw, y_h2sw, z_sw, z_h] (eq. 8); its first three entries
-    must be zero.  Lengths in m, angles in rad.  The stance sole is at the origin.
+    must be zero.  Lengths in m, angles in rad.  The stance sole is at the origin.  ``clip``: a leg out
+    of reach is pulled straight instead of raising ValueError.
     """
     h_c = np.asarray(h_c, dtype=float)
     if np.any(np.abs(h_c[:3]) > 1e-12):
@@ -216,7 +218,7 @@ def inverse_map(biped: Biped, xbar_h: float, ybar_h: float, h_c: np.ndarray, sta
     ankle_st = np.array([0.0, 0.0, thk])
     # swing ankle above the swing sole: (x_h2sw, y_h2sw) from the hip, z_sw above the floor
     ankle_sw = np.array([hip[0] + h_c[3], hip[1] + h_c[4], h_c[5] + thk])
-    r_st, a_st, b_st = leg_ik(ankle_st - hip_st, l2, l1)
-    r_sw, a_sw, b_sw = leg_ik(ankle_sw - hip_sw, l2, l1)
+    r_st, a_st, b_st = leg_ik(ankle_st - hip_st, l2, l1, clip=clip)
+    r_sw, a_sw, b_sw = leg_ik(ankle_sw - hip_sw, l2, l1, clip=clip)
     # stance foot flat: ankle pitch = -(hip pitch + knee), ankle roll = -hip roll
     return np.array([-r_st, -(a_st + b_st), b_st, a_st, r_st, r_sw, a_sw, b_sw, 0.0])

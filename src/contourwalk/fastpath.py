@@ -108,11 +108,12 @@ def _dynamic_index(stance: str) -> np.ndarray:
     fsw = FOOT[other(stance)]
     r = 6
     cells = [(r + 2 + i, HIP + 0) for i in range(7)]  # -dphi_i/dtheta on x_h (pitch: also -gx)
+    cells += [(r + 1, HIP + 0)]  # -dsigma/dtheta on x_h (the sway; 0 without one)
     cells += [(r + 3, PELVIS + 0), (r + 3, PELVIS + 1)]  # hip roll
     cells += [(r + 4, TRUNK_TOP + 0), (r + 4, TRUNK_TOP + 2), (r + 4, HIP + 2)]  # trunk pitch
     cells += [(r + 9, fsw + 1), (r + 9, fsw + 2), (r + 10, fsw + 2), (r + 10, fsw + 0)]  # swing tilt
     cells += [(r + 0, YDOT_TERM)]  # -ṡ_d
-    cells += [(r + i, DRIFT_TERM) for i in range(NY) if i != 1]  # y_h has none
+    cells += [(r + i, DRIFT_TERM) for i in range(NY)]
     cells += [(r + i, VALUE) for i in range(NY)]
     return np.array([i * (NG + 3) + j for i, j in cells], dtype=np.intp)
 
@@ -126,7 +127,7 @@ class FastLinearization:
     overwritten by the next call (as the reference classes' are).
     """
 
-    def __init__(self, biped: Biped, gait_phi: dict[str, Bezier]):
+    def __init__(self, biped: Biped, gait_phi: dict[str, Bezier], sway: dict[str, Bezier] | None = None):
         self.biped = biped
         m = self.m = biped.model
         nv = m.nv
@@ -188,13 +189,24 @@ class FastLinearization:
         self.K = np.zeros((NY + NA, 3 * NA))
         self.theta = 0.0
         self.theta_dot = 0.0
-        # Bezier: power-basis matrices per stance
-        self.P = {s: power_basis(gait_phi[s]) for s in SIDES}
+        self._bound = None
+        self.set_pattern(gait_phi, sway)
+
+    def set_pattern(self, gait_phi: dict[str, Bezier], sway: dict[str, Bezier] | None = None) -> None:
+        """The walking pattern phi and the sway sigma (None: sigma = 0) as power-basis matrices:
+        [phi; sigma], [dphi; dsigma], [d2phi; d2sigma] = P [1, s, ..., s^M] (8 rows each)."""
+        P = {}
+        for st in SIDES:
+            bz = gait_phi[st]
+            sg = sway[st].a[0] if sway is not None else np.zeros(bz.M + 1)
+            P[st] = power_basis(Bezier(np.vstack([bz.a, sg]), bz.theta0, bz.theta_end))
+        self.P = P
         self.bz = {s: (gait_phi[s].theta0, 1.0 / gait_phi[s].span) for s in SIDES}
         self._k = np.arange(gait_phi["L"].M + 1, dtype=float)
         self._pw = np.zeros(gait_phi["L"].M + 1)
-        self._ph = np.zeros(3 * 7)
-        self._bound = None
+        self._ph = np.zeros(3 * 8)
+        if self._bound is not None:
+            self.bind(self._bound)
 
     def set_gains(self, kp: np.ndarray, kd: np.ndarray) -> None:
         """Gains of :meth:`pd`: [v; b] = K linT (flattened), v = -Kp y - Kd ẏ (eq. 13) and
@@ -268,15 +280,15 @@ class FastLinearization:
         if 0.0 <= s <= 1.0:
             np.power(s, self._k, out=self._pw)
             np.dot(P, self._pw, out=self._ph)
-            phi, dphi, ddphi = self._ph.reshape(3, 7).tolist()
+            phi, dphi, ddphi = self._ph.reshape(3, 8).tolist()
         else:  # beyond the step's ends phi continues along its end tangent (Bezier.extended)
             edge = 1.0 if s > 1.0 else 0.0
             np.power(edge, self._k, out=self._pw)
             np.dot(P, self._pw, out=self._ph)
-            phi, dphi, _ = self._ph.reshape(3, 7).tolist()
+            phi, dphi, _ = self._ph.reshape(3, 8).tolist()
             dth = (s - edge) / inv_span
             phi = [p + dp * dth for p, dp in zip(phi, dphi)]
-            ddphi = [0.0] * 7
+            ddphi = [0.0] * 8
         thd2 = vhx * vhx
         # hip roll: dz = z(H_sw) - z(H_st), both on the pelvis (r = H_sw - H_st)
         a, bb = xp[i_hip_sw], xp[i_hip_st]
@@ -305,16 +317,16 @@ class FastLinearization:
         ps = xp[i_sole_sw]
         self._pack_dyn(self._dyn, 0,
             # chain-rule factors (the order of _dynamic_index)
-            -dphi[0], -dphi[1], -gx - dphi[2], -1.0 - dphi[3], -dphi[4], -dphi[5], -dphi[6],
+            -dphi[0], -dphi[1], -gx - dphi[2], -1.0 - dphi[3], -dphi[4], -dphi[5], -dphi[6], -dphi[7],
             g * ry, -g * rx, gx, gz, -gz, nz, -ny, nx, -nz,
             # ẏ: -ṡ_d
             -s_d[1],
-            # drift: -s̈_d (∂²h/∂t²), the quadratic terms and the phase's -d2phi/dtheta2 θ̇² (no y_h term)
-            -s_d[2], -ddphi[0] * thd2, q_roll - ddphi[1] * thd2, q_pitch - ddphi[2] * thd2,
+            # drift: -s̈_d (∂²h/∂t²), the quadratic terms and the phase's -d2phi/dtheta2 θ̇² (-d2sigma θ̇²)
+            -s_d[2], -ddphi[7] * thd2, -ddphi[0] * thd2, q_roll - ddphi[1] * thd2, q_pitch - ddphi[2] * thd2,
             -ddphi[3] * thd2, -ddphi[4] * thd2, -ddphi[5] * thd2, -ddphi[6] * thd2,
             ox * on - nx * oo, oy * on - ny * oo,
             # y
-            xh - s_d[0], yh, self._qpos[self.q9_adr] - phi[0], asin(rr) - phi[1], atan2(dx, dz) - phi[2],
+            xh - s_d[0], yh - phi[7], self._qpos[self.q9_adr] - phi[0], asin(rr) - phi[1], atan2(dx, dz) - phi[2],
             ps[0] - xh - phi[3], ps[1] - yh - phi[4], ps[2] - phi[5], zh - phi[6], nx, ny)
         T_flat[T_idx] = self._dyn
         np.dot(T, self._G_ext, out=self.A)

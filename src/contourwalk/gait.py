@@ -4,6 +4,11 @@ A gait file (YAML) holds the order M, theta_0 and theta^* (m), the coefficients 
 stance for each of the seven rows of h_c (eq. 8), the robot parameters and model hash it was
 made for, and the constraint margins it achieved.  phi_1 = phi_2 = phi_3 = 0 (trunk joint, hip
 roll, trunk pitch); phi_5 is mirrored between the stances (eq. 10: phi_5R = -phi_5L).
+
+Beyond the paper, a gait may carry a lateral sway sigma(theta) of the hip (``sway``, m, a Bezier of
+the same order over the same phase): the contour output becomes y_h - sigma(theta), mirrored with the
+stance leg like phi_5 (sigma_R = -sigma_L).  sigma = 0 (the default) is exactly the paper's y_h.
+``support`` says which support the gait was made for (held: the paper's weld; contact: the ground).
 """
 
 from __future__ import annotations
@@ -47,6 +52,13 @@ class Gait:
     model_hash: str = ""
     margins: dict = field(default_factory=dict)
     notes: str = ""
+    sway: np.ndarray | None = None  # (M+1,) coefficients of sigma(theta), m, left stance; None: zero
+    support: str = "held"  # the support it was made for: held | contact
+    speed: float | None = None  # m/s, the hip speed it was made for (a member of a gait family)
+
+    def __post_init__(self) -> None:
+        self.a = np.asarray(self.a, dtype=float)
+        self.sway = np.zeros(self.a.shape[1]) if self.sway is None else np.asarray(self.sway, dtype=float)
 
     @property
     def order(self) -> int:
@@ -70,10 +82,27 @@ class Gait:
     def phis(self) -> dict[str, Bezier]:
         return {"L": self.phi("L"), "R": self.phi("R")}
 
+    def sigma(self, stance: str) -> Bezier:
+        """The hip's lateral sway sigma(theta) for a stance leg (one row, m); sigma_R = -sigma_L."""
+        return Bezier((self.sway if stance == "L" else -self.sway)[None, :], self.theta0, self.theta_end)
+
+    def sigmas(self) -> dict[str, Bezier]:
+        return {"L": self.sigma("L"), "R": self.sigma("R")}
+
+    @property
+    def has_sway(self) -> bool:
+        return bool(np.any(self.sway != 0.0))
+
     @property
     def y_std(self) -> float:
-        """y_std := phi_5(theta^*) of Theorem 2 (left stance): the landing foot's lateral offset."""
+        """y_std := phi_5(theta^*) of Theorem 2 (left stance): the landing foot's lateral offset from the hip."""
         return float(self.phi("L")(self.theta_end)[MIRROR_ROW])
+
+    @property
+    def y_land(self) -> float:
+        """The landing foot's lateral position from the line, sigma(theta*) + phi_5(theta*) (left stance,
+        m): on the periodic gait the left stance foot is at y_st = -y_land.  y_std when sigma = 0."""
+        return self.y_std + float(self.sway[-1])
 
     # ------------------------------------------------------------------ files
     def to_dict(self) -> dict:
@@ -87,7 +116,9 @@ class Gait:
             "model_hash": self.model_hash,
             "margins": {k: float(v) for k, v in self.margins.items()},
             "notes": self.notes,
-        }
+        } | ({"sway": [float(x) for x in self.sway], "support": self.support}
+             if self.has_sway or self.support != "held" else {}) | (
+            {"speed": float(self.speed)} if self.speed is not None else {})
 
     def save(self, path: str | Path) -> None:
         header = ("# contourwalk gait: Bezier walking pattern phi(theta) of eq. (9), left stance.\n"
@@ -103,8 +134,9 @@ class Gait:
         rows = [getattr(f.coefficients, k) for k in ROW_KEYS]
         name, theta0, theta_end, robot, model_hash, margins, notes = (f.name, f.theta0, f.theta_end, f.robot,
                                                                       f.model_hash, f.margins, f.notes)
+        sway, support, speed = f.sway, f.support, f.speed
         return cls(np.array(rows), theta0, theta_end, name=name, robot=robot, model_hash=model_hash,
-                   margins=margins, notes=notes)
+                   margins=margins, notes=notes, sway=sway, support=support, speed=speed)
 
     @classmethod
     def load(cls, path: str | Path, expect_hash: str | None = None) -> Gait:
@@ -129,3 +161,74 @@ def resolve_gait_path(name_or_path: str, base_dir: Path | None = None) -> Path:
 
 
 assert PATTERN_NAMES == ("q9", "theta_rh", "theta_ph", "x_h2sw", "y_h2sw", "z_sw", "z_h") == ROW_KEYS
+
+
+@dataclass
+class GaitFamily:
+    """Gaits made for several hip speeds, blended by speed (a gait library, as in HZD work on MARLO
+    and Cassie): ``at(v)`` interpolates the coefficients, theta_0, theta* and the sway linearly
+    between the two members whose speeds bracket v (m/s), and holds the end members outside.
+    The controller picks the blend once per step, at the touchdown (a blend is not itself hybrid
+    invariant: what that costs at the touchdowns is in docs/ground.md)."""
+
+    members: list[Gait]
+    name: str = "family"
+    source: str | None = None
+
+    def __post_init__(self) -> None:
+        self.members = sorted(self.members, key=lambda g: g.speed)
+        self.speeds = np.array([g.speed for g in self.members])
+
+    def at(self, speed: float) -> Gait:
+        g = self.members
+        if len(g) == 1 or speed <= self.speeds[0]:
+            return g[0]
+        if speed >= self.speeds[-1]:
+            return g[-1]
+        j = int(np.searchsorted(self.speeds, speed)) - 1
+        w = (speed - self.speeds[j]) / (self.speeds[j + 1] - self.speeds[j])
+        a, b = g[j], g[j + 1]
+        mix = lambda x, y: (1.0 - w) * x + w * y  # noqa: E731
+        return Gait(mix(a.a, b.a), mix(a.theta0, b.theta0), mix(a.theta_end, b.theta_end),
+                    name=f"{self.name}@{speed:.3f}", robot=a.robot, model_hash=a.model_hash,
+                    sway=mix(a.sway, b.sway), support=a.support, speed=float(speed))
+
+    @property
+    def support(self) -> str:
+        return self.members[0].support
+
+    @property
+    def model_hash(self) -> str:
+        return self.members[0].model_hash
+
+    @classmethod
+    def load(cls, path: str | Path, expect_hash: str | None = None) -> GaitFamily:
+        """A family file: ``name``, ``members``: a list of gait files (relative to the family file)."""
+        from .schema import GaitFamilyFile, validate
+
+        path = Path(path)
+        f = validate(GaitFamilyFile, load_yaml(path), str(path))
+        name, files = f.name or path.stem, f.members
+        members = []
+        for f in files:
+            p = Path(f) if Path(f).is_absolute() else path.parent / f
+            if not p.exists():
+                raise ConfigError(str(path), "members", f"gait file not found: {p}")
+            g = Gait.load(p, expect_hash=expect_hash)
+            if g.speed is None:
+                raise ConfigError(str(p), "speed", "a member of a gait family must say the speed it was made for")
+            members.append(g)
+        orders = {g.order for g in members}
+        if len(orders) != 1:
+            raise ConfigError(str(path), "members", f"members must have one Bezier order, got {sorted(orders)}")
+        if len({g.speed for g in members}) != len(members):
+            raise ConfigError(str(path), "members", "two members were made for the same speed")
+        return cls(members, name=name, source=str(path))
+
+
+def load_gait_or_family(path: str | Path, expect_hash: str | None = None) -> Gait | GaitFamily:
+    """A gait file, or a gait family file (one with a ``members`` key)."""
+    data = load_yaml(path)
+    if isinstance(data, dict) and "members" in data:
+        return GaitFamily.load(path, expect_hash=expect_hash)
+    return Gait.load(path, expect_hash=expect_hash)

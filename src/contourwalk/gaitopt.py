@@ -44,7 +44,8 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.optimize import minimize
 
-from .coords import leg_ik, level_swing_ankle, place_on_stance_foot, q11_qadr
+from . import foot
+from .coords import inverse_map, qpos_from_paper
 from .errors import ConfigError
 from .gait import GAIT_DIR, MIRROR_ROW, Gait, resolve_gait_path
 from .impact import cop_margin, rigid_impact, sole_corners
@@ -64,7 +65,7 @@ ABSORBED_ROWS = (5, 6, 7, 8)  # x_h2sw, y_h2sw, z_sw, z_h: absorbed by a_1
 EXACT_ROWS = (0, 1)  # A2 (x_h - s_d rate) and the contour rate y_h: exact through phi_4', phi_5'(theta*)
 SAGITTAL_ROWS = (2, 4)  # q9, theta_ph: vanish with EXACT_ROWS when y_std = -w/2, else bounded
 BOUNDED_ROWS = (3,)  # theta_rh: the impact cannot zero it with v_z < 0 (docs/gait.md)
-SMOOTH_ROWS = ("x_h2sw", "y_h2sw", "z_sw", "z_h")
+SMOOTH_ROWS = ("x_h2sw", "y_h2sw", "z_sw", "z_h")  # (+ the sway sigma, weight ``sway_smoothness``)
 FINE_GRID = 81  # phase samples for the cheap kinematic constraints (clearance, leg extension)
 
 # ----------------------------------------------------------------------------------- configuration
@@ -86,6 +87,14 @@ class OptimizerConfig:
     speeds: tuple[float, float] = tuple(_F.speeds)  # m/s, ṡ_d range for the contact constraints
     accelerations: tuple[float, float] = tuple(_F.accelerations)  # m/s², s̈_d range
     support: str = _F.support
+    # the sway (docs/ground.md): sigma(theta), the landing foot at y_land, the feet's lateral gap
+    sway: bool = _F.sway
+    y_land: float = _F.y_land
+    sway_max: float = _F.sway_max
+    sway_end: tuple[float, float] = tuple(_F.sway_end)
+    sway_smoothness: float = _F.sway_smoothness
+    feet_gap_min: float = _F.feet_gap_min
+    lift_tol: float = _F.lift_tol
     # bounds of the decision variables
     theta_end: tuple[float, float] = tuple(_F.bounds.theta_end)
     theta0: tuple[float, float] = tuple(_F.bounds.theta0)
@@ -126,7 +135,9 @@ class OptimizerConfig:
         """The flattened settings of a validated optimizer file."""
         kw: dict = {"source": source, "name": f.name, "order": f.order, "y_std": f.y_std, "grid": f.grid,
                     "nominal_speed": f.nominal_speed, "speeds": tuple(f.speeds),
-                    "accelerations": tuple(f.accelerations), "support": f.support}
+                    "accelerations": tuple(f.accelerations), "support": f.support, "sway": f.sway,
+                    "y_land": f.y_land, "sway_max": f.sway_max, "sway_end": tuple(f.sway_end),
+                    "sway_smoothness": f.sway_smoothness, "feet_gap_min": f.feet_gap_min, "lift_tol": f.lift_tol}
         kw.update({k: tuple(v) for k, v in f.bounds.model_dump().items()})
         kw.update(f.constraints.model_dump())
         kw.update({f"init_{k}": v for k, v in f.initial.model_dump().items()})
@@ -189,25 +200,15 @@ class GaitModel:
         self.knee_adr = [biped.qadr["knee_L"], biped.qadr["knee_R"]]
 
     # -------------------------------------------------------------- configuration (inverse map D)
-    def configuration(self, theta: float, y_st: float, phi: np.ndarray, stance: str = "L") -> np.ndarray:
-        """qpos of D(theta, -y_st, phi) (eq. 16, the inverse map of coords.inverse_map) with the stance
-        sole flat at (0, y_st) and the swing sole level.  phi_1..3 are taken as zero."""
-        b, d = self.biped, self.data
-        l1, l2, w = PAPER["l1"], PAPER["l2"], PAPER["w"]
-        thk = b.params.foot_thickness
-        sgn = 1.0 if stance == "L" else -1.0
-        hip = np.array([theta, -y_st, phi[6]])  # relative to the stance sole (x̄_h, ȳ_h, z_h)
-        ankle_st = np.array([0.0, 0.0, thk])
-        ankle_sw = np.array([theta + phi[3], -y_st + phi[4], phi[5] + thk])
-        r_st, a_st, b_st = leg_ik(ankle_st - (hip + [0, sgn * w / 2, 0]), l2, l1, clip=True)
-        r_sw, a_sw, b_sw = leg_ik(ankle_sw - (hip - [0, sgn * w / 2, 0]), l2, l1, clip=True)
-        q = np.array([-r_st, -(a_st + b_st), b_st, a_st, r_st, r_sw, a_sw, b_sw, 0.0])
-        d.qpos[:] = 0.0
-        d.qpos[q11_qadr(b, stance)[:9]] = q
-        place_on_stance_foot(b, d, stance, (0.0, y_st))
-        level_swing_ankle(b, d, stance)
-        place_on_stance_foot(b, d, stance, (0.0, y_st))
-        return d.qpos.copy()
+    def configuration(self, theta: float, y_st: float, phi: np.ndarray, stance: str = "L",
+                      sigma: float = 0.0) -> np.ndarray:
+        """qpos of D(theta, sigma - y_st, phi) (eq. 16, the library's inverse map) with the stance sole
+        flat at (0, y_st) and the swing sole level.  phi_1..3 are taken as zero; a leg out of reach is
+        pulled straight (the optimizer's line searches meet such points)."""
+        hc = np.array(phi, dtype=float)
+        hc[:3] = 0.0
+        q = inverse_map(self.biped, theta, sigma - y_st, hc, stance, clip=True)
+        return qpos_from_paper(self.biped, q, stance, (0.0, y_st), self.data)
 
     # -------------------------------------------------------------- velocity and dynamics on the manifold
     def _velocity_matrix(self, stance: str):
@@ -220,9 +221,11 @@ class GaitModel:
         v, J, _ = self.rows[stance].jac(kin)
         return np.vstack([Jst, J]), v.copy()
 
-    def step_point(self, qpos: np.ndarray, dphi: np.ndarray, ddphi: np.ndarray, stance: str = "L") -> dict:
+    def step_point(self, qpos: np.ndarray, dphi: np.ndarray, ddphi: np.ndarray, stance: str = "L",
+                   dsig: float = 0.0, ddsig: float = 0.0) -> dict:
         """Manifold quantities at one phase: q' = dq/dtheta, and the hinge torques u and the stance
-        wrench as u = u_g + θ̈ u_a + θ̇² u_b (likewise the wrench), from three terms of M q̈ + bias."""
+        wrench as u = u_g + θ̈ u_a + θ̇² u_b (likewise the wrench), from three terms of M q̈ + bias.
+        dsig, ddsig: the sway's dsigma/dtheta, d2sigma/dtheta2 (ẏ_h = sigma' θ̇)."""
         d = self.data
         d.qpos[:] = qpos
         A, vals = self._velocity_matrix(stance)
@@ -232,6 +235,7 @@ class GaitModel:
         lu, piv = sla.lu_factor(A, check_finite=False)
         rhs = np.zeros(17)
         rhs[6] = 1.0  # ẋ_h = θ̇ = 1
+        rhs[7] = dsig  # ẏ_h = sigma' θ̇
         rhs[11:15] = dphi[3:7]  # ḣ_c = phi' θ̇ (rows 3..6; rows 0..2 of phi are zero)
         qp = sla.lu_solve((lu, piv), rhs, check_finite=False)
         d.qvel[:] = qp
@@ -243,6 +247,7 @@ class GaitModel:
         acc[:6] = -dst
         acc[6:] = -drift
         acc[11:15] += ddphi[3:7]
+        acc[7] += ddsig
         qpp_b = sla.lu_solve((lu, piv), acc, check_finite=False)
         c = d.qfrc_bias - g
         tau = np.stack([g, self.M @ qp, self.M @ qpp_b + c])  # (3, nv): gravity, θ̈, θ̇²
@@ -253,16 +258,18 @@ class GaitModel:
 
     # -------------------------------------------------------------- impact
     def impact_map(self, qpos: np.ndarray, stance: str = "L") -> dict:
-        """The impact at a touchdown configuration as affine maps of phi'(theta*) (rows 3..6):
-        q̇⁻ = v0 + V dphi (θ̇⁻ = 1), and the new stance's raw row rates C q̇⁺ = r0 + R dphi."""
+        """The impact at a touchdown configuration as affine maps of phi'(theta*) (rows 3..6) and the
+        sway's sigma'(theta*) (column 5): q̇⁻ = v0 + V [dphi; dsigma] (θ̇⁻ = 1), and the new stance's raw
+        row rates C q̇⁺ = r0 + R [dphi; dsigma]."""
         d = self.data
         new = other(stance)
         d.qpos[:] = qpos
         A, _ = self._velocity_matrix(stance)
         lu = sla.lu_factor(A, check_finite=False)
-        rhs = np.zeros((17, 5))
+        rhs = np.zeros((17, 6))
         rhs[6, 0] = 1.0
-        rhs[11:15, 1:] = np.eye(4)
+        rhs[11:15, 1:5] = np.eye(4)
+        rhs[7, 5] = 1.0  # ẏ_h = sigma' θ̇
         sol = sla.lu_solve(lu, rhs, check_finite=False)  # columns: v0, V
         mujoco.mj_fullM(self.m, d, self.M)
         kin = self.kin
@@ -282,7 +289,10 @@ class Parametrization:
     """Decision vector x <-> Gait, with A1, the absorbed A3 rows, A2 and the contour row eliminated.
 
     x = [theta*, theta_0, z_h*, dz_sw/dtheta(theta*), dz_h/dtheta(theta*), interior a_2..a_{M-2} of the
-    rows x_h2sw, y_h2sw, z_sw, z_h (row-major)].
+    rows x_h2sw, y_h2sw, z_sw, z_h (row-major)], and with a sway [sigma(theta*), dsigma/dtheta(theta*),
+    interior a_2..a_{M-2} of sigma].  With a sway, A1 and A3 of the contour row y_h - sigma are absorbed
+    by sigma's a_0, a_1 (like the rows 5..8), the landing foot's lateral velocity is zero
+    (phi_5'(theta*) = -sigma'(theta*)) and A2 alone is solved with phi_4'(theta*).
     """
 
     ROWS = (3, 4, 5, 6)
@@ -291,7 +301,7 @@ class Parametrization:
         self.cfg, self.gm = cfg, gm
         self.M = cfg.order
         self.n_int = self.M - 3  # a_2 .. a_{M-2}
-        self.n = 5 + 4 * self.n_int
+        self.n = 5 + 4 * self.n_int + ((2 + self.n_int) if cfg.sway else 0)
         self._cache: dict = {}
 
     def bounds(self) -> list[tuple[float | None, float | None]]:
@@ -300,15 +310,18 @@ class Parametrization:
         lim = {3: (-0.5, 0.5), 4: (-0.4, 0.0), 5: (0.0, 0.3), 6: (c.z_h[0] - 0.1, c.z_h[1] + 0.1)}
         for r in self.ROWS:
             bnd += [lim[r]] * self.n_int
+        if c.sway:
+            bnd += [tuple(c.sway_end), (-3.0, 3.0)] + [(-c.sway_max, c.sway_max)] * self.n_int
         return bnd
 
     def initial(self) -> np.ndarray:
         """The documented initial guess: x_h2sw linear from -theta* to -theta_0, the swing foot under its
-        hip (y_h2sw = y_std), z_h constant, and a z_sw bump whose Bezier peak is ``init_clearance``."""
+        hip (y_h2sw = y_std), z_h constant, and a z_sw bump whose Bezier peak is ``init_clearance``;
+        with a sway, sigma = 0 at both ends and a bump of 2 cm towards the stance foot."""
         c, M = self.cfg, self.M
         ks = np.arange(2, M - 1) / M
         x_int = -c.init_theta_end + ks * (c.init_theta_end - c.init_theta0)
-        y_int = np.full(self.n_int, c.y_std)
+        y_int = np.full(self.n_int, c.y_land if c.sway else c.y_std)
         # a symmetric bump: a_k = h * 4 s_k (1 - s_k) / peak factor so phi_6(0.5) ~ init_clearance
         z_int = 4 * ks * (1 - ks)
         from .bezier import bernstein
@@ -317,40 +330,65 @@ class Parametrization:
         scale = c.init_clearance / float(full @ bernstein(M, 0.5))
         z_int = z_int * scale
         h_int = np.full(self.n_int, c.init_z_h)
-        return np.r_[c.init_theta_end, c.init_theta0, c.init_z_h, c.init_touchdown_slope, 0.0,
-                     x_int, y_int, z_int, h_int]
+        x = np.r_[c.init_theta_end, c.init_theta0, c.init_z_h, c.init_touchdown_slope, 0.0,
+                  x_int, y_int, z_int, h_int]
+        if c.sway:
+            x = np.r_[x, 0.0, 0.0, 0.02 * z_int / max(float(z_int.max()), 1e-12)]
+        return x
 
     def gait(self, x: np.ndarray) -> Gait:
         c, M, gm = self.cfg, self.M, self.gm
         th_end, th0, zh, sz, sh = x[:5]
         span = th_end - th0
         a = np.zeros((7, M + 1))
-        aM = np.array([0, 0, 0, -th0, c.y_std, 0.0, zh])
-        a0 = np.array([0, 0, 0, -th_end, c.y_std, 0.0, zh])  # A1
-        key = (th_end, th0, zh)
+        sway = np.zeros(M + 1)
+        k = 5 + 4 * self.n_int
+        if c.sway:
+            sig_end, dsig_end = x[k], x[k + 1]
+            y5 = c.y_land - sig_end  # phi_5(theta*): the landing foot at y_land
+            y5_0 = c.y_land + sig_end  # phi_5(theta_0): the old stance foot (at -y_land) from the hip (A1)
+        else:
+            sig_end = dsig_end = 0.0
+            y5 = y5_0 = c.y_std
+        aM = np.array([0, 0, 0, -th0, y5, 0.0, zh])
+        a0 = np.array([0, 0, 0, -th_end, y5_0, 0.0, zh])  # A1
+        key = (th_end, th0, zh, sig_end)
         imp = self._cache.get(key)
         if imp is None:
-            qstar = gm.configuration(th_end, -c.y_std, aM, "L")
+            qstar = gm.configuration(th_end, -(y5 + sig_end), aM, "L", sigma=sig_end)
             imp = gm.impact_map(qstar, "L")
             self._cache = {key: imp}  # the finite-difference sweeps reuse the last one
         r0, R = imp["r0"], imp["R"]
-        # A2 and the contour row exact: rows 0, 1 of r0 + R dphi = [1, 0] for (phi_4', phi_5'), given phi_6', phi_7'
         fixed = np.array([sz, sh])
-        rhs = np.array([1.0, 0.0]) - r0[:2] - R[:2, 2:] @ fixed
-        dxy = np.linalg.solve(R[:2, :2], rhs)
+        if c.sway:
+            # A2 exact with phi_4'(theta*); the landing foot's lateral velocity zero: phi_5' = -sigma'
+            d5 = -dsig_end
+            rest = R[0, 1] * d5 + R[0, 2:4] @ fixed + R[0, 4] * dsig_end
+            dxy = np.array([(1.0 - r0[0] - rest) / R[0, 0], d5])
+        else:
+            # A2 and the contour row exact: rows 0, 1 of r0 + R dphi = [1, 0] for (phi_4', phi_5'), given phi_6', phi_7'
+            rhs = np.array([1.0, 0.0]) - r0[:2] - R[:2, 2:4] @ fixed
+            dxy = np.linalg.solve(R[:2, :2], rhs)
         dphi_end = np.r_[dxy, fixed]
-        rates = r0 + R @ dphi_end  # new-stance raw rates per unit θ̇⁻; rates[0] = θ̇⁺ = 1
+        rates = r0 + R[:, :4] @ dphi_end + R[:, 4] * dsig_end  # new-stance raw rates per unit θ̇⁻; rates[0] = θ̇⁺
         dphi0_R = rates[2 + np.array(self.ROWS)] / rates[0]  # phi_R'(theta_0), rows 3..6
         dphi0_L = dphi0_R.copy()
         dphi0_L[MIRROR_ROW - 3] *= -1.0
         a[:, 0], a[:, M] = a0, aM
         a[3:7, M - 1] = aM[3:7] - dphi_end * span / M
         a[3:7, 1] = a0[3:7] + dphi0_L * span / M
-        k = 5
+        j = 5
         for r in self.ROWS:
-            a[r, 2:M - 1] = x[k:k + self.n_int]
-            k += self.n_int
-        return Gait(a, th0, th_end, name=c.name)
+            a[r, 2:M - 1] = x[j:j + self.n_int]
+            j += self.n_int
+        if c.sway:
+            # A1, A3 of the contour row: sigma_R(theta_0) = y_h at q* and sigma_R'(theta_0) = ẏ_h⁺ / θ̇⁺,
+            # sigma_L = -sigma_R
+            sway[M], sway[M - 1] = sig_end, sig_end - dsig_end * span / M
+            sway[0] = -sig_end
+            sway[1] = sway[0] - (rates[1] / rates[0]) * span / M
+            sway[2:M - 1] = x[k + 2:k + 2 + self.n_int]
+        return Gait(a, th0, th_end, name=c.name, sway=sway, support=c.support)
 
 
 # ----------------------------------------------------------------------------------- evaluation
@@ -381,11 +419,12 @@ def _fine_basis(M: int) -> tuple[np.ndarray, np.ndarray]:
     return _FINE[M]
 
 
-def _leg_extensions(theta: np.ndarray, y_st: float, phi: np.ndarray, thk: float) -> np.ndarray:
+def _leg_extensions(theta: np.ndarray, y_st: float, phi: np.ndarray, thk: float,
+                    sigma: np.ndarray | float = 0.0) -> np.ndarray:
     """|hip joint - ankle| (m) of the stance and swing legs (left stance) along the phase, (n, 2):
     smooth in phi, so the knee constraint is ``D_max(knee_min) - extension >= 0``."""
     w = PAPER["w"]
-    d_st = np.stack([-theta, np.full_like(theta, y_st - w / 2), thk - phi[:, 6]], axis=1)
+    d_st = np.stack([-theta, y_st - sigma - w / 2 + 0.0 * theta, thk - phi[:, 6]], axis=1)
     d_sw = np.stack([phi[:, 3], phi[:, 4] + w / 2, phi[:, 5] + thk - phi[:, 6]], axis=1)
     return np.stack([np.linalg.norm(d_st, axis=1), np.linalg.norm(d_sw, axis=1)], axis=1)
 
@@ -414,16 +453,17 @@ class Evaluator:
     def step(self, gait: Gait, grid: int | None = None) -> dict:
         cfg, gm = self.cfg, self.gm
         n = grid or cfg.grid
-        phi = gait.phi("L")
-        y_st = -gait.y_std
+        phi, sig = gait.phi("L"), gait.sigma("L")
+        y_st = -gait.y_land
         s = np.linspace(0.0, 1.0, n)
         thetas = gait.theta0 + s * gait.step_length
         pts = []
         for th in thetas:
             p, dp, ddp = phi.all(th)
-            qpos = gm.configuration(th, y_st, p, "L")
-            pt = gm.step_point(qpos, dp, ddp, "L")
-            pt["theta"], pt["phi"] = th, p
+            sg, dsg, ddsg = (float(v[0]) for v in sig.all(th))
+            qpos = gm.configuration(th, y_st, p, "L", sigma=sg)
+            pt = gm.step_point(qpos, dp, ddp, "L", dsig=dsg, ddsig=ddsg)
+            pt["theta"], pt["phi"], pt["sigma"] = th, p, sg
             pts.append(pt)
         return {"s": s, "theta": thetas, "points": pts}
 
@@ -442,7 +482,8 @@ class Evaluator:
         sf, B = _fine_basis(gait.order)
         phi = gait.phi("L")
         pf = B @ gait.a.T  # (FINE_GRID, 7): phi on the fine grid
-        ext = _leg_extensions(gait.theta0 + sf * gait.step_length, -gait.y_std, pf, b.params.foot_thickness)
+        ext = _leg_extensions(gait.theta0 + sf * gait.step_length, -gait.y_land, pf, b.params.foot_thickness,
+                              sigma=B @ gait.sway)
         knee_margin = (D_max - ext).ravel()  # leg extension below the knee_min extension
         q = np.array([p["qpos"][gm._hinge_adr] for p in pts])
         lim = np.concatenate([(q - gm.ranges[:, 0] - cfg.joint_margin).ravel(),
@@ -450,8 +491,8 @@ class Evaluator:
         mu = b.params.friction - cfg.mu_margin
         fmin = cfg.normal_force_min * gm.weight
         nf, fr, cop = [], [], []
-        hx, hy = b.params.foot_length / 2, b.params.foot_width / 2
-        inset = b.params.foot_inset  # left foot: sole centre at y = -inset from the sole site
+        hx, hy = foot.half_size(b.params)
+        c0x, c0y = foot.sole_center(b.params, "L")  # the sole's centre from the sole site (left foot)
         for p in pts:
             W = p["wrench"]
             for v2c, acc in _corners_box(cfg):
@@ -459,12 +500,14 @@ class Evaluator:
                 F, T = w[:3], w[3:]
                 nf.append(F[2] - fmin)
                 fr.append(mu * F[2] - np.hypot(F[0], F[1]))
-                cx, cy = -T[1] / F[2], T[0] / F[2] + inset
+                cx, cy = -T[1] / F[2] - c0x, T[0] / F[2] - c0y
                 cop += [hx - cx, hx + cx, hy - cy, hy + cy]
         z = pf[:, 5]
         mid = float(phi(gait.theta0 + 0.5 * gait.step_length)[5])
+        # lateral gap between the soles' edges (left stance at y_st = -y_land, the swing sole at sigma + phi_5)
+        gap = (-gait.y_land - (B @ gait.sway) - pf[:, 4] - 2 * b.params.foot_inset - b.params.foot_width)
         return {"cost": cost, "U": U, "knee": knee_margin, "limits": lim, "normal": np.array(nf),
-                "friction": np.array(fr), "cop": np.array(cop), "z_sw": z, "s_fine": sf, "mid": mid}
+                "friction": np.array(fr), "cop": np.array(cop), "z_sw": z, "s_fine": sf, "mid": mid, "gap": gap}
 
     # -------------------------------------------------------------- impact
     def impact(self, gait: Gait) -> dict:
@@ -472,7 +515,8 @@ class Evaluator:
         output values (A1) and rates (A2, A3) per unit θ̇⁻."""
         M = gait.order
         phiL, phiR = gait.phi("L"), gait.phi("R")
-        key = (gait.theta0, gait.theta_end, gait.a[:, M].tobytes(), gait.a[:, M - 1].tobytes())
+        key = (gait.theta0, gait.theta_end, gait.a[:, M].tobytes(), gait.a[:, M - 1].tobytes(),
+               gait.sway[M - 1:].tobytes())
         core = self._core_cache.get(key)
         if core is None:
             core = self._impact_core(gait)
@@ -481,14 +525,15 @@ class Evaluator:
         pR, dpR, _ = phiR.all(core["theta_plus"])
         y_val = np.zeros(11)
         y_val[0] = 0.0  # x_h - s_d: neither x_h nor s_d jumps at an impact
-        y_val[1] = vals[1]  # y_h
+        sR, dsR = float(gait.sigma("R")(core["theta_plus"])[0]), float(gait.sigma("R").d(core["theta_plus"])[0])
+        y_val[1] = vals[1] - sR  # y_h - sigma_R(theta+)
         y_val[2:9] = vals[2:9] - pR
         y_val[9:] = vals[9:]
         thd_pre = 1.0
         thd_post = rates[0]
         ydot = np.zeros(11)
         ydot[0] = thd_post - thd_pre  # ẋ_h⁺ - ṡ_d (ṡ_d = θ̇⁻)
-        ydot[1] = rates[1]
+        ydot[1] = rates[1] - dsR * thd_post
         ydot[2:9] = rates[2:9] - dpR * thd_post
         ydot[9:] = rates[9:]
         out = dict(core)
@@ -501,10 +546,12 @@ class Evaluator:
         gm, b = self.gm, self.biped
         th_end = gait.theta_end
         p, dp, _ = gait.phi("L").all(th_end)
-        y_st = -gait.y_std
-        qstar = gm.configuration(th_end, y_st, p, "L")
+        sg, dsg = float(gait.sway[-1]), float(gait.sigma("L").d(th_end)[0])
+        y_st = -gait.y_land
+        qstar = gm.configuration(th_end, y_st, p, "L", sigma=sg)
         imp = gm.impact_map(qstar, "L")
-        qd_pre = imp["v0"] + imp["V"] @ dp[3:7]
+        dpe = np.r_[dp[3:7], dsg]
+        qd_pre = imp["v0"] + imp["V"] @ dpe
         d = gm.data
         d.qpos[:] = qstar
         d.qvel[:] = qd_pre
@@ -512,7 +559,7 @@ class Evaluator:
         kin = gm.kin.update(d)
         # eq. (16): the left-stance quantities at q* against their targets
         valsL, _, _ = gm.rows["L"].jac(kin)
-        target16 = np.r_[th_end, -y_st, p]
+        target16 = np.r_[th_end, sg - y_st, p]
         got16 = valsL[:9].copy()
         got16[1] -= y_st  # ȳ_h = y_h - y_st
         eq16 = np.abs(got16 - target16)
@@ -535,7 +582,7 @@ class Evaluator:
         return {"qstar": qstar, "qvel_pre": qd_pre, "result": res, "theta_plus": vals[0] - sole[0],
                 "vals": vals, "rates": rates, "eq16": eq16, "knees": knees, "corner_vz": corner_vz,
                 "dz_end": float(dp[5]), "z_end": float(p[5]),
-                "foot_v": imp["foot_v"][:, 0] + imp["foot_v"][:, 1:] @ dp[3:7]}
+                "foot_v": imp["foot_v"][:, 0] + imp["foot_v"][:, 1:] @ dpe}
 
     def impact_margins(self, imp: dict) -> dict:
         """Margins (>= 0 satisfied) of the impact map's own assumptions."""
@@ -544,9 +591,10 @@ class Evaluator:
         lam = res.impulse
         F, T = lam[:3], lam[3:]  # landing foot flat and facing +X: sole frame = world
         mu = b.params.friction - cfg.mu_margin
-        hx, hy = b.params.foot_length / 2, b.params.foot_width / 2
+        hx, hy = foot.half_size(b.params)
+        c0x, c0y = foot.sole_center(b.params, "R")
         Fz = F[2] if abs(F[2]) > 1e-12 else 1e-12
-        cx, cy = -T[1] / Fz, T[0] / Fz - b.params.foot_inset  # right foot: sole centre at +inset
+        cx, cy = -T[1] / Fz - c0x, T[0] / Fz - c0y
         return {"normal": np.array([F[2]]), "friction": np.array([mu * F[2] - np.hypot(F[0], F[1])]),
                 "cop": np.array([hx - cx, hx + cx, hy - cy, hy + cy]),
                 "lift": imp["corner_vz"]}
@@ -567,18 +615,20 @@ class Evaluator:
             "clearance.coefficients": gait.a[5, 2:-2] - 1e-3,
             "knee": sm["knee"],
             "joint_limits": sm["limits"],
-            "contact.normal_force": sm["normal"],
-            "contact.friction": sm["friction"],
+            "contact.normal_force": sm["normal"] / self.gm.weight,  # (scaled by the weight: SLSQP
+            "contact.friction": sm["friction"] / self.gm.weight,  # needs constraints of one size)
             "impact.normal_impulse": im["normal"] - 1e-3,
             "impact.friction": im["friction"],
             "impact.cop": im["cop"],
-            "impact.old_stance_lift": im["lift"],
+            "impact.old_stance_lift": im["lift"] + cfg.lift_tol,
             "liftoff.slope": np.array([imp["dz_start"]]),
             "A3.bounded": np.r_[cfg.bounded_max - A3[list(BOUNDED_ROWS + SAGITTAL_ROWS)],
                                 cfg.bounded_max + A3[list(BOUNDED_ROWS + SAGITTAL_ROWS)]],
         }
         if cfg.support == "contact":
             parts["contact.cop"] = sm["cop"] - cfg.cop_min
+        if cfg.feet_gap_min > -1:
+            parts["feet.lateral_gap"] = sm["gap"] - cfg.feet_gap_min
         g = np.concatenate(list(parts.values()))
         return sm["cost"], g, parts
 
@@ -597,6 +647,16 @@ def smoothness(gait: Gait, weights=(1.0, 1.0, 1.0, 1.0)) -> float:
     bz = gait.phi("L")
     dd = np.array([bz.dda @ bz._basis(M - 2, si) for si in s])  # (n, 7): d²phi/ds²
     return float(0.5 * np.sum(w[:, None] * dd[:, 3:7] ** 2 * np.asarray(weights)[None, :]))
+
+
+def sway_smoothness(gait: Gait) -> float:
+    """∫_0^1 (d²sigma/ds²)² ds (m²) of the sway, exact by Gauss-Legendre quadrature."""
+    M = gait.order
+    x, w = np.polynomial.legendre.leggauss(max(M, 1))
+    s = 0.5 * (x + 1.0)
+    bz = gait.sigma("L")
+    dd = np.array([float((bz.dda @ bz._basis(M - 2, si))[0]) for si in s])
+    return float(0.5 * np.sum(w * dd**2))
 
 
 def check(gait: Gait, cfg: OptimizerConfig, biped: Biped | None = None, fine: int = 41) -> list[Residual]:
@@ -619,7 +679,8 @@ def check(gait: Gait, cfg: OptimizerConfig, biped: Biped | None = None, fine: in
     add("A1[theta+ - theta0]", abs(imp["theta_plus"] - gait.theta0), f"<= {tol:g}",
         abs(imp["theta_plus"] - gait.theta0) <= tol, "m")
     add("A2[thetadot+/thetadot- - 1]", abs(imp["A2"]), f"<= {tol:g}", abs(imp["A2"]) <= tol, "-")
-    sagittal = abs(gait.y_std + PAPER["w"] / 2) < 1e-12  # landing foot under its hip: q9, theta_ph exact
+    # landing foot under its hip, no sway: q9, theta_ph exact
+    sagittal = abs(gait.y_std + PAPER["w"] / 2) < 1e-12 and not gait.has_sway
     for i, nm in enumerate(OUTPUT_NAMES):
         v = abs(imp["A3"][i])
         unit = "rad/m" if nm in ("q9", "theta_rh", "theta_ph") else ("1/m" if i >= 9 else "m/m")
@@ -649,7 +710,8 @@ def check(gait: Gait, cfg: OptimizerConfig, biped: Biped | None = None, fine: in
     add("impact.friction_ratio", res.friction_ratio, f"<= {b.params.friction - cfg.mu_margin:g}",
         res.friction_ratio <= b.params.friction - cfg.mu_margin + 1e-9)
     add("impact.cop_margin", res.cop_margin, ">= 0", res.cop_margin >= 0, "m")
-    add("impact.old_stance_vz_min", res.old_stance_vz_min, ">= 0", res.old_stance_vz_min >= -1e-9, "m/s per m/s")
+    add("impact.old_stance_vz_min", res.old_stance_vz_min, f">= {-cfg.lift_tol:g}",
+        res.old_stance_vz_min >= -cfg.lift_tol - 1e-9, "m/s per m/s")
     add("impact.assumptions_hold", float(res.assumptions_hold), "== 1", res.assumptions_hold, "",
         "; ".join(res.violations))
     # along the step, on a fine grid
@@ -697,9 +759,9 @@ def check(gait: Gait, cfg: OptimizerConfig, biped: Biped | None = None, fine: in
         else f">= {cfg.cop_min:g}", cop_ok, "m",
         f"CoP at ({-W[k, 4] / W[k, 2]:+.3f}, {W[k, 3] / W[k, 2]:+.3f}) m from the sole site")
     # foot-to-foot lateral gap while the swing foot passes the stance foot
-    ygap = (np.abs(np.array([pp["phi"][4] for pp in st["points"]]) + gait.y_std) - b.params.foot_width
-            - 2 * b.params.foot_inset)
-    add("feet.lateral_gap_min", float(ygap.min()), "report", True, "m", "between the soles' edges")
+    ygap = float(sm["gap"].min())
+    add("feet.lateral_gap_min", ygap, "report" if cfg.feet_gap_min <= -1 else f">= {cfg.feet_gap_min:g}",
+        ygap >= cfg.feet_gap_min - 1e-9, "m", "between the soles' edges while the swing foot passes")
     add("cost", sm["cost"], "report", True, "N^2 m^2 s/m", f"integral of |u|^2 per metre at {cfg.nominal_speed} m/s")
     for i, r in enumerate(SMOOTH_ROWS):
         wt = np.zeros(4)
@@ -760,6 +822,8 @@ class _Problem:
         self.nevals += 1
         self.last_cost = cost
         f = cost / self.cost_scale + smoothness(gait, self.cfg.smoothness)
+        if self.cfg.sway:
+            f += self.cfg.sway_smoothness * sway_smoothness(gait)
         if not (np.isfinite(f) and np.all(np.isfinite(g))):  # a singular pose met by a line search
             f = 1e6 if not np.isfinite(f) else f
             g = np.nan_to_num(g, nan=-1e3, posinf=1e3, neginf=-1e3)
@@ -803,12 +867,12 @@ class _Problem:
         return self._grad(x)[1]
 
 
-def optimize(cfg: OptimizerConfig, progress=print) -> OptimizationResult:
-    """SLSQP from the documented initial guess; ``progress`` gets one line per iteration."""
+def optimize(cfg: OptimizerConfig, progress=print, x0: np.ndarray | None = None) -> OptimizationResult:
+    """SLSQP from the documented initial guess (or ``x0``); ``progress`` gets one line per iteration."""
     t0 = time.perf_counter()
     ev = Evaluator(cfg)
     prob = _Problem(cfg, ev)
-    x0 = prob.par.initial()
+    x0 = prob.par.initial() if x0 is None else np.asarray(x0, dtype=float)
     prob.evaluate(x0)
     prob.cost_scale = max(prob.last_cost, 1e-12)
     c0, g0, _ = prob.evaluate(x0)

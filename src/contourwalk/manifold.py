@@ -40,23 +40,26 @@ class ManifoldEvaluator:
         self.gait = gait
         self.data = mujoco.MjData(biped.model)
         self.kin = Kinematics(biped)
-        self.out = OutputFunction(biped, gait.phis())
+        self.out = OutputFunction(biped, gait.phis(), gait.sigmas() if gait.has_sway else None)
         self.out.bind(self.data)
         self.solver = StanceSolver(biped)
 
     def y_st(self, stance: str) -> float:
-        """The stance foot's lateral position on the periodic gait: y_st = -y_std for the left
-        stance (its foot landed at phi_5R(theta*) = -phi_5L(theta*)), +y_std mirrored."""
-        ystd = self.gait.y_std
-        return -ystd if stance == "L" else ystd
+        """The stance foot's lateral position on the periodic gait: y_st = -y_land for the left
+        stance (its foot landed at sigma_R(theta*) + phi_5R(theta*) = -y_land), +y_land mirrored
+        (y_land = y_std without a sway)."""
+        yl = self.gait.y_land
+        return -yl if stance == "L" else yl
 
     def configuration(self, stance: str, theta: float, x_st: float = 0.0,
                       y_st: float | None = None) -> np.ndarray:
-        """qpos on the manifold at phase theta (m): D(theta, -y_st, phi(theta)), stance sole at (x_st, y_st)."""
+        """qpos on the manifold at phase theta (m): D(theta, sigma(theta) - y_st, phi(theta)), stance sole
+        at (x_st, y_st)."""
         y_st = self.y_st(stance) if y_st is None else y_st
         hc = self.gait.phi(stance)(theta)
         hc[:3] = 0.0
-        q = inverse_map(self.biped, theta, -y_st, hc, stance)
+        sigma = float(self.gait.sigma(stance)(theta)[0])
+        q = inverse_map(self.biped, theta, sigma - y_st, hc, stance)
         return qpos_from_paper(self.biped, q, stance, (x_st, y_st), self.data)
 
     def solve_outputs(self, qpos: np.ndarray, stance: str, x_st: float, t: float, s_d,

@@ -153,7 +153,8 @@ PATTERN_NAMES = OUTPUT_NAMES[2:9]
 class OutputFunction:
     """y = h(t, q) of eq. (11), plus the swing foot's two tilt outputs (11 outputs in all).
 
-    y   = [x_h - s_d(t), y_h, h_c(q) - phi(theta), n_x,sw, n_y,sw]
+    y   = [x_h - s_d(t), y_h - sigma(theta), h_c(q) - phi(theta), n_x,sw, n_y,sw]
+    sigma: the gait's lateral sway (m); sigma = 0 is the paper's contour error y_h.
     theta = x̄_h = x_h - x_st (phase, m), with (x_st, y_st) the stance foot position of the step.
     ``evaluate`` returns (y, ẏ, J, drift) with ÿ = J q̈ + drift (the terms of eq. 12:
     drift = d/dq(dh/dq q̇) q̇ + ∂²h/∂t²).
@@ -161,10 +162,11 @@ class OutputFunction:
 
     n = 11
 
-    def __init__(self, biped: Biped, gait_phi: dict[str, Bezier]):
-        """gait_phi: {'L': Bezier, 'R': Bezier}, the 7 walking-pattern rows for each stance."""
+    def __init__(self, biped: Biped, gait_phi: dict[str, Bezier], sway: dict[str, Bezier] | None = None):
+        """gait_phi: {'L': Bezier, 'R': Bezier}, the 7 walking-pattern rows for each stance;
+        sway: the same for the hip's lateral sway sigma(theta) (one row), None for sigma = 0."""
         self.biped = biped
-        self.phi = gait_phi
+        self.set_pattern(gait_phi, sway)
         self._h_c = {s: pattern_quantities(biped, s) for s in ("L", "R")}
         self._tilt = {s: [FootTilt(other(s), 0), FootTilt(other(s), 1)] for s in ("L", "R")}
         self._xh = PointCoordinate("hip", 0, name="x_h")
@@ -176,6 +178,11 @@ class OutputFunction:
         self.drift = np.zeros(self.n)
         self.theta = 0.0
         self.theta_dot = 0.0
+
+    def set_pattern(self, gait_phi: dict[str, Bezier], sway: dict[str, Bezier] | None = None) -> None:
+        """Track another walking pattern (a gait family's blend for the coming step)."""
+        self.phi = gait_phi
+        self.sway = sway
 
     def bind(self, data) -> None:
         for qs in self._h_c.values():
@@ -192,12 +199,16 @@ class OutputFunction:
         yh, Jy, dy = self._yh.evaluate(kin)
         y[0], J[0], dr[0] = xh - s_d[0], Jx, dx - s_d[2]
         yd[0] = Jx @ qd - s_d[1]
-        y[1], J[1], dr[1] = yh, Jy, dy
-        yd[1] = Jy @ qd
         # phase theta = x̄_h = x_h - x_st
         theta = xh - x_st
         thd = Jx @ qd
         self.theta, self.theta_dot = theta, thd
+        if self.sway is None:
+            y[1], J[1], dr[1] = yh, Jy, dy
+        else:  # contour error about the sway: y_h - sigma(theta)
+            sg, dsg, ddsg = (float(x[0]) for x in self.sway[stance].extended(theta))
+            y[1], J[1], dr[1] = yh - sg, Jy - dsg * Jx, dy - dsg * dx - ddsg * thd * thd
+        yd[1] = J[1] @ qd
         phi, dphi, ddphi = self.phi[stance].extended(theta)  # C¹ beyond the step's ends
         for i, q in enumerate(self._h_c[stance]):
             v, Jq, dq = q.evaluate(kin)

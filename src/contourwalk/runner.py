@@ -15,7 +15,7 @@ import numpy as np
 from .analysis import summarize
 from .atomic import write_json
 from .errors import ConfigError
-from .gait import Gait, resolve_gait_path
+from .gait import Gait, GaitFamily, load_gait_or_family, resolve_gait_path
 from .manifold import ManifoldEvaluator
 from .model import Biped
 from .scenario import Scenario
@@ -54,6 +54,14 @@ def make_controller(scn: Scenario, plant: Biped, gait: Gait):
     cbiped = plant if scale == 1.0 else Biped(plant.params.replace(mass_scale=plant.params.mass_scale * scale))
     cls = controller_class(scn.controller["type"], scn.source)
     kw = {"check_condition_every": 50} if scn.controller["type"] in ("contouring", "baseline") else {}
+    wc = scn.controller.get("wrench_constraint")
+    if wc is not None:  # the contact QP (contourwalk.contact_qp)
+        from .contact_qp import WrenchConstraint
+
+        weight = cbiped.total_mass * cbiped.params.gravity
+        kw["wrench_constraint"] = WrenchConstraint(
+            cbiped, cop_margin=wc["cop_margin"], mu=cbiped.params.friction - wc["mu_margin"],
+            torsion=wc["torsion"], normal_min=wc["normal_min"] * weight)
     ctrl = cls(cbiped, gait, scn.s_d, kp=scn.controller["kp"], kd=scn.controller["kd"], **kw)
     return ctrl, cbiped
 
@@ -63,8 +71,8 @@ def load_gait_for(scn: Scenario, plant: Biped) -> Gait:
     if not path.exists():
         raise ConfigError(scn.source, "gait", f"gait file not found: {path}")
     if scn.gait_model_check == "strict":
-        return Gait.load(path, expect_hash=plant.hash())
-    gait = Gait.load(path)
+        return load_gait_or_family(path, expect_hash=plant.hash())
+    gait = load_gait_or_family(path)
     if gait.model_hash and gait.model_hash != plant.hash():
         print(f"contourwalk: warning: {path} was made for model {gait.model_hash}, this one is {plant.hash()}; "
               "its hybrid invariance does not carry over", file=sys.stderr)
@@ -224,7 +232,7 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         ctrl, cbiped = make_controller(scn, plant, gait)
     else:
         ctrl, cbiped = controller, plant
-    qpos0, qvel0 = initial_state(scn, plant, gait)
+    qpos0, qvel0 = initial_state(scn, plant, getattr(ctrl, "gait", gait))  # (a gait family: the first blend)
     opts = SimOptions(duration=scn.duration, support=scn.support, control_dt=scn.controller["control_dt"],
                       push=scn.pushes or None, noise_q=scn.noise_q, noise_qd=scn.noise_qd, seed=scn.noise_seed)
     return Simulation(plant, ctrl, qpos0, qvel0, "L", scn.s_d, opts, controller_model=cbiped.model)
@@ -250,6 +258,10 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
                         timestep=plant.model.opt.timestep)
     gait = getattr(ctrl, "gait", None)
     summary["gait"] = getattr(gait, "name", None)
+    wc = getattr(ctrl, "wrench_constraint", None)
+    if wc is not None:  # the contact QP: how often v_PD needed more than the foot can give
+        summary["contact_constraint_active_fraction"] = wc.active_calls / wc.calls if wc.calls else 0.0
+        summary["contact_constraint_slack_max"] = wc.slack_max
     summary["controller"] = getattr(ctrl, "name", type(ctrl).__name__)
     summary["timestep"] = plant.model.opt.timestep
     summary["control_dt"] = scn.controller["control_dt"] or plant.model.opt.timestep
@@ -271,6 +283,11 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     if figures:
         status("figures: contour.png, position.png, pattern.png ...", progress)
         files += write_figures_for(arrays, sim, out_dir, scn.name)
+        if scn.support == "contact":  # walking on the ground: where the feet stood and the CoP in them
+            from .footprints import plot_footprints
+
+            files.append(plot_footprints(plant, arrays, out_dir / "footprints.png",
+                                         f"{scn.name}: stance footprints and centre of pressure"))
     if video is not False:
         video_path = Path(video) if video else Path("videos") / f"{scn.name}.mp4"
         summary["video"] = _render(plant, arrays, scn, video_path, camera or scn.video.get("camera", "follow"),

@@ -99,6 +99,12 @@ def scenario_from_dict(data: dict, source: str | None = None, **overrides) -> Sc
     kp, kd = f.controller.gains()
     controller = {"type": f.controller.type, "kp": kp, "kd": kd, "control_dt": f.controller.control_dt,
                   "model_mass_scale": f.controller.model_mass_scale}
+    wc = f.controller.wrench_constraint
+    if wc is None:
+        wc = f.support == "contact"  # the contact QP: on by default with contacts alone only
+    if wc is True:
+        wc = type(f.controller).model_fields["wrench_constraint"].annotation.__args__[1]()
+    controller["wrench_constraint"] = wc.model_dump() if wc else None
     s_d = trajectory_from_section(f.s_d, f.duration, source)
     errors = np.array([getattr(f.initial.errors, k) for k in ERROR_KEYS], float)
     pushes = [{"force": p.vector(), "start": p.start, "duration": p.duration} for p in f.disturbances.push]

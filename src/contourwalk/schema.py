@@ -144,6 +144,15 @@ def _gains(v, name: str, positive: bool):
     return [float(x) for x in arr] if isinstance(v, list) else float(v)
 
 
+class WrenchConstraintSection(Section):
+    """Bounds on the stance foot's ground wrench that the contact QP keeps (docs/ground.md)."""
+
+    cop_margin: float = Field(0.01, ge=0, le=0.05, description="m: the CoP stays this far inside the sole")
+    mu_margin: float = Field(0.2, ge=0, description="friction ratio <= mu - mu_margin (8-face pyramid)")
+    normal_min: float = Field(0.2, ge=0, le=1.0, description="the smallest normal force, fraction of the weight")
+    torsion: float = Field(0.05, ge=0, description="m: |T_z| <= torsion F_z")
+
+
 class ControllerSection(Section):
     """The controller: the paper's contouring controller, the baseline, or your own class."""
 
@@ -157,6 +166,9 @@ class ControllerSection(Section):
                                                              "null: every physics step")
     model_mass_scale: float = Field(1.0, gt=0, le=10.0, description="the controller's link masses / the plant's "
                                                                     "(model mismatch)")
+    wrench_constraint: bool | WrenchConstraintSection | None = Field(
+        None, description="the contact-respecting QP (contourwalk.contact_qp): true, false or its settings; "
+                          "default: on with support: contact, off with support: held (the paper's law)")
 
     @field_validator("type", mode="after")
     @classmethod
@@ -563,6 +575,17 @@ class OptimizerFile(Section):
     accelerations: Pair = Field([0.0, 0.18], description="m/s²: the s_d'' range")
     support: Literal["held", "contact"] = Field("held", description="contact: the CoP inside the sole is a "
                                                                     "constraint")
+    sway: bool = Field(False, description="optimize a lateral sway sigma(theta) of the hip (the contour output "
+                                          "becomes y_h - sigma; docs/ground.md)")
+    y_land: float = Field(-PAPER["w"] / 2, ge=-0.4, le=0.0, description="with a sway: the landing foot's lateral "
+                                                                        "position from the line (m)")
+    sway_max: float = Field(0.08, gt=0, description="m: bound of |sigma|'s coefficients")
+    sway_end: Pair = Field([-0.08, 0.08], description="m: bounds of sigma(theta*)")
+    sway_smoothness: float = Field(10.0, ge=0, description="1/m²: weight of ∫(d²sigma/ds²)² ds in the cost")
+    feet_gap_min: float = Field(-1.0, description="m: lateral gap between the soles' edges while the swing foot "
+                                                  "passes (a constraint above -1)")
+    lift_tol: float = Field(0.0, ge=0, description="m/s per m/s: how fast an old-stance sole corner may move down "
+                                                   "at the impact")
     bounds: BoundsSection = Field(default_factory=BoundsSection)
     constraints: ConstraintsSection = Field(default_factory=ConstraintsSection)
     smoothness: SmoothnessSection = Field(default_factory=SmoothnessSection)
@@ -648,6 +671,12 @@ def key_unit(path: str, schema: type[BaseModel] | None = None) -> str | None:
         return None
     unit = m.group(1) or m.group(2)
     return None if unit == "-" else unit
+class GaitFamilyFile(Section):
+    """A gait family: gaits made for several hip speeds, blended by the speed (contourwalk.gait.GaitFamily)."""
+
+    name: str = ""
+    members: list[str] = Field(..., min_length=1, description="gait files (relative to the family file), "
+                                                              "each with its `speed`")
 
 
 # ---------------------------------------------------------------------- errors
