@@ -143,8 +143,8 @@ def ground_measures(log: dict, impact_times: np.ndarray, last: np.ndarray, settl
     """What walking on the ground alone is judged by: the hip's mean lateral offset over each pair of
     consecutive steps (the straight line tracked on average when the hip sways), the measured CoP
     margin outside ``settle`` s after each touchdown, and the slip and rotation within each step."""
-    t, stance = log["t"], log["stance"]
-    y_h = log["qpos"][:, 1]  # the hip H is the pelvis' origin
+    t, stance = log["time"], log["stance"]
+    y_h = log["q"][:, 1]  # the hip H is the pelvis' origin
     starts = step_starts(stance)
     bounds = list(starts) + [len(t)]
     out: dict = {}

@@ -17,7 +17,7 @@ def stance_geometry(plant: Biped, log: dict) -> dict:
     """Per step: the stance sole's outline in the world (at the step's first row, (4, 2) m), and per
     row the measured CoP in the world ((n, 2) m, NaN where the foot carries less than 2 % of the weight)."""
     m, d = plant.model, mujoco.MjData(plant.model)
-    q, stance, W = log["qpos"], log["stance"], log["wrench"]
+    q, stance, W = log["q"], log["stance"], log["contact_wrench"]
     n = len(q)
     cop = np.full((n, 2), np.nan)
     fmin = 0.02 * plant.total_mass * plant.params.gravity

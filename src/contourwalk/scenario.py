@@ -16,7 +16,7 @@ import numpy as np
 from .errors import ConfigError
 from .model import ModelParams
 from .paths import SCENARIO_DIR, resolve_scenario_path, shipped_scenarios
-from .schema import ERROR_KEYS, MIN_TIMESTEP, ScenarioFile, validate
+from .schema import ERROR_KEYS, MIN_TIMESTEP, ScenarioFile, WrenchConstraintSection, validate
 from .trajectory import Trajectory, trajectory_from_section
 from .yamlio import load_yaml
 
@@ -103,7 +103,7 @@ def scenario_from_dict(data: dict, source: str | None = None, **overrides) -> Sc
     if wc is None:
         wc = f.support == "contact"  # the contact QP: on by default with contacts alone only
     if wc is True:
-        wc = type(f.controller).model_fields["wrench_constraint"].annotation.__args__[1]()
+        wc = WrenchConstraintSection()
     controller["wrench_constraint"] = wc.model_dump() if wc else None
     s_d = trajectory_from_section(f.s_d, f.duration, source)
     errors = np.array([getattr(f.initial.errors, k) for k in ERROR_KEYS], float)

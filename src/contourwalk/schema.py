@@ -634,11 +634,18 @@ class GaitFile(Section):
     model_hash: str = Field("", description="the model it was made for (gait_model_check)")
     margins: dict[str, Any] = Field(default_factory=dict, description="the constraint margins it achieved")
     notes: str = ""
+    sway: list[float] | None = Field(None, description="Bezier coefficients of the hip's lateral sway sigma(theta) "
+                                                       "(m, left stance; the contour output is y_h - sigma); "
+                                                       "absent: sigma = 0, the paper's y_h")
+    support: Literal["held", "contact"] = Field("held", description="the support the gait was made for")
+    speed: float | None = Field(None, gt=0, description="the hip speed (m/s) it was made for (a gait family member)")
 
     @model_validator(mode="after")
     def _shape(self):
         if self.theta_end <= self.theta0:
             fail(f"expected theta_end > theta0 ({self.theta0}), got {self.theta_end}", "theta_end")
+        if self.sway is not None and len(self.sway) != self.order + 1:
+            fail(f"expected {self.order + 1} numbers, got {len(self.sway)}", "sway")
         for i, k in enumerate(OUTPUT_NAMES[2:9]):
             row = getattr(self.coefficients, k)
             if len(row) != self.order + 1:
