@@ -6,9 +6,11 @@ cd "$(dirname "$0")/.."
 
 if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
     export DEBIAN_FRONTEND=noninteractive
-    apt-get update -qq
+    # another apt-get (an unattended upgrade, a second job) may hold the dpkg lock: wait for it up to 2 min
+    APT=(apt-get -o DPkg::Lock::Timeout=120)
+    "${APT[@]}" update -qq
     # EGL and OSMesa (software OpenGL through Mesa) for offscreen MuJoCo rendering; ffmpeg for mp4.
-    apt-get install -y -qq --no-install-recommends \
+    "${APT[@]}" install -y -qq --no-install-recommends \
         libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libosmesa6 ffmpeg >/dev/null
 fi
 

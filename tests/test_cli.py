@@ -128,3 +128,17 @@ def test_the_installed_command_runs_from_another_directory(tmp_path):
                        env={**os.environ, "PYTHONUNBUFFERED": "1"})
     assert p.returncode == 0, p.stderr
     assert (tmp_path / "o" / "summary.json").exists()
+
+
+def test_ci_setup_waits_for_the_dpkg_lock():
+    """Every apt-get of .ci/setup.sh waits up to 2 minutes for another apt-get's dpkg lock."""
+    import re
+    from pathlib import Path
+
+    setup = Path(__file__).resolve().parents[1] / ".ci" / "setup.sh"
+    text = setup.read_text()
+    calls = [ln for ln in text.splitlines() if not ln.lstrip().startswith("#") and re.search(r"apt-get|APT\[@\]", ln)]
+    assert any("apt-get -o DPkg::Lock::Timeout=120" in ln for ln in calls)
+    direct = [ln for ln in calls if re.search(r"\bapt-get (update|install)", ln)]
+    assert direct == [] and sum('"${APT[@]}"' in ln for ln in calls) == 2, calls
+    assert subprocess.run(["bash", "-n", str(setup)], check=False).returncode == 0

@@ -112,3 +112,25 @@ def test_a_new_model_parameter_is_a_scenario_key():
     for n in names:
         d = schema.ModelSection.model_fields[n].default
         assert d == (list(getattr(ModelParams(), n)) if isinstance(d, list) else getattr(ModelParams(), n))
+
+
+def test_errors_in_a_union_name_the_member_or_the_types():
+    """A key that takes several types (true/false or a mapping of settings): the error of the mapping's
+    member when a mapping is given, else the types the key takes; never pydantic's member tags."""
+    from pydantic import Field
+
+    class Settings(schema.Section):
+        margin: float = Field(0.01, ge=0)
+
+    class File(schema.Section):
+        option: bool | Settings | None = None
+
+    def err(d):
+        with pytest.raises(ConfigError) as e:
+            schema.validate(File, d, "f.yaml")
+        return str(e.value)
+
+    assert err({"option": 5}) == "f.yaml: option: expected true/false or mapping or null, got 5"
+    assert err({"option": {"margin": -1}}) == "f.yaml: option.margin: expected a number >= 0, got -1"
+    assert err({"option": {"margn": 1}}) == "f.yaml: option.margn: unknown key (expected one of: margin)"
+    assert schema.validate(File, {"option": {"margin": 0.02}}, "f.yaml").option.margin == 0.02

@@ -663,16 +663,7 @@ _UNIT = re.compile(r"^(m/s²|m/s|1/s²|1/s|rad/m|N·m|N|kg|rad|deg|s|m|-)(?:$|[:
 def key_unit(path: str, schema: type[BaseModel] | None = None) -> str | None:
     """The unit of a dotted scenario key (``disturbances.push.magnitude`` -> ``N``), from its description;
     None when it has none (or the key is not in the schema)."""
-    node: Any = schema or ScenarioFile
-    field = None
-    for part in path.split("."):
-        if part.isdigit():
-            continue
-        models = _submodels(node) if not (isinstance(node, type) and issubclass(node, BaseModel)) else [node]
-        field = next((m.model_fields[part] for m in models if part in m.model_fields), None)
-        if field is None:
-            return None
-        node = field.annotation
+    field = _field_at(path.split("."), schema or ScenarioFile)
     m = _UNIT.search(field.description or "") if field is not None else None
     if m is None:
         return None
@@ -732,11 +723,12 @@ def _message(err: dict) -> str:
     return err["msg"]
 
 
-def _key(loc: tuple, data) -> list[str]:
-    """pydantic's location as the user's dotted key: union tags and the index of a single mapping given
-    where a list is allowed are dropped."""
-    out, node = [], data
-    for part in loc:
+def _key(loc: tuple, data, err_type: str = "") -> tuple[list[str], int | None]:
+    """pydantic's location as the user's dotted key, and where in ``loc`` the first union tag was (None: none).
+    Dropped: union members' tags (``bool``, ``PaperSd``, ``paper``...) and the index of a single mapping given
+    where a list is allowed."""
+    out, node, cut = [], data, None
+    for i, part in enumerate(loc):
         if isinstance(part, int):
             if isinstance(node, list):
                 out.append(str(part))
@@ -745,23 +737,51 @@ def _key(loc: tuple, data) -> list[str]:
         if isinstance(node, dict) and part in node:
             out.append(str(part))
             node = node[part]
-        elif isinstance(node, dict) and part in SD_FORMS and node.get("type", "paper") == part:
-            continue  # the s_d form's tag
-        else:
+        elif i == len(loc) - 1 and err_type == "missing":
             out.append(str(part))
-            node = None
-    return out
+        elif cut is None:
+            cut = i  # a union member's tag
+    return out, cut
 
 
-def config_error(exc: ValidationError, data, source: str | None, prefix: str = "") -> ConfigError:
-    """The first of pydantic's errors as our one-line ConfigError."""
-    err = exc.errors(include_url=False)[0]
-    parts = _key(err["loc"], data)
+def _field_at(parts: list[str], schema: type[BaseModel]):
+    node: Any = schema
+    field = None
+    for part in parts:
+        if part.isdigit():
+            continue
+        models = [node] if isinstance(node, type) and issubclass(node, BaseModel) else _submodels(node)
+        field = next((m.model_fields[part] for m in models if part in m.model_fields), None)
+        if field is None:
+            return None
+        node = field.annotation
+    return field
+
+
+def config_error(exc: ValidationError, data, source: str | None, prefix: str = "",
+                 schema: type[BaseModel] | None = None) -> ConfigError:
+    """The first of pydantic's errors as our one-line ConfigError.  A value that several types are allowed
+    for (a union) gets the error of the member it came closest to, or "expected <the types>"."""
+    errors = exc.errors(include_url=False)
+    err = errors[0]
+    parts, cut = _key(err["loc"], data, err["type"])
+    message = None
+    if cut is not None:
+        group = [e for e in errors if tuple(e["loc"][:cut]) == tuple(err["loc"][:cut])]
+        # a member that took the value's type and refused something in it, rather than a wrong type
+        inside = [e for e in group if len(e["loc"]) > cut + 1 or not e["type"].endswith(("_type", "_required"))]
+        if inside or len(group) == 1:
+            err = max(inside or group, key=lambda e: len(e["loc"]))
+            parts, _ = _key(err["loc"], data, err["type"])
+        else:  # every member refused the value itself
+            field = _field_at(parts, schema) if schema is not None else None
+            kinds = _field_type(field) if field is not None else "another value"
+            message = f"expected {kinds}, got {err.get('input')!r}"
     extra = (err.get("ctx") or {}).get("key") or ("type" if err["type"] == "union_tag_invalid" else None)
     if extra:
         parts.append(str(extra))
     key = ".".join(p for p in [prefix.rstrip(".")] + parts if p) or None
-    return ConfigError(source, key, _message(err))
+    return ConfigError(source, key, message or _message(err))
 
 
 def validate(schema: type[BaseModel], data, source: str | None, prefix: str = ""):
@@ -771,7 +791,7 @@ def validate(schema: type[BaseModel], data, source: str | None, prefix: str = ""
     try:
         return schema.model_validate(data)
     except ValidationError as exc:
-        raise config_error(exc, data, source, prefix) from None
+        raise config_error(exc, data, source, prefix, schema) from None
 
 
 # ---------------------------------------------------------------------- the key reference
