@@ -23,13 +23,13 @@ TARGET_RUNS, TARGET_DURATION, TARGET_MINUTES, TARGET_SPEEDUP = 1000, 5.0, 5.0, 1
 
 
 def _executor(n: int, scheduler: str | None):
-    from contourwalk.sweep import _dask_executor, _local_executor, _shutdown
+    from contourwalk.sweep import _dask_executor, _local_executor
 
     if scheduler:
         ex, close, _ = _dask_executor(scheduler, n)
         return ex, close
     ex = _local_executor(n)
-    return ex, lambda: _shutdown(ex, False)
+    return ex, ex.shutdown
 
 
 def main(argv=None) -> int:

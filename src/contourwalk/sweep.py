@@ -1,38 +1,12 @@
 """Sweeps: many runs of one scenario over a grid or a seeded random sample of its parameters.
 
-``contourwalk sweep --config SWEEP.yaml [--workers N] [--scheduler ADDRESS] [--out DIR]``
-
-A sweep file names a base scenario and the parameters to vary, each by its dotted key path into
-the scenario mapping (``disturbances.push.magnitude``, ``controller.kp``, ``initial.errors.contour``,
-``disturbances.push.0.start`` for the first of a list of pushes, ``seed``...)::
-
-    name: push_region
-    base: paper.yaml                # scenario file, relative to this file (or a shipped scenario's name)
-    duration: 5.0                   # optional: overrides the scenario's
-    set:                            # optional: fixed changes to the base, by the same key paths
-      disturbances.push: {magnitude: 100, direction_deg: 90, start: 2.0, duration: 0.2}
-    sample: grid                    # grid: every combination | random: `samples` seeded draws
-    samples: 100                    # random only
-    seed: 0                         # random only
-    parameters:
-      disturbances.push.magnitude: {values: [0, 40, 80]}      # grid or random (a random choice)
-      disturbances.push.start: {linspace: [1.0, 4.0, 4]}      # grid: lo, hi, n
-      controller.model_mass_scale: {uniform: [0.8, 1.2]}      # random only
-      seed: {integers: [0, 1000]}                             # random only: lo <= k < hi
-    success:                        # a run succeeds when it completes and over its last `window` s
-      contour_error: 0.02           #   max |y_h| <= this (m)
-      position_error: 0.05          #   max |x_h - s_d| <= this (m)
-      window: 1.0
-    plot: {x: disturbances.push.start, y: disturbances.push.magnitude}   # default: the first two
-
-Every point becomes a plain (picklable) task dict; :func:`run_task` runs it and returns a row dict
-and never raises: a run that fails (a fault, a point the scenario rules refuse, an exception) is a
-failed row and the sweep goes on.  The runs go to local processes (default: one per core) or, with
-``--scheduler``, to a Dask distributed cluster through ``Client.get_executor()``: both are
-``concurrent.futures`` executors, so one code path serves both.
-
-Written atomically into the output folder: ``results.csv`` (one row per run, rewritten as runs
-finish so that an interrupted sweep keeps what it did), ``summary.json`` and ``success.png``.
+``contourwalk sweep --config SWEEP.yaml [--workers N] [--scheduler ADDRESS] [--out DIR]``.  A sweep
+file names a base scenario and the parameters to vary by their dotted key paths
+(``disturbances.push.0.start``); its keys: ``schema.SweepFile``, docs/scenario.md; an example:
+scenarios/sweep_push.yaml.  Each point is a picklable task; :func:`run_task` turns it into a row and
+never raises (a failed run is a failed row).  Local processes or a Dask cluster run the tasks, both
+as ``concurrent.futures`` executors.  Written atomically: results.csv (checkpointed as runs finish),
+summary.json, success.png (docs/robustness.md).
 """
 
 from __future__ import annotations
