@@ -81,6 +81,9 @@ def test_own_controller_by_object_and_by_name(tmp_path, monkeypatch, capsys):
     assert np.array_equal(by_obj.log["u"], by_name.log["u"])
     default = cw.run(scn)
     assert not np.allclose(default.log["u"], by_obj.log["u"])  # twice the damping: other torques
+    # a class without the contact QP's keyword still runs with support: contact (the QP is the built-ins')
+    contact = cw.load(scn, support="contact", controller__type="mine:Damped")
+    assert type(cw.simulation(contact).ctrl).__name__ == "Damped"
     # bad names: one line, exit 2
     for kind, expected in (("mine:NotAController", "to be a subclass of contourwalk.controllers.base.Controller"),
                            ("nosuchmodule:X", "cannot import 'nosuchmodule'"),

@@ -142,3 +142,18 @@ def test_ci_setup_waits_for_the_dpkg_lock():
     direct = [ln for ln in calls if re.search(r"\bapt-get (update|install)", ln)]
     assert direct == [] and sum('"${APT[@]}"' in ln for ln in calls) == 2, calls
     assert subprocess.run(["bash", "-n", str(setup)], check=False).returncode == 0
+
+
+def test_progress_while_figures_and_video_render(tmp_path, capsys):
+    """After the simulation's bar: a line for the figures, a bar for the video (no silence)."""
+    from contourwalk.render import probe_gl
+
+    path = write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=0.3, video={"fps": 10, "width": 160,
+                                                                               "height": 120}))
+    video = tmp_path / "v.mp4"
+    rc, out, err = run_cli(capsys, "run", "--config", path, "--out", tmp_path / "o", "--video", video)
+    assert rc == 0, err
+    assert "  sim |" in err and "steps" in err
+    assert "  figures: contour.png, position.png, pattern.png ..." in err
+    if probe_gl() is not None or os.environ.get("CI"):
+        assert "  video: " in err and "3/3" in err and video.exists() and f"video {video}" in out

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from scenario_files import gait_file, scenario, write
 
-from contourwalk import yamlio
+from contourwalk import atomic
 from contourwalk.runner import build_simulation, run_scenario
 from contourwalk.scenario import load_scenario
 from contourwalk.sim import SimulationFault
@@ -289,9 +289,9 @@ def test_atomic_write_leaves_nothing_half_written(tmp_path, monkeypatch):
     def interrupted(src, dst):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(yamlio.os, "replace", interrupted)
+    monkeypatch.setattr(atomic.os, "replace", interrupted)
     with pytest.raises(KeyboardInterrupt):
-        yamlio.atomic_write_text(target, '{"new": ')
+        atomic.atomic_write(target, '{"new": ')
     assert target.read_text() == '{"old": true}\n'
     assert [p.name for p in tmp_path.iterdir()] == ["summary.json"]
 

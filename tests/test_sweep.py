@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import yaml
 import pytest
 from scenario_files import scenario, write
 
@@ -171,3 +172,16 @@ def test_a_copied_sweep_file_finds_its_shipped_base(tmp_path):
     assert sw.base_path == SCENARIO_DIR / "compare.yaml" and len(sw.points) == 54
     sw = load_sweep(write(tmp_path / "named.yaml", {"base": "paper", "parameters": {"seed": {"values": [1]}}}))
     assert sw.base_path == SCENARIO_DIR / "paper.yaml"
+
+
+def test_the_hardest_pushes_of_the_shipped_sweep_are_walked_off(tmp_path):
+    """docs/robustness.md: every point of scenarios/sweep_push.yaml succeeds, the 400 N pushes in the 0.4 s
+    before the touchdown at about 2.8 s included (the corner of the grid that used to fail)."""
+    from contourwalk.paths import SCENARIO_DIR
+
+    data = yaml.safe_load((SCENARIO_DIR / "sweep_push.yaml").read_text())
+    data["base"] = str(SCENARIO_DIR / data["base"])
+    data["parameters"] = {"disturbances.push.magnitude": {"values": [400.0]},
+                          "disturbances.push.start": {"values": [2.4, 2.6, 2.8]}}
+    res = run_sweep(load_sweep(write(tmp_path / "s.yaml", data)), out_dir=tmp_path / "o", workers=2, progress=False)
+    assert [r["success"] for r in res.rows] == [True, True, True], [r["message"] for r in res.rows]

@@ -68,16 +68,16 @@ class WrenchConstraint:
             cx, cy = foot.sole_center(p, side)  # sole centre relative to the sole site (foot axes)
             rows, h = [], []
             # local wrench w = [F_x, F_y, F_z, T_x, T_y, T_z]
-            rows.append([0, 0, -1, 0, 0, 0]); h.append(-self.normal_min)  # noqa: E702  F_z >= normal_min
+            rows.append([0, 0, -1, 0, 0, 0]); h.append(-self.normal_min)
             for a in np.arange(8) * np.pi / 4:  # friction pyramid
-                rows.append([np.cos(a), np.sin(a), -m, 0, 0, 0]); h.append(0.0)  # noqa: E702
-            rows.append([0, 0, -self.torsion, 0, 0, 1]); h.append(0.0)  # noqa: E702  T_z <= torsion F_z
-            rows.append([0, 0, -self.torsion, 0, 0, -1]); h.append(0.0)  # noqa: E702
+                rows.append([np.cos(a), np.sin(a), -m, 0, 0, 0]); h.append(0.0)
+            rows.append([0, 0, -self.torsion, 0, 0, 1]); h.append(0.0)
+            rows.append([0, 0, -self.torsion, 0, 0, -1]); h.append(0.0)
             # CoP x = -T_y / F_z in [cx - hx, cx + hx];  CoP y = T_x / F_z in [cy - hy, cy + hy]
-            rows.append([0, 0, -(cx + hx), 0, -1, 0]); h.append(0.0)  # noqa: E702
-            rows.append([0, 0, cx - hx, 0, 1, 0]); h.append(0.0)  # noqa: E702
-            rows.append([0, 0, -(cy + hy), 1, 0, 0]); h.append(0.0)  # noqa: E702
-            rows.append([0, 0, cy - hy, -1, 0, 0]); h.append(0.0)  # noqa: E702
+            rows.append([0, 0, -(cx + hx), 0, -1, 0]); h.append(0.0)
+            rows.append([0, 0, cx - hx, 0, 1, 0]); h.append(0.0)
+            rows.append([0, 0, -(cy + hy), 1, 0, 0]); h.append(0.0)
+            rows.append([0, 0, cy - hy, -1, 0, 0]); h.append(0.0)
             self._G[side] = (np.array(rows, dtype=float), np.array(h))
         self.W = np.asarray(self.weights, dtype=float)
         nv = self.biped.nv

@@ -42,11 +42,10 @@ def stance_geometry(plant: Biped, log: dict) -> dict:
 
 def plot_footprints(plant: Biped, log: dict, path: Path, title: str = "") -> Path:
     """footprints.png: the whole walk (top) and its last four steps to scale (bottom)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.patches import Polygon
+
+    from .figures import save_figure
 
     g = stance_geometry(plant, log)
     fig, axes = plt.subplots(2, 1, figsize=(11, 7.5), gridspec_kw={"height_ratios": [1, 1.6]})
@@ -72,7 +71,4 @@ def plot_footprints(plant: Biped, log: dict, path: Path, title: str = "") -> Pat
     axes[0].set_title(title or "stance footprints and centre of pressure")
     axes[0].legend(loc="upper left", fontsize=8, ncol=3)
     fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=110)

@@ -188,7 +188,7 @@ class GaitFamily:
         j = int(np.searchsorted(self.speeds, speed)) - 1
         w = (speed - self.speeds[j]) / (self.speeds[j + 1] - self.speeds[j])
         a, b = g[j], g[j + 1]
-        mix = lambda x, y: (1.0 - w) * x + w * y  # noqa: E731
+        mix = lambda x, y: (1.0 - w) * x + w * y
         return Gait(mix(a.a, b.a), mix(a.theta0, b.theta0), mix(a.theta_end, b.theta_end),
                     name=f"{self.name}@{speed:.3f}", robot=a.robot, model_hash=a.model_hash,
                     sway=mix(a.sway, b.sway), support=a.support, speed=float(speed))

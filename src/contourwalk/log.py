@@ -13,10 +13,10 @@ import io
 import mujoco
 import numpy as np
 
+from .atomic import atomic_write
 from .gather import Gather
 from .guard import sole_zdot
 from .model import SIDES, Biped
-from .yamlio import atomic_write_bytes
 
 STANCE_CODE = {"L": 0, "R": 1}
 LOG_STATE = int(mujoco.mjtState.mjSTATE_TIME | mujoco.mjtState.mjSTATE_QPOS | mujoco.mjtState.mjSTATE_QVEL
@@ -174,4 +174,4 @@ class Log:
         """log.npz (:meth:`saved`, or ``arrays`` already made by it), written atomically."""
         buf = io.BytesIO()
         np.savez_compressed(buf, **(arrays if arrays is not None else self.saved(impacts)))
-        atomic_write_bytes(path, buf.getvalue())
+        atomic_write(path, buf.getvalue())

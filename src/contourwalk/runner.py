@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+import inspect
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -15,7 +16,7 @@ import numpy as np
 from .analysis import summarize
 from .atomic import write_json
 from .errors import ConfigError
-from .gait import Gait, GaitFamily, load_gait_or_family, resolve_gait_path
+from .gait import Gait, load_gait_or_family, resolve_gait_path
 from .manifold import ManifoldEvaluator
 from .model import Biped
 from .scenario import Scenario
@@ -48,6 +49,12 @@ def controller_class(type_: str, source: str | None = None):
     return cls
 
 
+def _accepts(cls, name: str) -> bool:
+    """Whether ``cls(...)`` takes the keyword ``name`` (a user's controller need not)."""
+    params = inspect.signature(cls).parameters
+    return name in params or any(p.kind is p.VAR_KEYWORD for p in params.values())
+
+
 def make_controller(scn: Scenario, plant: Biped, gait: Gait):
     """The scenario's controller, with its own model when the scenario asks for a mismatch."""
     scale = scn.controller.get("model_mass_scale", 1.0)
@@ -55,7 +62,7 @@ def make_controller(scn: Scenario, plant: Biped, gait: Gait):
     cls = controller_class(scn.controller["type"], scn.source)
     kw = {"check_condition_every": 50} if scn.controller["type"] in ("contouring", "baseline") else {}
     wc = scn.controller.get("wrench_constraint")
-    if wc is not None:  # the contact QP (contourwalk.contact_qp)
+    if wc is not None and _accepts(cls, "wrench_constraint"):  # the contact QP (contourwalk.contact_qp)
         from .contact_qp import WrenchConstraint
 
         weight = cbiped.total_mass * cbiped.params.gravity

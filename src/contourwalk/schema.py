@@ -669,6 +669,8 @@ def key_unit(path: str, schema: type[BaseModel] | None = None) -> str | None:
         return None
     unit = m.group(1) or m.group(2)
     return None if unit == "-" else unit
+
+
 class GaitFamilyFile(Section):
     """A gait family: gaits made for several hip speeds, blended by the speed (contourwalk.gait.GaitFamily)."""
 
@@ -903,7 +905,8 @@ def reference_table(schema: type[BaseModel], title: str) -> str:
 FILES = (("Scenario files (`contourwalk run --config`)", ScenarioFile),
          ("Sweep files (`contourwalk sweep --config`)", SweepFile),
          ("Gait optimizer settings (`contourwalk gait optimize --config`)", OptimizerFile),
-         ("Gait files (`gait:` of a scenario, `contourwalk gait check`)", GaitFile))
+         ("Gait files (`gait:` of a scenario, `contourwalk gait check`)", GaitFile),
+         ("Gait family files (`gait:` of a scenario)", GaitFamilyFile))
 
 
 def reference() -> str:

@@ -12,8 +12,6 @@ import yaml
 from .atomic import atomic_write
 from .errors import ConfigError
 
-atomic_write_text = atomic_write_bytes = atomic_write  # the names other modules import
-
 
 class _Loader(yaml.SafeLoader):
     """SafeLoader that refuses duplicate keys and reads 1e-3 as a number (YAML 1.1 wants 1.0e-3)."""
