@@ -6,8 +6,8 @@ from __future__ import annotations
 import json
 
 import numpy as np
-import yaml
 import pytest
+import yaml
 from scenario_files import scenario, write
 
 from contourwalk import cli
