@@ -157,3 +157,73 @@ def test_progress_while_figures_and_video_render(tmp_path, capsys):
     assert "  figures: contour.png, position.png, pattern.png ..." in err
     if probe_gl() is not None or os.environ.get("CI"):
         assert "  video: " in err and "3/3" in err and video.exists() and f"video {video}" in out
+
+
+class FakeViewer:
+    """mujoco.viewer.launch_passive's handle, headless: counts syncs, closes after ``frames`` of them."""
+
+    def __init__(self, frames):
+        self.frames, self.syncs, self.user_scn, self.scenes = frames, 0, None, []
+
+    def launch_passive(self, model, data):
+        import mujoco
+
+        self.model, self.data = model, data
+        self.user_scn = mujoco.MjvScene(model, maxgeom=50)
+        return self
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+    def is_running(self):
+        return self.syncs < self.frames
+
+    def lock(self):
+        import contextlib
+
+        return contextlib.nullcontext()
+
+    def sync(self):
+        self.syncs += 1
+        self.scenes.append((float(self.data.time), float(self.data.qpos[0]), self.user_scn.ngeom))
+
+
+def test_view_live_runs_the_loop_at_real_time(monkeypatch):
+    """Live: the scenario's loop drives the viewer (synced at 60 Hz, not faster than real time)."""
+    import time
+
+    import mujoco.viewer
+
+    from contourwalk import viewer
+
+    fake = FakeViewer(frames=10**6)
+    monkeypatch.setattr(viewer, "display_problem", lambda: None)
+    monkeypatch.setattr(mujoco.viewer, "launch_passive", fake.launch_passive)
+    t0 = time.perf_counter()
+    assert viewer.view(config="paper", duration=0.25) == 0
+    wall = time.perf_counter() - t0
+    assert 13 <= fake.syncs <= 17  # 0.25 s at 60 Hz
+    assert wall >= 0.2  # real time, not as fast as it can
+    times = [s[0] for s in fake.scenes]
+    assert times == sorted(times) and times[-1] == pytest.approx(0.25, abs=0.02)
+
+
+def test_view_replay_shows_the_log_until_closed(tmp_path, monkeypatch):
+    import mujoco.viewer
+
+    from contourwalk import viewer
+    from contourwalk.runner import run_scenario
+    from contourwalk.scenario import load_scenario
+
+    run_scenario(load_scenario(write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=0.3))),
+                 out_dir=tmp_path / "r", video=False, figures=False, progress=False)
+    fake = FakeViewer(frames=8)
+    monkeypatch.setattr(viewer, "display_problem", lambda: None)
+    monkeypatch.setattr(mujoco.viewer, "launch_passive", fake.launch_passive)
+    assert viewer.view(log=str(tmp_path / "r" / "log.npz")) == 0
+    assert fake.syncs == 8 and all(n == 4 for _, _, n in fake.scenes)  # contour + s_d marker every frame
+    xs = [x for _, x, _ in fake.scenes]
+    assert xs[-1] > xs[0]  # the pelvis moves forward as the replay plays
