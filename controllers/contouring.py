@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from contourwalk.analysis import hurwitz_margin
 from contourwalk.dynamics import StanceSolver
 from contourwalk.errors import ConfigError
 from contourwalk.fastpath import FastLinearization
@@ -36,9 +37,7 @@ def check_gains(kp: np.ndarray, kd: np.ndarray, source: str | None = None) -> No
         raise ConfigError(source, "controller.kp", "expected positive gains")
     if np.any(~np.isfinite(kd)) or np.any(kd <= 0):
         raise ConfigError(source, "controller.kd", "expected positive gains")
-    n = len(kp)
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.diag(kp), -np.diag(kd)]])
-    if np.max(np.linalg.eigvals(A).real) >= 0:
+    if hurwitz_margin(kp, kd) >= 0:
         raise ConfigError(source, "controller", "A of eq. (13) is not Hurwitz")
 
 

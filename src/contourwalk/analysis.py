@@ -7,12 +7,21 @@ import scipy.linalg as sla
 from scipy.optimize import least_squares
 
 
+def output_dynamics(kp: np.ndarray, kd: np.ndarray) -> np.ndarray:
+    """A = [[0, I], [-Kp, -Kd]] of eq. (13): ẋ = A x for x = [y; ẏ] under v = -Kp y - Kd ẏ."""
+    n = len(kp)
+    return np.block([[np.zeros((n, n)), np.eye(n)], [-np.diag(kp), -np.diag(kd)]])
+
+
+def hurwitz_margin(kp: np.ndarray, kd: np.ndarray) -> float:
+    """max Re(eig(A)) of eq. (13) (1/s): negative when A is Hurwitz."""
+    return float(np.max(np.linalg.eigvals(output_dynamics(kp, kd)).real))
+
+
 def lyapunov_W(kp: np.ndarray, kd: np.ndarray) -> np.ndarray:
     """W > 0 with Aᵀ W + W A = -I for A of eq. (13): V(x) = xᵀ W x (eq. 15), x = [y; ẏ] ordered
     output by output as in the log: x = [y_1..y_n, ẏ_1..ẏ_n]."""
-    n = len(kp)
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.diag(kp), -np.diag(kd)]])
-    return sla.solve_continuous_lyapunov(A.T, -np.eye(2 * n))
+    return sla.solve_continuous_lyapunov(output_dynamics(kp, kd).T, -np.eye(2 * len(kp)))
 
 
 MIN_INITIAL_ERROR = 1e-4  # ‖y(0)‖ below this (m, rad): no transient to fit a decay rate to

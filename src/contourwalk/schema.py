@@ -25,6 +25,7 @@ from typing import Annotated, Any, Literal
 import annotated_types as at
 import numpy as np
 from pydantic import (
+    AfterValidator,
     BaseModel,
     ConfigDict,
     Discriminator,
@@ -75,6 +76,9 @@ def _plain_name(v):
     if v is not None and (not v or any(c in v for c in "/\\") or v.startswith(".")):
         fail(f"expected a plain name usable as a folder name, got {v!r}")
     return v
+
+
+PlainName = Annotated[str | None, AfterValidator(_plain_name)]  # a folder name (runs/<name>/)
 
 
 # ---------------------------------------------------------------------- the model section
@@ -196,8 +200,9 @@ class ControllerSection(Section):
     def _hurwitz(self):
         kp, kd = self.gains()
         # eq. (13): A = [[0, I], [-Kp, -Kd]] must be Hurwitz (with Kp > 0: every Kd entry > 0)
-        A = np.block([[np.zeros((11, 11)), np.eye(11)], [-np.diag(kp), -np.diag(kd)]])
-        re_max = np.max(np.linalg.eigvals(A).real)
+        from .analysis import hurwitz_margin
+
+        re_max = hurwitz_margin(kp, kd)
         if re_max >= -1e-9 or np.any(kd <= 0):
             i = int(np.argmin(kd))
             fail(f"A of eq. (13) is not Hurwitz (max Re(eig) = {max(re_max, 0.0):.3g} >= 0): expected positive "
@@ -374,7 +379,7 @@ class VideoSection(Section):
 class ScenarioFile(Section):
     """A scenario: what ``contourwalk run`` simulates.  Every key is optional."""
 
-    name: str | None = Field(None, description="runs/<name>/, videos/<name>.mp4 (default: the file's name)")
+    name: PlainName = Field(None, description="runs/<name>/, videos/<name>.mp4 (default: the file's name)")
     description: str = ""
     duration: float = Field(15.0, gt=0, le=MAX_DURATION, description="simulated time (s)")
     support: Literal["held", "contact"] = Field("held", description="held: the stance foot welded at touchdown; "
@@ -390,11 +395,6 @@ class ScenarioFile(Section):
     initial: InitialSection = Field(default_factory=InitialSection)
     disturbances: DisturbancesSection = Field(default_factory=DisturbancesSection)
     video: VideoSection = Field(default_factory=VideoSection)
-
-    @field_validator("name", mode="after")
-    @classmethod
-    def _name(cls, v):
-        return _plain_name(v)
 
     @model_validator(mode="after")
     def _control_dt(self):
@@ -435,7 +435,7 @@ class ParameterSpec(Section):
 class SweepFile(Section):
     """A sweep: many runs of a base scenario over a grid or a seeded random sample of its keys."""
 
-    name: str | None = Field(None, description="runs/sweeps/<name>/ (default: the file's name)")
+    name: PlainName = Field(None, description="runs/sweeps/<name>/ (default: the file's name)")
     base: str = Field(..., description="the base scenario: a shipped scenario's name or a file "
                                        "(relative to the sweep file)")
     duration: float | None = Field(None, gt=0, le=MAX_DURATION, description="overrides the scenario's (s)")
@@ -447,11 +447,6 @@ class SweepFile(Section):
                                                                   "varies")
     success: SuccessSection = Field(default_factory=SuccessSection)
     plot: PlotSection = Field(default_factory=PlotSection)
-
-    @field_validator("name", mode="after")
-    @classmethod
-    def _name(cls, v):
-        return _plain_name(v)
 
     @model_validator(mode="after")
     def _consistent(self):
