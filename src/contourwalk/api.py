@@ -86,7 +86,7 @@ class Stepper:
         from .support import Support
 
         self.scenario = scn = load(scenario)
-        self.plant = Biped(scn.model)
+        self.plant = Biped(scn.model, support=scn.support)
         self.model = self.plant.model
         self.data = mujoco.MjData(self.model)
         self.gait = load_gait_for(scn, self.plant)

@@ -128,7 +128,7 @@ class OptimizerConfig:
     source: str | None = None
 
     def biped(self) -> Biped:
-        return Biped(ModelParams(**self.model)) if self.model else Biped()
+        return Biped(ModelParams(**self.model) if self.model else ModelParams(), support=self.support)
 
     @classmethod
     def from_file(cls, f: OptimizerFile, source: str | None = None) -> OptimizerConfig:

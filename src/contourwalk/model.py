@@ -135,8 +135,9 @@ class ModelParams:
         return {k: (list(v) if isinstance(v, tuple) else v) for k, v in d.items()}
 
 
-def build_spec(params: ModelParams) -> mujoco.MjSpec:
-    """The scene's MjSpec with ``params`` applied."""
+def build_spec(params: ModelParams, support: str = "held") -> mujoco.MjSpec:
+    """The scene's MjSpec with ``params`` applied; with ``support="contact"`` (the ground alone) without
+    the stance welds and their mocap anchors, so that nothing but the contacts can hold a foot."""
     spec = mujoco.MjSpec.from_file(str(SCENE_XML))
     p = params
     spec.option.timestep = p.timestep
@@ -164,6 +165,10 @@ def build_spec(params: ModelParams) -> mujoco.MjSpec:
             bb = spec.body(f"{link}_{side}")
             bb.mass = bb.mass * p.mass_scale
     spec.body("trunk").mass = spec.body("trunk").mass * p.mass_scale
+    if support == "contact":
+        for side in SIDES:
+            spec.delete(spec.equality(f"hold_{side}"))
+            spec.delete(spec.body(f"anchor_{side}"))
     floor = spec.geom("floor")
     floor.friction = [p.friction, float(floor.friction[1]), float(floor.friction[2])]
     floor.solref = list(p.contact_solref)
@@ -180,12 +185,13 @@ class Biped:
     """
 
     params: ModelParams = field(default_factory=ModelParams)
+    support: str = "held"  # "contact": no welds and no anchors in the model (build_spec)
     model: mujoco.MjModel = field(init=False)
 
     def __post_init__(self) -> None:
         self.params.validate()
         try:
-            self.model = build_spec(self.params).compile()
+            self.model = build_spec(self.params, self.support).compile()
         except ValueError as exc:  # a malformed MJCF (MuJoCo's XML and compile errors)
             raise ConfigError(str(SCENE_XML), None, f"MJCF does not compile: {exc}") from None
         m = self.model
@@ -205,8 +211,9 @@ class Biped:
         self.foot_geom = {s: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"foot_{s}") for s in SIDES}
         self.floor_geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
         self.pelvis = body("pelvis")
-        self.anchor_mocap = {s: int(m.body_mocapid[body(f"anchor_{s}")]) for s in SIDES}
-        self.weld = {s: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, f"hold_{s}") for s in SIDES}
+        held = self.support != "contact"
+        self.anchor_mocap = {s: int(m.body_mocapid[body(f"anchor_{s}")]) for s in SIDES} if held else {}
+        self.weld = {s: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, f"hold_{s}") for s in SIDES} if held else {}
         self.nv = m.nv
         self.nu = m.nu
 

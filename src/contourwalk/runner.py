@@ -58,7 +58,8 @@ def _accepts(cls, name: str) -> bool:
 def make_controller(scn: Scenario, plant: Biped, gait: Gait):
     """The scenario's controller, with its own model when the scenario asks for a mismatch."""
     scale = scn.controller.get("model_mass_scale", 1.0)
-    cbiped = plant if scale == 1.0 else Biped(plant.params.replace(mass_scale=plant.params.mass_scale * scale))
+    cbiped = plant if scale == 1.0 else Biped(plant.params.replace(mass_scale=plant.params.mass_scale * scale),
+                                              support=plant.support)
     cls = controller_class(scn.controller["type"], scn.source)
     kw = {"check_condition_every": 50} if scn.controller["type"] in ("contouring", "baseline") else {}
     wc = scn.controller.get("wrench_constraint")
@@ -86,6 +87,9 @@ def load_gait_for(scn: Scenario, plant: Biped) -> Gait:
     return gait
 
 
+GROUND_SINK = 1e-4  # m
+
+
 def initial_state(scn: Scenario, plant: Biped, gait: Gait):
     """Left stance at the scenario's phase, with the outputs y(0) = scenario errors and ẏ(0) = 0.
 
@@ -101,7 +105,10 @@ def initial_state(scn: Scenario, plant: Biped, gait: Gait):
     except (ValueError, np.linalg.LinAlgError):
         raise ConfigError(scn.source, "initial.errors", "no configuration has these initial output errors") from None
     st = ev.state("L", theta, v0, a0, x_st=x_st, qpos=q0)
-    return st.qpos, st.qvel
+    qpos = st.qpos
+    if scn.support == "contact":  # the stance sole 0.1 mm into the floor: MuJoCo generates no contact at a
+        qpos[2] -= GROUND_SINK     # distance of exactly 0, and a foot without one falls at the first step
+    return qpos, st.qvel
 
 
 @dataclass
@@ -233,7 +240,7 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
                                                   f"got {duration}")
         scn = dataclasses.replace(scn, duration=float(duration))
         scn.s_d.check(scn.duration, scn.source, "s_d")
-    plant = Biped(scn.model)
+    plant = Biped(scn.model, support=scn.support)
     gait = load_gait_for(scn, plant)
     if controller is None:
         ctrl, cbiped = make_controller(scn, plant, gait)

@@ -60,7 +60,8 @@ class Support:
         data.eq_active[b.weld[side]] = 1
 
     def release(self, data: mujoco.MjData, side: str) -> None:
-        data.eq_active[self.biped.weld[side]] = 0
+        if self.mode == "held":
+            data.eq_active[self.biped.weld[side]] = 0
 
     def mark_landing(self, data: mujoco.MjData, side: str) -> None:
         """Record the foot's pose as its landing pose (slip and rotation are measured from it)."""
