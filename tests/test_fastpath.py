@@ -22,9 +22,13 @@ from contourwalk.yamlio import load_yaml
 RTOL = 1e-9
 
 
-@pytest.fixture(scope="module")
-def gait():
-    return Gait.load(GAIT_DIR / "handmade.yaml")
+@pytest.fixture(scope="module", params=["paper", "sway"])
+def gait(request):
+    """The hand-made gait, and the same with a lateral sway sigma(theta) (the contour row y_h - sigma)."""
+    g = Gait.load(GAIT_DIR / "handmade.yaml")
+    if request.param == "sway":
+        g.sway = 0.03 * np.sin(np.linspace(0.0, np.pi, g.order + 1)) - 0.004
+    return g
 
 
 def close(a, b, what):

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
+import pytest
 
 from contourwalk import coords
 from contourwalk.bezier import Bezier
@@ -171,10 +172,18 @@ def s_d(t: float):
     return (0.1 + 0.6 * t + 0.05 * np.sin(3 * t), 0.6 + 0.15 * np.cos(3 * t), -0.45 * np.sin(3 * t))
 
 
-def test_output_function_stack_against_finite_differences(biped, random_states):
-    """y = h(t, q) of eq. (11) + swing tilt: J and drift (with ∂²h/∂t² and the phase terms)."""
+def simple_sway() -> dict[str, Bezier]:
+    """A lateral sway sigma(theta) for simple_gait (m, towards the stance foot), mirrored for the right stance."""
+    a = np.array([[-0.004, 0.01, 0.03, 0.035, 0.02, 0.004]])
+    return {"L": Bezier(a, -0.15, 0.15), "R": Bezier(-a, -0.15, 0.15)}
+
+
+@pytest.mark.parametrize("sway", [False, True], ids=["paper", "sway"])
+def test_output_function_stack_against_finite_differences(biped, random_states, sway):
+    """y = h(t, q) of eq. (11) + swing tilt: J and drift (with ∂²h/∂t² and the phase terms); with a
+    sway the contour row is y_h - sigma(theta)."""
     phi = simple_gait()
-    out = OutputFunction(biped, phi)
+    out = OutputFunction(biped, phi, simple_sway() if sway else None)
     ev = Evaluator(biped)
     out.bind(ev.d)
     nv = biped.nv

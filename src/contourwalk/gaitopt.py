@@ -33,6 +33,7 @@ all constraints computed in one pass.
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 import warnings
@@ -95,6 +96,7 @@ class OptimizerConfig:
     sway_smoothness: float = _F.sway_smoothness
     feet_gap_min: float = _F.feet_gap_min
     lift_tol: float = _F.lift_tol
+    continuation: tuple[float, ...] = tuple(_F.continuation)
     # bounds of the decision variables
     theta_end: tuple[float, float] = tuple(_F.bounds.theta_end)
     theta0: tuple[float, float] = tuple(_F.bounds.theta0)
@@ -137,7 +139,8 @@ class OptimizerConfig:
                     "nominal_speed": f.nominal_speed, "speeds": tuple(f.speeds),
                     "accelerations": tuple(f.accelerations), "support": f.support, "sway": f.sway,
                     "y_land": f.y_land, "sway_max": f.sway_max, "sway_end": tuple(f.sway_end),
-                    "sway_smoothness": f.sway_smoothness, "feet_gap_min": f.feet_gap_min, "lift_tol": f.lift_tol}
+                    "sway_smoothness": f.sway_smoothness, "feet_gap_min": f.feet_gap_min, "lift_tol": f.lift_tol,
+                    "continuation": tuple(f.continuation)}
         kw.update({k: tuple(v) for k, v in f.bounds.model_dump().items()})
         kw.update(f.constraints.model_dump())
         kw.update({f"init_{k}": v for k, v in f.initial.model_dump().items()})
@@ -712,8 +715,9 @@ def check(gait: Gait, cfg: OptimizerConfig, biped: Biped | None = None, fine: in
     add("impact.cop_margin", res.cop_margin, ">= 0", res.cop_margin >= 0, "m")
     add("impact.old_stance_vz_min", res.old_stance_vz_min, f">= {-cfg.lift_tol:g}",
         res.old_stance_vz_min >= -cfg.lift_tol - 1e-9, "m/s per m/s")
-    add("impact.assumptions_hold", float(res.assumptions_hold), "== 1", res.assumptions_hold, "",
-        "; ".join(res.violations))
+    # the map's own assumptions, with the old stance foot's corners allowed lift_tol of downward speed
+    viol = [v for v in res.violations if not (v.startswith("old stance") and res.old_stance_vz_min >= -cfg.lift_tol)]
+    add("impact.assumptions_hold", float(not viol), "== 1", not viol, "", "; ".join(viol))
     # along the step, on a fine grid
     st = ev.step(gait, grid=fine)
     sm = ev.step_measures(gait, st)
@@ -868,7 +872,19 @@ class _Problem:
 
 
 def optimize(cfg: OptimizerConfig, progress=print, x0: np.ndarray | None = None) -> OptimizationResult:
-    """SLSQP from the documented initial guess (or ``x0``); ``progress`` gets one line per iteration."""
+    """SLSQP from the documented initial guess (or ``x0``); ``progress`` gets one line per iteration.
+    With ``cfg.continuation`` the speeds listed there come first, each started from the last result
+    (the contact constraints' speed window keeps its width)."""
+    if cfg.continuation:
+        half = 0.5 * (cfg.speeds[1] - cfg.speeds[0])
+        for v in cfg.continuation:
+            if progress:
+                progress(f"gait optimize: continuation at {v} m/s")
+            step = dataclasses.replace(cfg, continuation=(), nominal_speed=v, speeds=(max(v - half, 0.0), v + half))
+            x0 = optimize(step, progress, x0).x
+        if progress:
+            progress(f"gait optimize: the final speed {cfg.nominal_speed} m/s")
+        cfg = dataclasses.replace(cfg, continuation=())
     t0 = time.perf_counter()
     ev = Evaluator(cfg)
     prob = _Problem(cfg, ev)
@@ -908,6 +924,8 @@ def optimize(cfg: OptimizerConfig, progress=print, x0: np.ndarray | None = None)
     gait.robot = b.params.as_dict()
     gait.model_hash = b.hash()
     gait.name = cfg.name
+    if cfg.support == "contact":
+        gait.speed = cfg.nominal_speed  # (a gait family's member says the speed it was made for)
     rows = check(gait, cfg, b)
     gait.margins = {r.name: r.value for r in rows if np.isfinite(r.value)}
     gait.notes = (f"gait optimize: SLSQP, {it[0]} iterations, {prob.nevals} evaluations, "

@@ -230,8 +230,11 @@ class Biped:
         A gait records it; a gait made for another robot is refused on load.  It covers the
         kinematic tree (body and joint frames, joint axes), masses and inertias, the feet's sizes
         and the gravity; contact, weld and solver parameters and the timestep do not change the
-        rigid model (or the gait's hybrid invariance) and are left out.
+        rigid model (or the gait's hybrid invariance) and are left out.  Nor do the stance welds and
+        their mocap anchors: a ``support="contact"`` model has the hash of its held twin.
         """
+        if self.support == "contact":
+            return Biped(self.params).hash()
         m = self.model
         feet = [self.foot_geom[s] for s in SIDES]
         parts = [m.body_parentid, m.body_pos, m.body_quat, m.body_mass, m.body_inertia, m.body_ipos,

@@ -581,6 +581,9 @@ class OptimizerFile(Section):
                                                   "passes (a constraint above -1)")
     lift_tol: float = Field(0.0, ge=0, description="m/s per m/s: how fast an old-stance sole corner may move down "
                                                    "at the impact")
+    continuation: list[Annotated[float, Field(gt=0)]] = Field(
+        default_factory=list, description="m/s: nominal speeds to optimize at first, each from the last result, "
+                                          "before the final nominal_speed (a continuation from the initial guess)")
     bounds: BoundsSection = Field(default_factory=BoundsSection)
     constraints: ConstraintsSection = Field(default_factory=ConstraintsSection)
     smoothness: SmoothnessSection = Field(default_factory=SmoothnessSection)

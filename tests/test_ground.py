@@ -1,0 +1,140 @@
+"""Walking on the ground alone (support: contact): the contact QP, the sway gait, a short ground run."""
+
+from __future__ import annotations
+
+import json
+
+import mujoco
+import numpy as np
+import pytest
+
+from contourwalk.contact_qp import WrenchConstraint
+from contourwalk.controllers.contouring import ContouringController
+from contourwalk.gait import GAIT_DIR, Gait, GaitFamily
+from contourwalk.gaitopt import Evaluator, OptimizerConfig, check
+from contourwalk.manifold import ManifoldEvaluator
+from contourwalk.model import Biped
+from contourwalk.runner import build_simulation, run_scenario
+from contourwalk.scenario import SCENARIO_DIR, load_scenario
+from contourwalk.trajectory import ConstantSpeed
+
+GROUND_OPT = GAIT_DIR / "optimize_ground.yaml"
+
+
+@pytest.fixture(scope="module")
+def ground():
+    """(plant, gait, optimizer settings) of the shipped ground gait, on the contact model."""
+    cfg = OptimizerConfig.load(GROUND_OPT)
+    return cfg.biped(), Gait.load(GAIT_DIR / "ground.yaml"), cfg
+
+
+def controller_at(plant, gait, errors, speed=0.4):
+    """A contouring controller with the contact QP, and MjData at the gait's manifold state at 30 % of
+    the step moving at ``speed`` (m/s), with the output errors ``errors`` (11,) and ẏ = 0."""
+    s_d = ConstantSpeed(v=speed, s0=0.0)
+    weight = plant.total_mass * plant.params.gravity
+    wc = WrenchConstraint(plant, cop_margin=0.01, mu=0.6, torsion=0.05, normal_min=0.2 * weight)
+    ctrl = ContouringController(plant, gait, s_d, wrench_constraint=wc)
+    ev = ManifoldEvaluator(plant, gait)
+    theta = gait.theta0 + 0.3 * gait.step_length
+    x_st = -theta
+    q = ev.configuration("L", theta, x_st)
+    q = ev.solve_outputs(q, "L", x_st, 0.0, s_d, np.asarray(errors, float))
+    st = ev.state("L", theta, speed, 0.0, x_st=x_st, qpos=q)
+    d = mujoco.MjData(plant.model)
+    d.qpos[:], d.qvel[:] = st.qpos, st.qvel
+    mujoco.mj_forward(plant.model, d)
+    ctrl.reset(d, "L", x_st, float(d.site_xpos[plant.sole["L"]][1]), 0.0)
+    return ctrl, wc, d
+
+
+def test_qp_keeps_the_pd_law_when_the_contact_can_supply_it(ground):
+    """On the gait's manifold the needed wrench is inside every bound: v is the PD law's v, bit for bit."""
+    plant, gait, _ = ground
+    ctrl, wc, d = controller_at(plant, gait, np.zeros(11))
+    ctrl.compute(0.0, d)
+    assert not wc.active and wc.violation == 0.0
+    assert np.array_equal(ctrl.diagnostics.v, ctrl.v_pd)
+    assert np.min(wc.margins(d, "L", ctrl.diagnostics.wrench)) > 0.0
+
+
+def test_qp_when_active_makes_the_needed_wrench_feasible(ground):
+    """With the paper's 2 cm contour and position errors the PD law's v needs a wrench the foot cannot
+    give; the QP's v needs one that satisfies every bound (no slack), and differs from v_PD."""
+    plant, gait, _ = ground
+    e = np.zeros(11)
+    e[0] = e[1] = 0.02
+    ctrl, wc, d = controller_at(plant, gait, e)
+    ctrl.compute(0.0, d)
+    assert wc.active and wc.violation > 1.0  # N or N·m beyond a bound with v_PD
+    assert wc.slack < 1e-6
+    assert np.min(wc.margins(d, "L", ctrl.diagnostics.wrench)) > -1e-6
+    assert not np.allclose(ctrl.diagnostics.v, ctrl.v_pd)
+    # lambda(v) is affine: the map taken at the QP's v predicts the stance solve's wrench at v_PD
+    v_qp, w_qp = ctrl.diagnostics.v.copy(), ctrl.diagnostics.wrench.copy()
+    lam0, Lam = wc.wrench_map(d, ctrl.fast.A, ctrl.fast.A[:6], w_qp, v_qp)
+    _, _, w_pd = ctrl.fast.solve(d, "L", ctrl.v_pd.copy())
+    assert np.allclose(lam0 + Lam @ ctrl.v_pd, w_pd, rtol=1e-9, atol=1e-6)
+    assert np.max(wc.margins(d, "L", w_pd)) >= 0 > np.min(wc.margins(d, "L", w_pd))  # v_PD violates
+
+
+def test_the_ground_gait_holds_its_constraints(ground):
+    """gait check of the shipped ground gait: A1-A3's exact rows, the CoP 1 cm inside the sole, the
+    friction and normal-force bounds over its speeds, the feet's lateral gap."""
+    plant, gait, cfg = ground
+    rows = {r.name: r for r in check(gait, cfg, plant)}
+    assert rows["A1-A3 paper rows, exact (max)"].value <= 1e-8
+    assert rows["A1[y_h]"].value <= 1e-8 and rows["A3[y_h]"].value <= 1e-8  # the contour row y_h - sigma
+    assert rows["contact.cop_margin_min"].value >= 0.01 - 1e-5
+    assert rows["contact.friction_ratio_max"].value <= plant.params.friction - 0.2
+    assert rows["feet.lateral_gap_min"].value >= 0.005 - 1e-6
+    assert gait.support == "contact" and gait.has_sway and gait.speed == pytest.approx(0.4)
+
+
+def test_a_family_blend_is_linear_and_keeps_A1(ground):
+    """GaitFamily.at interpolates members linearly in speed; A1 is linear in the coefficients, so a
+    blend of two A1-exact members is A1-exact."""
+    plant, g, cfg = ground
+    slow = Gait(g.a.copy(), g.theta0, g.theta_end, sway=g.sway.copy(), speed=0.3, support="contact")
+    slow.sway[2:-2] *= 1.5  # more sway mid-step; the ends (which A1 ties to y_h2sw) as the member's
+    assert np.max(np.abs(Evaluator(cfg, plant).impact(slow)["A1"][:9])) <= 1e-8
+    fam = GaitFamily([g, slow])
+    assert np.array_equal(fam.at(0.3).sway, slow.sway) and np.array_equal(fam.at(0.5).a, g.a)
+    mid = fam.at(0.35)
+    assert np.allclose(mid.sway, 0.5 * (g.sway + slow.sway))
+    a1 = Evaluator(cfg, plant).impact(mid)["A1"]
+    assert np.max(np.abs(a1[:9])) <= 1e-8
+
+
+@pytest.fixture(scope="module")
+def ground_run(tmp_path_factory):
+    """scenarios/ground.yaml for 2 s from zero initial errors, with figures."""
+    out = tmp_path_factory.mktemp("ground")
+    scn = load_scenario(SCENARIO_DIR / "ground.yaml")
+    scn.errors = np.zeros(11)
+    run_scenario(scn, out_dir=out, video=False, progress=False, duration=2.0)
+    return out, json.loads((out / "summary.json").read_text())
+
+
+def test_contact_run_has_no_weld_and_none_acts(tmp_path):
+    """A contact run's model has no equality constraint and no mocap body; MuJoCo's eq_active stays
+    empty at every step of the run."""
+    scn = load_scenario(SCENARIO_DIR / "ground.yaml")
+    sim = build_simulation(scn, duration=0.6)
+    assert sim.m.neq == 0 and sim.m.nmocap == 0
+    seen = []
+    sim.run(probe=lambda s, i: seen.append(s.d.eq_active.copy()))
+    assert len(seen) > 500 and all(len(e) == 0 for e in seen)
+    assert sim.stop_reason == "completed"
+
+
+def test_a_short_ground_run_keeps_the_feet_put(ground_run):
+    """Contacts alone: no fall, the stance feet within the issue's bounds (slip <= 2 mm, rotation
+    <= 10 mrad, measured CoP inside the sole outside 20 ms after each touchdown, friction <= mu)."""
+    out, s = ground_run
+    assert s["stop_reason"] == "completed" and s["steps"] >= 5
+    assert s["stance_slip_max"] <= 2e-3
+    assert s["stance_rotation_max"] <= 10e-3
+    assert s["cop_margin_min_settled"] >= 0.0
+    assert s["friction_ratio_max"] <= 0.8
+    assert (out / "footprints.png").stat().st_size > 20_000
