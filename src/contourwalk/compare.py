@@ -1,18 +1,9 @@
-"""The paper's contouring controller beside the baseline it improves on, on one scenario.
+"""The paper's contouring controller beside the velocity-tracking baseline (controllers/baseline.py) on one
+scenario, with the same pushes, noise and initial state (``contourwalk compare``).
 
-``contourwalk compare [--config FILE|NAME] [--out DIR] [--duration S] [--video PATH]`` runs the scenario twice, with
-``controller.type: contouring`` and ``controller.type: baseline`` (velocity tracking without
-global-position feedback, controllers/baseline.py), with the same pushes, noise and initial state,
-and writes into the output folder (default runs/compare/<scenario>/):
-
-- ``contouring/`` and ``baseline/``: each run's summary.json and log.npz;
-- ``compare.png``: the hip paths (x_h, y_h) against the desired contour (the X_w axis), y_h(t), and
-  the position errors x_h - s_d(t), with the pushes marked;
-- ``compare.json``: per controller, the errors over the last ``window`` seconds (max and mean of
-  y_h and x_h - s_d) and after each push.
-
-Both controllers log the same outputs y_0 = x_h - s_d(t) and y_1 = y_h (the baseline's own
-commands differ, its logged errors do not), so the numbers compare like for like.
+Writes ``contouring/`` and ``baseline/`` (each run's summary.json, log.npz), ``compare.png`` (hip paths,
+y_h(t), x_h - s_d(t), the pushes marked), ``compare.json`` (errors over the last ``window`` s and after
+each push) and, if asked, one video of both runs.  Both log the same outputs y_0 = x_h - s_d, y_1 = y_h.
 """
 
 from __future__ import annotations

@@ -1,39 +1,10 @@
-"""`contourwalk impact-check`: MuJoCo's touchdowns against the analytic rigid impact map.
+"""`contourwalk impact-check`: MuJoCo's touchdowns against the analytic rigid impact map (eq. 2-3).
 
-A touchdown experiment (one *case*) starts from a gait-like pre-impact state: a pose built with the
-inverse map D (:func:`contourwalk.coords.inverse_map`), the landing sole flat and a hair
-(0.5-1 mm) above the floor, the old stance foot flat on the floor and at rest, moderate random
-joint velocities, and the landing sole moving down at 0.1-0.6 m/s.  Gravity is off, no actuation,
-the stance welds are off and the old stance foot's collisions are disabled, so that the only
-external force is the landing foot's contact -- exactly the situation of the rigid map of
-:mod:`contourwalk.impact` (landing foot becomes fixed, old stance foot leaves without impulse).
-Only cases inside the map's own assumptions (``rigid_impact(...).assumptions_hold``: positive
-normal impulse inside the friction cone, impulse centre of pressure inside the sole, old stance
-foot not driven into the ground) are kept; the rejected ones are counted.
-
-MuJoCo integrates through the contact transient with ``mj_step``; the analytic map is evaluated at
-the *onset* state, the state at the start of the first step with an active contact.  The contact
-impulse is the sum over the transient's steps of the contact forces (``mj_contactForce``, contact
-frame rotated to the world, summed over contacts) times the timestep, with the moment taken about
-the landing sole point at onset, the reference point of the analytic impulse.
-
-End of the contact transient (the instant compared with the rigid map's "+"): the landing foot's
-slowest moment while in contact, i.e. the minimum over the steps of the RMS speed of the four sole
-corners.  Why: the rigid map ends with the landing foot at rest (J q̇⁺ = 0, all of the sole, not
-only one point); a soft contact brings the foot from its touchdown speed to (nearly) rest over a
-few time constants and then, because the penetrated contact acts as a spring, pushes it back up.
-Before the slowest moment the impulse is still incomplete; after it MuJoCo adds the rebound, which
-the inelastic rigid map does not have.  The corners' RMS speed weighs translation and rotation of
-the sole alike (a foot that has stopped translating but still rolls is not at rest).
-
-Errors per case:
-    qvel error    = ||q̇_MuJoCo(t_end) - q̇⁺_analytic|| / ||q̇⁺_analytic - q̇⁻||   (MuJoCo's qvel, onset q̇⁻)
-    energy error  = the same in the kinetic-energy norm ||x||_M = sqrt(xᵀ M x) (coordinate-free)
-    impulse error = ||Λ_F,MuJoCo - Λ_F|| / ||Λ_F||   (force part, N·s)
-    CoP error     = distance between MuJoCo's and the analytic impulse centre of pressure (mm)
-
-``main`` prints these, as medians and worst cases over the kept cases, for every timestep x
-contact-parameter row.  See docs/impact.md for the table and the chosen defaults.
+Each case is a gait-like pre-impact state (gravity off, no actuation, the old stance foot without
+contact) dropped onto the floor; MuJoCo's post-impact velocity at the landing foot's slowest moment
+and its contact impulse are compared with :func:`contourwalk.impact.rigid_impact` at the contact's
+onset, for every timestep x contact-parameter row.  The method, the error measures and the table:
+docs/impact.md.
 """
 
 from __future__ import annotations

@@ -155,8 +155,10 @@ def load_sweep(path: str | Path) -> Sweep:
 
 # ---------------------------------------------------------------------- one run
 def _row_from_sim(sim, success: dict) -> dict:
-    log = sim.log.arrays()
-    t, y = log["t"], log["y"]  # the loop's own names (log.npz: time, y)
+    from .runner import log_arrays
+
+    log = log_arrays(sim)
+    t, y = log["time"], log["y"]
     row = {"stop_reason": sim.stop_reason, "steps": len(sim.impacts), "message": sim.stop_message,
            "wall_time": sim.wall_time}
     if len(t) == 0:
