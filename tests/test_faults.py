@@ -322,3 +322,30 @@ def test_ctrl_c_keeps_a_whole_summary_and_log(tmp_path):
     assert log["time"].shape[0] > 100 and summary["sim_time"] == pytest.approx(log["time"][-1] + 0.001, abs=2e-3)
     assert not [q for q in out.iterdir() if q.name.endswith(".tmp")]
     assert b"interrupted" in stdout
+
+
+def test_ctrl_c_while_the_video_renders(tmp_path):
+    """SIGINT while `contourwalk run` renders its video: exit 130 with one line, summary.json and log.npz
+    whole, no video and no temporary file left."""
+    from contourwalk.render import probe_gl
+
+    if probe_gl() is None and not os.environ.get("CI"):
+        pytest.skip("no OpenGL back-end here")
+    path = write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=3.0))
+    out, video = tmp_path / "out", tmp_path / "v.mp4"
+    p = subprocess.Popen([sys.executable, "-m", "contourwalk.cli", "run", "--config", str(path), "--out", str(out),
+                          "--video", str(video), "--no-figures"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    buf = b""
+    t0 = time.time()
+    while time.time() - t0 < 120 and b"frame" not in buf.split(b"video:")[-1]:
+        buf += os.read(p.stderr.fileno(), 4096)
+    time.sleep(0.3)
+    p.send_signal(signal.SIGINT)
+    stdout, stderr = p.communicate(timeout=60)
+    assert p.returncode == 130, (stdout, buf + stderr)
+    assert stderr.decode().strip().splitlines()[-1] == "contourwalk: interrupted"
+    assert b"Error writing" not in stderr and b"Traceback" not in stderr
+    assert json.loads((out / "summary.json").read_text())["stop_reason"] == "completed"
+    assert np.load(out / "log.npz")["time"].shape[0] == 3000
+    assert not video.exists() and not [q for q in tmp_path.iterdir() if q.name.endswith((".tmp", ".tmp.mp4"))]

@@ -977,9 +977,7 @@ def check_command(a) -> int:
     """The command on parsed options (contourwalk.cli); ``a.file`` a gait file or a shipped gait's name."""
     cfg = OptimizerConfig.load(a.config)
     path = resolve_gait_path(a.file)
-    gait = Gait.load(path)
-    if gait.order < 2:
-        raise ConfigError(str(path), "order", "expected an order of at least 2")
+    gait = Gait.load(path)  # (the schema holds the order to >= 2)
     b = cfg.biped()
     try:
         with np.errstate(all="ignore"):
