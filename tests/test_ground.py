@@ -7,13 +7,12 @@ import json
 import mujoco
 import numpy as np
 import pytest
+from contourwalk.controllers.contouring import ContouringController
 
 from contourwalk.contact_qp import WrenchConstraint
-from contourwalk.controllers.contouring import ContouringController
 from contourwalk.gait import GAIT_DIR, Gait, GaitFamily
 from contourwalk.gaitopt import Evaluator, OptimizerConfig, check
 from contourwalk.manifold import ManifoldEvaluator
-from contourwalk.model import Biped
 from contourwalk.runner import build_simulation, run_scenario
 from contourwalk.scenario import SCENARIO_DIR, load_scenario
 from contourwalk.trajectory import ConstantSpeed
