@@ -7,7 +7,7 @@ import dataclasses
 import importlib
 import inspect
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import mujoco
@@ -61,7 +61,7 @@ def make_controller(scn: Scenario, plant: Biped, gait: Gait):
     cbiped = plant if scale == 1.0 else Biped(plant.params.replace(mass_scale=plant.params.mass_scale * scale),
                                               support=plant.support)
     cls = controller_class(scn.controller["type"], scn.source)
-    kw = {"check_condition_every": 50} if scn.controller["type"] in ("contouring", "baseline") else {}
+    kw = {}  # (the loop sets the condition check: Controller.set_condition_check)
     wc = scn.controller.get("wrench_constraint")
     if wc is not None and _accepts(cls, "wrench_constraint"):  # the contact QP (contourwalk.contact_qp)
         from .contact_qp import WrenchConstraint
@@ -122,11 +122,12 @@ class RunResult:
     video: Path | None
     files: list[Path]
     scenario: Scenario | None = None
+    _log: dict | None = field(default=None, repr=False)
 
     @property
     def log(self) -> dict[str, np.ndarray]:
         """log.npz's arrays: ``time``, ``q``, ``qdot``, ``u``, ``y``, ... (README, "What a run gives")."""
-        if getattr(self, "_log", None) is None:
+        if self._log is None:
             self._log = log_arrays(self.sim)
         return self._log
 
@@ -279,8 +280,7 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     summary["controller"] = getattr(ctrl, "name", type(ctrl).__name__)
     summary["timestep"] = plant.model.opt.timestep
     summary["control_dt"] = scn.controller["control_dt"] or plant.model.opt.timestep
-    res = RunResult(sim, summary, None, None, [], scn)
-    res._log = arrays
+    res = RunResult(sim, summary, None, None, [], scn, arrays)
     if not write:
         return res
     out_dir = Path(out_dir) if out_dir is not None else Path("runs") / scn.name
