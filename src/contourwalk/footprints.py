@@ -68,7 +68,9 @@ def plot_footprints(plant: Biped, log: dict, path: Path, title: str = "") -> Pat
         if k == 1:
             ax.set_aspect("equal")
             ax.set_title("the last four steps, to scale")
-    axes[0].set_title(title or "stance footprints and centre of pressure")
-    axes[0].legend(loc="upper left", fontsize=8, ncol=3)
-    fig.tight_layout()
+    axes[0].set_title("the whole walk (Y_w stretched)")
+    fig.suptitle(title or "stance footprints and centre of pressure")
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=9, markerscale=6, frameon=False)
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
     return save_figure(fig, path, dpi=110)
