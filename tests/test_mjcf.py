@@ -86,10 +86,12 @@ def key(m: mujoco.MjModel, name: str) -> int:
 def test_paper_keyframe_is_the_paper_initial_state(biped):
     sim = build_simulation(load_scenario(default_scenario_path()), duration=0.01)
     m, k = biped.model, key(biped.model, "paper")
-    assert np.allclose(m.key_qpos[k], sim.d.qpos, rtol=0, atol=1e-11)
-    assert np.allclose(m.key_qvel[k], sim.d.qvel, rtol=0, atol=1e-11)
-    assert np.allclose(m.key_mpos[k], sim.d.mocap_pos.ravel(), rtol=0, atol=1e-11)
-    assert np.allclose(m.key_mquat[k], sim.d.mocap_quat.ravel(), rtol=0, atol=1e-11)
+    state = {"qpos": sim.d.qpos, "qvel": sim.d.qvel, "mpos": sim.d.mocap_pos, "mquat": sim.d.mocap_quat}
+    # on a change of the paper scenario or its gait, paste this into biped.xml's key "paper"
+    text = " ".join(f'{n}="' + " ".join("%.12g" % (x + 0.0) for x in np.round(np.ravel(v), 12)) + '"'
+                    for n, v in state.items())
+    for name, value in state.items():
+        assert np.allclose(getattr(m, f"key_{name}")[k], np.ravel(value), rtol=0, atol=1e-11), text
 
 
 def test_stand_keyframe_stands_on_both_feet(biped):
