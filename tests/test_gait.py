@@ -256,3 +256,34 @@ def test_bad_optimizer_config_raises_config_error(tmp_path, text, key):
     with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
         gaitopt.optimize_main(["--config", str(p), "--out", str(tmp_path / "g.yaml")])
     assert not (tmp_path / "g.yaml").exists()
+
+
+@pytest.mark.parametrize("name", ["default", "ground"])
+def test_the_optimizer_model_is_the_library(name):
+    """The optimizer's model (GaitModel) computes what the library computes: its configurations are the
+    manifold's (coords.inverse_map), its torques and ground wrench (written as u_g + θ̈ u_a + θ̇² u_b)
+    equal ManifoldEvaluator.state's (StanceSolver and OutputFunction, sway included), and its affine
+    impact map (used to eliminate A2/A3) predicts the rates of impact.rigid_impact."""
+    cfg = OptimizerConfig.load(GAIT_DIR / ("optimize.yaml" if name == "default" else "optimize_ground.yaml"))
+    b = cfg.biped()
+    g = Gait.load(GAIT_DIR / f"{name}.yaml")
+    ev = gaitopt.Evaluator(cfg, b)
+    man = ManifoldEvaluator(b, g)
+    thd, thdd = 0.4, 0.03
+    for s in (0.1, 0.5, 0.9):
+        th = g.theta0 + s * g.step_length
+        p, dp, ddp = g.phi("L").all(th)
+        sg, dsg, ddsg = (float(x[0]) for x in g.sigma("L").all(th))
+        q = ev.gm.configuration(th, -g.y_land, p, "L", sigma=sg)
+        np.testing.assert_allclose(q, man.configuration("L", th, 0.0), atol=1e-12)
+        pt = ev.gm.step_point(q, dp, ddp, "L", dsig=dsg, ddsig=ddsg)
+        ref = man.state("L", th, thd, thdd, x_st=0.0)
+        u = pt["u"][0] + thdd * pt["u"][1] + thd**2 * pt["u"][2]
+        w = pt["wrench"][0] + thdd * pt["wrench"][1] + thd**2 * pt["wrench"][2]
+        np.testing.assert_allclose(u, ref.u, rtol=1e-8, atol=1e-8)
+        np.testing.assert_allclose(w, ref.wrench, rtol=1e-8, atol=1e-8)
+    core = ev._impact_core(g)
+    p, dp, _ = g.phi("L").all(g.theta_end)
+    imp = ev.gm.impact_map(core["qstar"], "L")
+    dpe = np.r_[dp[3:7], float(g.sigma("L").d(g.theta_end)[0])]
+    np.testing.assert_allclose(imp["r0"] + imp["R"] @ dpe, core["rates"], rtol=1e-9, atol=1e-10)
