@@ -109,9 +109,11 @@ def test_view_replay_scene(tmp_path):
     from contourwalk.scenario import load_scenario
     from contourwalk.viewer import load_replay
 
-    scn = load_scenario(write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=0.2)))
+    scn = load_scenario(write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=0.2, gait_model_check="warn",
+                                                            **{"model.foot_length": 0.26})))
     res = run_scenario(scn, out_dir=tmp_path / "r", video=False, figures=False, progress=False)
-    rp = load_replay(tmp_path / "r" / "log.npz")
+    rp = load_replay(tmp_path / "r" / "log.npz")  # on the run's model (its scenario file, from summary.json)
+    assert rp.model.geom_size[mujoco.mj_name2id(rp.model, mujoco.mjtObj.mjOBJ_GEOM, "foot_L")][0] == pytest.approx(0.13)
     scene = mujoco.MjvScene(rp.model, maxgeom=50)
     k = len(rp.time) // 2
     rp.show(k, scene)

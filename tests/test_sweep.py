@@ -172,6 +172,7 @@ def test_a_copied_sweep_file_finds_its_shipped_base(tmp_path):
     assert sw.base_path == SCENARIO_DIR / "compare.yaml" and len(sw.points) == 54
     sw = load_sweep(write(tmp_path / "named.yaml", {"base": "paper", "parameters": {"seed": {"values": [1]}}}))
     assert sw.base_path == SCENARIO_DIR / "paper.yaml"
+    assert load_sweep("sweep_push").source == str(SCENARIO_DIR / "sweep_push.yaml")  # a shipped sweep by name
 
 
 def test_the_hardest_pushes_of_the_shipped_sweep_are_walked_off(tmp_path):

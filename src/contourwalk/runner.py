@@ -272,6 +272,7 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
                         stop_message=sim.stop_message, wall_time=sim.wall_time, kp=kp, kd=kd,
                         timestep=plant.model.opt.timestep)
     gait = getattr(ctrl, "gait", None)
+    summary["source"] = str(Path(scn.source).resolve()) if scn.source else None  # the scenario file
     summary["gait"] = getattr(gait, "name", None)
     wc = getattr(ctrl, "wrench_constraint", None)
     if wc is not None:  # the contact QP: how often v_PD needed more than the foot can give

@@ -150,7 +150,9 @@ def sweep_from_dict(data: dict, source: str | None = None) -> Sweep:
 
 
 def load_sweep(path: str | Path) -> Sweep:
-    return sweep_from_dict(load_yaml(path), str(path))
+    """A sweep file, or a shipped one by name (``sweep_push``)."""
+    p = resolve_scenario_path(path)
+    return sweep_from_dict(load_yaml(p), str(p))
 
 
 # ---------------------------------------------------------------------- one run

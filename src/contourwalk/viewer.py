@@ -2,9 +2,9 @@
 
 Live (``--config``): the scenario runs in the loop of contourwalk.sim and the viewer is synced at real
 time from its per-step ``probe``.  Replay (``--log runs/X/log.npz``): the logged configurations at real
-time, looping, with the desired contour (red) and the s_d(t) marker (blue) drawn as in the videos.  The
-replay uses the model of the run's scenario when summary.json beside the log names a shipped one, else
-the default model.  Without a display it says so in one line (exit status 2).
+time, looping, with the desired contour (red) and the s_d(t) marker (blue) drawn as in the videos, on the
+model of the run's scenario (summary.json's ``source`` beside the log, else its shipped scenario by name,
+else the default model).  Without a display it says so in one line (exit status 2).
 """
 
 from __future__ import annotations
@@ -82,17 +82,22 @@ def load_replay(log_path: str | Path) -> Replay:
 
 
 def _model_params(log_path: Path):
-    """The model of the run: its shipped scenario's, if summary.json names one; else the default."""
+    """The model of the run: that of the scenario file summary.json beside the log names (``source``), else
+    of the shipped scenario of its name, else the default model."""
     from .model import ModelParams
+    from .scenario import load_scenario
 
-    summary = log_path.with_name("summary.json")
     try:
-        name = json.loads(summary.read_text())["scenario"]
-        from .scenario import load_scenario
-
-        return load_scenario(name).model
-    except (OSError, ValueError, KeyError, TypeError, ConfigError):
+        summary = json.loads(log_path.with_name("summary.json").read_text())
+    except (OSError, ValueError):
         return ModelParams()
+    for ref in (summary.get("source"), summary.get("scenario")):
+        try:
+            if ref:
+                return load_scenario(ref).model
+        except (ConfigError, TypeError):
+            continue
+    return ModelParams()
 
 
 def view(config: str | None = None, log: str | None = None, duration: float | None = None) -> int:
