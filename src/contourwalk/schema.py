@@ -484,13 +484,13 @@ class SweepFile(Section):
 
 
 # ---------------------------------------------------------------------- gait optimizer settings
-Pair = Annotated[list[float], Field(min_length=2, max_length=2)]
-
-
 def _ordered(v):
-    if isinstance(v, list) and len(v) == 2 and all(isinstance(x, (int, float)) for x in v) and v[0] > v[1]:
+    if v[0] > v[1]:
         fail(f"expected [low, high] with low <= high, got {v}")
     return v
+
+
+Pair = Annotated[list[float], Field(min_length=2, max_length=2), AfterValidator(_ordered)]  # [low, high]
 
 
 class BoundsSection(Section):
@@ -503,11 +503,6 @@ class BoundsSection(Section):
                                                              "negative (eq. 3)")
     hip_slope: Pair = Field([-1.0, 1.0], description="dz_h/dtheta(theta*) (m/m)")
     step_length: Pair = Field([0.25, 0.40], description="theta* - theta_0 (m); a constraint")
-
-    @field_validator("*", mode="before")
-    @classmethod
-    def _lo_hi(cls, v):
-        return _ordered(v)
 
     @field_validator("touchdown_slope", mode="after")
     @classmethod
@@ -590,11 +585,6 @@ class OptimizerFile(Section):
     initial: GuessSection = Field(default_factory=GuessSection)
     solver: SolverSection = Field(default_factory=SolverSection)
     model: ModelSection | None = Field(None, description="ModelParams overrides (the scenario's `model` keys)")
-
-    @field_validator("speeds", "accelerations", mode="before")
-    @classmethod
-    def _lo_hi(cls, v):
-        return _ordered(v)
 
     @field_validator("speeds", mode="after")
     @classmethod
