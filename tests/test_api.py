@@ -125,3 +125,11 @@ def test_an_interrupted_run_keeps_log_and_summary_and_draws_nothing(tmp_path):
     assert not (tmp_path / "v.mp4").exists()
     assert json.loads((tmp_path / "r" / "summary.json").read_text())["sim_time"] == pytest.approx(0.1, abs=2e-3)
     assert np.load(tmp_path / "r" / "log.npz")["time"][-1] == pytest.approx(0.099, abs=2e-3)
+
+
+def test_the_loop_calls_a_probe_every_step():
+    scn = cw.load(scenario(**NO_PUSH), duration=0.05)
+    seen = []
+    sim = cw.simulation(scn)
+    sim.run(probe=lambda s, row: seen.append((row, float(s.d.time))))
+    assert [r for r, _ in seen] == list(range(50)) and seen[-1][1] == pytest.approx(0.05)

@@ -7,7 +7,7 @@
     res.summary["contour_error_max_last_5s"], res.log["y"][:, 1], res.figures("figs/")
 
     sim = cw.simulation(scn, controller=MyController(...))       # the loop with your controller object
-    sim.run()
+    sim.run(probe=lambda sim, row: ...)                          # called after every physics step
 
     st = cw.Stepper(scn)                                         # MuJoCo's model and data, stepped by you
     for _ in range(100):
