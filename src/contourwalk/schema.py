@@ -818,6 +818,9 @@ def _type_name(ann) -> str:
 
 
 def _field_type(field) -> str:
+    extra = field.json_schema_extra
+    if isinstance(extra, dict) and "doc_type" in extra:
+        return str(extra["doc_type"])
     sub = _submodels(field.annotation)
     if len(sub) > 1 and all(m in SD_FORMS.values() for m in sub):
         return "mapping (type: " + " \\| ".join(SD_FORMS) + ")"
