@@ -296,7 +296,8 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     if sim.stop_reason == "interrupted" or len(arrays["time"]) < 2:
         return res
     if figures:
-        status("figures: contour.png, position.png, pattern.png ...", progress)
+        status("figures: contour.png, position.png, pattern.png" + (", footprints.png" if scn.support == "contact"
+                                                                   else "") + " ...", progress)
         files += write_figures_for(arrays, sim, out_dir, scn.name)
         if scn.support == "contact":  # walking on the ground: where the feet stood and the CoP in them
             from .footprints import plot_footprints
