@@ -60,25 +60,16 @@ class WrenchConstraint:
 
     def __post_init__(self) -> None:
         p = self.biped.params
-        hx, hy = foot.half_size(p) - self.cop_margin
-        if hx <= 0 or hy <= 0:
+        if np.any(foot.half_size(p) - self.cop_margin <= 0):
             raise ValueError("cop_margin leaves no sole")
         m = self.mu * np.cos(np.pi / 8)  # the inscribed 8-face pyramid
-        for side in ("L", "R"):
-            cx, cy = foot.sole_center(p, side)  # sole centre relative to the sole site (foot axes)
-            rows, h = [], []
-            # local wrench w = [F_x, F_y, F_z, T_x, T_y, T_z]
-            rows.append([0, 0, -1, 0, 0, 0]); h.append(-self.normal_min)
-            for a in np.arange(8) * np.pi / 4:  # friction pyramid
-                rows.append([np.cos(a), np.sin(a), -m, 0, 0, 0]); h.append(0.0)
-            rows.append([0, 0, -self.torsion, 0, 0, 1]); h.append(0.0)
-            rows.append([0, 0, -self.torsion, 0, 0, -1]); h.append(0.0)
-            # CoP x = -T_y / F_z in [cx - hx, cx + hx];  CoP y = T_x / F_z in [cy - hy, cy + hy]
-            rows.append([0, 0, -(cx + hx), 0, -1, 0]); h.append(0.0)
-            rows.append([0, 0, cx - hx, 0, 1, 0]); h.append(0.0)
-            rows.append([0, 0, -(cy + hy), 1, 0, 0]); h.append(0.0)
-            rows.append([0, 0, cy - hy, -1, 0, 0]); h.append(0.0)
-            self._G[side] = (np.array(rows, dtype=float), np.array(h))
+        # rows of G w <= h for the local wrench w = [F_x, F_y, F_z, T_x, T_y, T_z] about the sole site
+        G = [[0, 0, -1, 0, 0, 0]]  # F_z >= normal_min
+        G += [[np.cos(a), np.sin(a), -m, 0, 0, 0] for a in np.arange(8) * np.pi / 4]  # friction pyramid
+        G += [[0, 0, -self.torsion, 0, 0, 1], [0, 0, -self.torsion, 0, 0, -1]]  # |T_z| <= torsion F_z
+        h = np.r_[-self.normal_min, np.zeros(len(G) - 1 + 4)]
+        for side in ("L", "R"):  # and the CoP at least cop_margin inside every edge of the sole
+            self._G[side] = (np.vstack([np.array(G, dtype=float), foot.cop_rows(p, side, self.cop_margin)]), h)
         self.W = np.asarray(self.weights, dtype=float)
         nv = self.biped.nv
         self._M = np.zeros((nv, nv))
