@@ -494,8 +494,6 @@ class Evaluator:
         mu = b.params.friction - cfg.mu_margin
         fmin = cfg.normal_force_min * gm.weight
         nf, fr, cop = [], [], []
-        hx, hy = foot.half_size(b.params)
-        c0x, c0y = foot.sole_center(b.params, "L")  # the sole's centre from the sole site (left foot)
         for p in pts:
             W = p["wrench"]
             for v2c, acc in _corners_box(cfg):
@@ -503,8 +501,7 @@ class Evaluator:
                 F, T = w[:3], w[3:]
                 nf.append(F[2] - fmin)
                 fr.append(mu * F[2] - np.hypot(F[0], F[1]))
-                cx, cy = -T[1] / F[2] - c0x, T[0] / F[2] - c0y
-                cop += [hx - cx, hx + cx, hy - cy, hy + cy]
+                cop += list(foot.edge_distances(b.params, "L", foot.cop_from_wrench(F, T)))
         z = pf[:, 5]
         mid = float(phi(gait.theta0 + 0.5 * gait.step_length)[5])
         # lateral gap between the soles' edges (left stance at y_st = -y_land, the swing sole at sigma + phi_5)
@@ -594,12 +591,9 @@ class Evaluator:
         lam = res.impulse
         F, T = lam[:3], lam[3:]  # landing foot flat and facing +X: sole frame = world
         mu = b.params.friction - cfg.mu_margin
-        hx, hy = foot.half_size(b.params)
-        c0x, c0y = foot.sole_center(b.params, "R")
-        Fz = F[2] if abs(F[2]) > 1e-12 else 1e-12
-        cx, cy = -T[1] / Fz - c0x, T[0] / Fz - c0y
+        Fz = np.r_[F[:2], F[2] if abs(F[2]) > 1e-12 else 1e-12]
         return {"normal": np.array([F[2]]), "friction": np.array([mu * F[2] - np.hypot(F[0], F[1])]),
-                "cop": np.array([hx - cx, hx + cx, hy - cy, hy + cy]),
+                "cop": foot.edge_distances(b.params, "R", foot.cop_from_wrench(Fz, T)),
                 "lift": imp["corner_vz"]}
 
     # -------------------------------------------------------------- the optimizer's vector
