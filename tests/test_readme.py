@@ -49,3 +49,10 @@ def test_the_outputs_table_is_the_logs_column_order():
 def test_the_readme_links_the_key_reference():
     assert "[`docs/scenario.md`](docs/scenario.md)" in section("Write your own scenario")
     assert (Path(__file__).resolve().parents[1] / "docs" / "scenario.md").exists()
+
+
+def test_the_layout_table_names_every_module():
+    layout = README.split("## Layout\n", 1)[1].split("\n## ", 1)[0]
+    src = Path(__file__).resolve().parents[1] / "src" / "contourwalk"
+    missing = [p.stem for p in sorted(src.glob("*.py")) if p.stem != "__init__" and f"`{p.stem}`" not in layout]
+    assert missing == [], f"README.md, Layout: add {missing}"
