@@ -40,6 +40,31 @@ def stance_geometry(plant: Biped, log: dict) -> dict:
     return {"outlines": outlines, "cop": cop, "hip": q[:, :2], "starts": starts}
 
 
+def settled_motion(plant: Biped, log: dict, settle: float = 0.02) -> dict:
+    """The stance foot's largest rotation (rad) and horizontal slip (m) within each step, measured from its
+    pose ``settle`` s after the step's touchdown (the window the CoP criterion also leaves out: a soft
+    MuJoCo impact tilts the landing foot for a few ms before it lies flat)."""
+    m, d = plant.model, mujoco.MjData(plant.model)
+    q, stance, t = log["q"], log["stance"], log["time"]
+    bounds = list(step_starts(stance)) + [len(t)]
+    rot, slip = 0.0, 0.0
+    for a, e in zip(bounds[:-1], bounds[1:]):
+        side = SIDES[int(stance[a])]
+        i0 = int(np.searchsorted(t, t[a] + settle))
+        if i0 >= e:
+            continue
+        poses = []
+        for i in range(i0, e):
+            d.qpos[:] = q[i]
+            mujoco.mj_kinematics(m, d)
+            poses.append((d.xpos[plant.foot[side]].copy(), d.xmat[plant.foot[side]].reshape(3, 3).copy()))
+        p0, R0 = poses[0]
+        for p, R in poses[1:]:
+            rot = max(rot, float(np.arccos(np.clip((np.trace(R0.T @ R) - 1.0) / 2.0, -1.0, 1.0))))
+            slip = max(slip, float(np.hypot(*(p - p0)[:2])))
+    return {"stance_rotation_max_settled": rot, "stance_slip_max_settled": slip}
+
+
 def plot_footprints(plant: Biped, log: dict, path: Path, title: str = "") -> Path:
     """footprints.png: the whole walk (top) and its last four steps to scale (bottom)."""
     import matplotlib.pyplot as plt

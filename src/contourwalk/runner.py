@@ -274,6 +274,10 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     gait = getattr(ctrl, "gait", None)
     summary["source"] = str(Path(scn.source).resolve()) if scn.source else None  # the scenario file
     summary["gait"] = getattr(gait, "name", None)
+    if scn.support == "contact" and len(arrays["time"]) > 1:  # the stance foot once it lies flat
+        from .footprints import settled_motion
+
+        summary.update(settled_motion(plant, arrays))
     wc = getattr(ctrl, "wrench_constraint", None)
     if wc is not None:  # the contact QP: how often v_PD needed more than the foot can give
         summary["contact_constraint_active_fraction"] = wc.active_calls / wc.calls if wc.calls else 0.0
