@@ -69,7 +69,13 @@ def test_bad_options_fail_before_simulating(tmp_path, capsys, args, expected):
         base += ["--no-video"]
     rc, out, err = run_cli(capsys, *base, *args)
     assert rc == 2 and err.startswith(expected) and len(err.splitlines()) == 1, err
-    assert out == "" and not (tmp_path / "o" / "summary.json").exists()
+    assert out == "" and not (tmp_path / "o").exists()  # nothing simulated, no folder left behind
+
+
+def test_a_bad_scenario_leaves_no_output_folder(tmp_path, capsys):
+    path = write(tmp_path / "s.yaml", scenario(**{"controller.kpp": 1}))
+    rc, _, _ = run_cli(capsys, "run", "--config", path, "--out", tmp_path / "a" / "b", "--no-video", "--quiet")
+    assert rc == 2 and not (tmp_path / "a").exists()
 
 
 def test_gait_check_errors_and_names(capsys):

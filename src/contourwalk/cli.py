@@ -44,18 +44,28 @@ def _duration(value: float | None) -> float | None:
 
 
 def _writable_dir(path, option: str) -> None:
-    """Refuse, before any simulation, a folder that cannot be made or written."""
+    """Refuse, before any simulation, a folder that cannot be made or written (what the test makes, it removes)."""
     import tempfile
     from pathlib import Path
 
     from .errors import ConfigError
 
     p = Path(path)
+    made, q = [], p
+    while not q.exists() and q != q.parent:
+        made.append(q)
+        q = q.parent
     try:
         p.mkdir(parents=True, exist_ok=True)
         tempfile.TemporaryFile(dir=p).close()
     except OSError as exc:
         raise ConfigError(None, option, f"cannot write to {p}: {exc.strerror or exc}") from None
+    finally:
+        for d in made:  # deepest first
+            try:
+                d.rmdir()
+            except OSError:
+                break
 
 
 def _video_path(path) -> None:
