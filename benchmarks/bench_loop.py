@@ -12,6 +12,9 @@ the peak memory of ``contourwalk run --no-video`` and the video's rendering rate
   interleaved; the median cost per step of each and the median of the per-repetition ratios are
   reported, with the controller at every physics step and at the scenario's default control rate.
 * **Real-time factor**: simulated seconds per wall second of the closed loop (no video).
+* **Start-up**: a cold start (an empty Numba cache: the kernel compiles) and a cached one, each in
+  a child process: the import of contourwalk.flow and the first run's extra time, and a whole
+  ``contourwalk run --no-video``.
 * **Peak memory**: the maximum resident set size of a ``contourwalk run --no-video`` child process
   (the whole command: start-up, initial state, simulation, log.npz, summary and figures).
 * **Rendering**: frames per second of ``render.render_video`` (render + encode) over the first
@@ -48,7 +51,9 @@ from contourwalk.scenario import default_scenario_path, scenario_from_dict
 from contourwalk.yamlio import load_yaml
 
 TARGET_RATIO = 2.0  # closed-loop cost per step <= 2 x physics alone, controller at every step
-TARGET_RTF = 20.0  # simulated s per wall s, no video
+TARGET_RTF = 30.0  # simulated s per wall s, no video
+TARGET_COLD = 15.0  # s: the first `contourwalk run` (compiling the kernel)
+TARGET_CACHED = 1.0  # s: what the compiled kernel costs a later start (loading it from the cache)
 
 
 def paper_scenario_data() -> tuple[dict, str]:
@@ -160,88 +165,6 @@ def compare(data: dict, reps: int, duration: float | None, control_dt) -> dict:
     return info
 
 
-class Timed:
-    """Wraps a callable and adds up the wall time spent inside it."""
-
-    def __init__(self, fn):
-        self.fn, self.total, self.calls = fn, 0.0, 0
-
-    def __call__(self, *args):
-        t0 = time.perf_counter()
-        res = self.fn(*args)
-        self.total += time.perf_counter() - t0
-        self.calls += 1
-        return res
-
-    def __getattr__(self, name):  # the wrapped object's other attributes (Gather.cols)
-        return getattr(self.fn, name)
-
-
-def _timer_overhead(n: int = 50000) -> float:
-    """Seconds a Timed wrapper adds to a call beyond what it counts inside (for the 'rest')."""
-    def noop(*args):
-        return None
-
-    t = Timed(noop)
-    best = float("inf")
-    for _ in range(5):
-        t.total = 0.0
-        t0 = time.perf_counter()
-        for _ in range(n):
-            t(1, 2)
-        wrapped = time.perf_counter() - t0 - t.total
-        t0 = time.perf_counter()
-        for _ in range(n):
-            noop(1, 2)
-        best = min(best, (wrapped - (time.perf_counter() - t0)) / n)
-    return max(best, 0.0)
-
-
-# (owner, method names (the first one present is timed), label); owner None: the Simulation,
-# "mujoco": the mujoco module (the loop binds its functions when run() starts)
-PARTS = (("ctrl", ("compute",), "controller: outputs, PD law, stance solve"),
-         ("mujoco", ("mj_rnePostConstraint",), "mj_rnePostConstraint (the stance foot's ground wrench)"),
-         ("log", ("step_row",), "log: the step's controller vectors and gathered kinematics and forces"),
-         ("support", ("contact_wrench",), "the stance foot's contact wrench"),
-         ("support", ("foot_contact_normal",), "swing-foot contact force"),
-         ("guard", ("__call__",), "touchdown guard"),
-         ("faults", ("check",), "fault test"),
-         ("log", ("derive",), "the log's derived columns, after the run (per step)"))
-
-
-def breakdown(data: dict, duration: float | None, physics_us: float) -> dict:
-    """Where a closed-loop step's time goes: one more run with timers around the loop's parts
-    (µs per physics step; 'loop and logging' is the rest, less the timers' own cost)."""
-    timers, restore = {}, []
-
-    def wrap(sim):
-        for owner, names, label in PARTS:
-            obj = mujoco if owner == "mujoco" else sim if owner is None else getattr(sim, owner)
-            name = next((n for n in names if hasattr(obj, n)), None)
-            if name is not None:  # (older code: some parts are not methods of their own)
-                timers[label] = Timed(getattr(obj, name))
-                if obj is mujoco:
-                    restore.append((name, getattr(mujoco, name)))
-                if name == "__call__":  # (a callable object: the owner's attribute is replaced)
-                    setattr(sim, owner, timers[label])
-                else:
-                    setattr(obj, name, timers[label])
-
-    try:
-        sim, _, _, _ = closed_loop(make_scenario(data, duration, None), wrap)
-    finally:
-        for name, fn in restore:
-            setattr(mujoco, name, fn)
-    n = sim.log.n
-    overhead = _timer_overhead() * sum(t.calls for t in timers.values())
-    out = {"physics: mj_step1 + mj_step2 (as the replay's mj_step)": physics_us}
-    out.update({label: t.total / n * 1e6 for label, t in timers.items()})
-    total = (sim.wall_time - overhead) / n * 1e6
-    out["loop and logging (the rest)"] = total - sum(out.values())
-    out["total"] = total
-    return out
-
-
 def peak_memory(data: dict) -> dict:
     """Peak RSS (MB) and wall time of ``contourwalk run --no-video`` in a child process."""
     with tempfile.TemporaryDirectory() as tmp:
@@ -260,6 +183,47 @@ def peak_memory(data: dict) -> dict:
         summary = json.loads((Path(tmp) / "out" / "summary.json").read_text()) if status == 0 else {}
     return {"peak_rss_mb": usage.ru_maxrss / 1024.0, "wall": wall, "status": os.waitstatus_to_exitcode(status),
             "stderr": err, "loop_rtf": summary.get("real_time_factor")}
+
+
+STARTUP = """
+import sys, time
+t0 = time.perf_counter()
+from contourwalk import flow  # numba, MuJoCo's C API and its layout check
+t1 = time.perf_counter()
+from contourwalk.runner import build_simulation
+from contourwalk.scenario import scenario_from_dict
+import json
+sim = build_simulation(scenario_from_dict(json.loads(sys.argv[1]), "paper.yaml"), duration=0.002)
+t2 = time.perf_counter()
+sim.run()  # the compiled loop: compiled now, or loaded from the cache
+t3 = time.perf_counter()
+print(t1 - t0, t3 - t2)
+"""
+
+
+def startup(data: dict) -> dict:
+    """What the compiled kernel costs a process's start: cold (an empty Numba cache: compiling) and
+    cached (the second start), each as (import of contourwalk.flow, the first run's extra time);
+    and the wall time of a whole cold and cached ``contourwalk run --no-video``."""
+    import yaml
+
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        env = {**ENV_BEFORE, "NUMBA_CACHE_DIR": str(Path(tmp) / "numba")}
+        for kind in ("cold", "cached"):
+            res = subprocess.run([sys.executable, "-c", STARTUP, json.dumps(data)], env=env, capture_output=True,
+                                 text=True, check=True)
+            imp, first = map(float, res.stdout.split()[-2:])
+            out[kind] = {"import": imp, "first_run": first, "kernel": imp + first}
+        cfg = Path(tmp) / "paper.yaml"
+        cfg.write_text(yaml.safe_dump(data, sort_keys=False))
+        env["NUMBA_CACHE_DIR"] = str(Path(tmp) / "numba2")
+        for kind in ("cold", "cached"):
+            t0 = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "contourwalk.cli", "run", "--config", str(cfg), "--no-video", "--quiet",
+                            "--out", str(Path(tmp) / "out")], env=env, capture_output=True, check=True)
+            out[kind]["contourwalk_run"] = time.perf_counter() - t0
+    return out
 
 
 def render_rate(sim, video: dict, seconds: float) -> dict:
@@ -293,8 +257,7 @@ def main(argv=None) -> int:
     ap.add_argument("--render-seconds", type=float, default=5.0,
                     help="simulated s of video to render (default: %(default)s; 0: skip)")
     ap.add_argument("--no-memory", action="store_true", help="skip the peak-memory run")
-    ap.add_argument("--no-breakdown", dest="breakdown", action="store_false",
-                    help="skip the run with timers around the loop's parts")
+    ap.add_argument("--no-startup", action="store_true", help="skip the cold and cached start-up runs")
     ap.add_argument("--json", help="also write the results to this file")
     a = ap.parse_args(argv)
     data, note = paper_scenario_data()
@@ -321,12 +284,14 @@ def main(argv=None) -> int:
               f"real-time factor {r['rtf']:.1f} (target >= {TARGET_RTF:g})")
         print(f"    in CPU time: closed loop {r['closed_cpu_us']:.1f} µs/step, physics alone {r['physics_cpu_us']:.1f} "
               f"µs/step, ratio {r['ratio_cpu']:.2f}, real-time factor {r['rtf_cpu']:.1f}")
-    if a.breakdown:
-        bd = breakdown(data, a.duration, every["physics_us"])
-        res["breakdown_us"] = bd
-        print("  where a step's time goes (µs per physics step, one run with timers):")
-        for k, v in bd.items():
-            print(f"    {v:7.1f}  {k}")
+    if not a.no_startup:
+        st = startup(data)
+        res["startup"] = st
+        for kind, target in (("cold", TARGET_COLD), ("cached", TARGET_CACHED)):
+            r = st[kind]
+            print(f"  {kind} start: import of the kernel {r['import']:.2f} s + first run {r['first_run']:.2f} s = "
+                  f"{r['kernel']:.2f} s; whole `contourwalk run --no-video` {r['contourwalk_run']:.1f} s "
+                  f"(target <= {target:g} s {'for the kernel' if kind == 'cached' else 'for the run'})")
     if not a.no_memory:
         mem = peak_memory(data)
         res["memory"] = mem

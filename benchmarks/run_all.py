@@ -79,8 +79,16 @@ def main(argv=None) -> int:
                      f"{dflt['ratio']:.2f}" + (" (the default is every physics step)" if cdt == ts else ""),
                      "reported", None),
                     ("paper scenario's real-time factor, no video (simulated s per wall s)",
-                     f"**{e['rtf']:.1f}** (CPU time {e['rtf_cpu']:.1f})", "≥ 20", e["rtf"] >= 20.0),
+                     f"**{e['rtf']:.1f}** (CPU time {e['rtf_cpu']:.1f})", "≥ 30", e["rtf"] >= 30.0),
                 ]
+                if "startup" in r:
+                    c, w = r["startup"]["cold"], r["startup"]["cached"]
+                    rows += [("cold start: first `contourwalk run --no-video` (empty Numba cache: compiling)",
+                              (f"**{c['contourwalk_run']:.1f} s** (kernel: import {c['import']:.1f} s + compile "
+                              f"{c['first_run']:.1f} s)"), "≤ 15 s", c["contourwalk_run"] <= 15.0),
+                             ("cached start: what the kernel costs a later start (import + cache load)",
+                              f"**{w['kernel']:.2f} s** (whole run {w['contourwalk_run']:.1f} s)", "≤ 1 s",
+                              w["kernel"] <= 1.0)]
                 if "memory" in r:
                     m = r["memory"]
                     rows.append(("peak memory of `contourwalk run --no-video`",

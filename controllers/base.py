@@ -1,7 +1,8 @@
 """The interface between the simulation loop and a controller.
 
 The loop (contourwalk.sim) uses exactly what :class:`Controller` declares: ``reset`` once,
-``set_stance`` at every touchdown, ``compute`` at the control rate (zero-order hold in between),
+``set_stance`` at every touchdown, ``compute`` at the control rate (zero-order hold in between) or,
+where ``compiled`` gives them, the controller's compiled parts inside its own compiled steps,
 ``phase_fraction`` for the touchdown guard, ``set_condition_check`` from the fault monitor, and the
 ``diagnostics`` for its log.
 """
@@ -51,6 +52,11 @@ class Controller:
         """How far the step has come at the last ``compute``: (θ - θ_0) / step length (1 at θ*).
         A controller without a phase returns 1 (any firm touch after lift-off ends the step)."""
         return 1.0
+
+    def compiled(self):
+        """The controller as compiled parts (a contourwalk.kernel.Compiled) that the loop runs inside
+        its compiled steps; None (this default): the loop calls ``compute`` from Python."""
+        return
 
     def set_condition_check(self, every: int) -> None:
         """Evaluate cond([J_st; J_y]) into ``diagnostics.condition`` every ``every`` calls (0: never)."""

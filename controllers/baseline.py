@@ -15,20 +15,20 @@ on the same numbers.
 
 from __future__ import annotations
 
-import numpy as np
-
 from .contouring import ContouringController
 
 
 class VelocityTrackingController(ContouringController):
     name = "baseline"
 
-    def command(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:
-        v = -self.kp * y - self.kd * yd
-        # row 0: ẍ_h = s̈_d - Kd (ẋ_h - ṡ_d); y_0 = x_h - s_d has ẏ_0 = ẋ_h - ṡ_d and ÿ_0 = ẍ_h - s̈_d
-        v[0] = -self.kd[0] * yd[0]
-        # row 1: ȳ_h = y_h - y_st tracks -y_st,nominal: the error is y_h - y_st + y_st,nominal
+    def command_terms(self):
+        """Row 0: ẍ_h = s̈_d - Kd (ẋ_h - ṡ_d) (no position feedback: Kp_0 = 0); row 1: the reference
+        y_h = y_st - y_st,nominal, set at each step (``set_stance``)."""
+        kp, kd, y_ref = super().command_terms()
+        kp[0] = 0.0
+        return kp, kd, y_ref
+
+    def _new_step(self, stance: str, x_st: float, y_st: float, t: float) -> None:
+        super()._new_step(stance, x_st, y_st, t)
         ystd = self.gait.y_std
-        y_st_nom = -ystd if self.stance == "L" else ystd
-        v[1] = -self.kp[1] * (y[1] - self.y_st + y_st_nom) - self.kd[1] * yd[1]
-        return v
+        self.terms.y_ref[1] = y_st - (-ystd if stance == "L" else ystd)

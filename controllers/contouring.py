@@ -1,12 +1,12 @@
 """The paper's contouring controller: input-output linearization of the time-dependent outputs
 of eq. (11) with PD output feedback (eq. 12-13).
 
-    y = [x_h - s_d(t), y_h, h_c(q) - phi(theta), n_x,sw, n_y,sw]
+    y = [x_h - s_d(t), y_h - sigma(theta), h_c(q) - phi(theta), n_x,sw, n_y,sw]
     v = -Kp y - Kd ẏ,   u such that ÿ = v  with the stance foot in full static contact
 
-The inertia comes from ``mj_fullM``, the bias forces from ``qfrc_bias``, the output Jacobians and
-drifts from site/body Jacobians and ``mj_jacDot`` (contourwalk.outputs), and the stance foot's
-constraint enters as in contourwalk.dynamics.StanceSolver.  The two swing-foot tilt outputs are
+Computed by the compiled kernel (contourwalk.kernel) or by the reference classes (contourwalk.outputs,
+contourwalk.dynamics.StanceSolver); with a contact QP (contourwalk.contact_qp) v is the feasible
+command closest to the PD law's.  The two swing-foot tilt outputs are
 MuJoCo's addition (the paper's swing foot is massless and unactuated): they keep the swing
 foot level so that it lands flat.
 """
@@ -15,13 +15,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from contourwalk import kernel
 from contourwalk.analysis import hurwitz_margin
 from contourwalk.dynamics import StanceSolver
 from contourwalk.errors import ConfigError
-from contourwalk.fastpath import FastLinearization
 from contourwalk.gait import Gait, GaitFamily
 from contourwalk.kinematics import Kinematics
-from contourwalk.model import Biped
+from contourwalk.model import SIDES, Biped
 from contourwalk.outputs import OUTPUT_NAMES, OutputFunction
 from contourwalk.trajectory import Trajectory
 
@@ -41,6 +41,19 @@ def check_gains(kp: np.ndarray, kd: np.ndarray, source: str | None = None) -> No
         raise ConfigError(source, "controller", "A of eq. (13) is not Hurwitz")
 
 
+class WorkDiagnostics(Diagnostics):
+    """The diagnostics of the compiled controller: views of its kernel.Work."""
+
+    def __init__(self, wk: kernel.Work):
+        self._wk = wk
+        self.y, self.ydot, self.v, self.drift, self.J = wk.y, wk.ydot, wk.v, wk.drift, wk.A[6:]
+        self.qacc, self.wrench = wk.qacc, wk.wrench
+
+    theta = property(lambda self: float(self._wk.out[0]))
+    theta_dot = property(lambda self: float(self._wk.out[1]))
+    condition = property(lambda self: float(self._wk.out[2]))
+
+
 class ContouringController(Controller):
     """Input-output linearizing contouring controller (eq. 12) for 11 outputs.
 
@@ -52,7 +65,7 @@ class ContouringController(Controller):
     kp, kd : scalars or 11 per-output gains (defaults: the paper's 841, 58)
     check_condition_every : evaluate cond([J_st; J_y]) every this many calls (0: never)
     reference : compute with the reference classes (Kinematics, OutputFunction, StanceSolver)
-        instead of their one-pass fast path (contourwalk.fastpath); the two agree to ~1e-12
+        instead of the compiled kernel (contourwalk.kernel); the two agree to ~1e-15
     """
 
     name = "contouring"
@@ -62,10 +75,8 @@ class ContouringController(Controller):
                  check_condition_every: int = 0, reference: bool = False, wrench_constraint=None):
         self.biped = biped
         self.family = gait if isinstance(gait, GaitFamily) else None
-        self.s_d = s_d
         if self.family is not None:  # the first step's blend: for the speed at the start
             gait = self.family.at(s_d(0.0)[1])
-        self.gait = gait
         self.s_d = s_d
         # contourwalk.contact_qp.WrenchConstraint or None (the paper's unconstrained law)
         self.wrench_constraint = wrench_constraint
@@ -74,41 +85,52 @@ class ContouringController(Controller):
         self.kd = np.broadcast_to(np.asarray(kd, dtype=float), (11,)).copy()
         check_gains(self.kp, self.kd)
         self.kin = Kinematics(biped)
-        sway = gait.sigmas() if gait.has_sway else None
-        self.outputs = OutputFunction(biped, gait.phis(), sway)
+        self.outputs = OutputFunction(biped, gait.phis())
         self.solver = StanceSolver(biped)
-        self.fast = FastLinearization(biped, gait.phis(), sway)
-        self.fast.set_gains(self.kp, self.kd)
-        self.kp.setflags(write=False)  # the fast path holds them as its PD matrix
-        self.kd.setflags(write=False)
-        # command() is eq. (13) unless a subclass (the baseline) has its own: then it is called as it is
-        self._pd_command = type(self).command is ContouringController.command
+        self.robot = kernel.robot(biped)
+        self.work = kernel.work(biped.nv)
+        self.set_gait(gait)
+        self.terms = kernel.Command(*self.command_terms())  # eq. (13)'s gains and reference
+        self._own_command = type(self).command is not ContouringController.command  # (a subclass's law)
         self.reference = reference
-        self.diagnostics = Diagnostics()
-        self.check_condition_every = check_condition_every
+        self._diagnostics = {False: WorkDiagnostics(self.work), True: Diagnostics()}
+        self.set_condition_check(check_condition_every)
         self._calls = 0
-        self._bound = None
-        self.stance, self.x_st, self.y_st = "L", 0.0, 0.0
+        self._bound = (None, None)
+        Controller.set_stance(self, "L", 0.0, 0.0, 0.0)
+        self.work.step[:2] = 0.0
 
-    def phase_fraction(self) -> float:
-        return (self.diagnostics.theta - self.gait.theta0) / self.gait.step_length
+    @property
+    def diagnostics(self) -> Diagnostics:
+        return self._diagnostics[bool(self.reference)]
+
+    @property
+    def check_condition_every(self) -> int:
+        return int(self.work.step[3])
+
+    def set_condition_check(self, every: int) -> None:
+        self.work.step[3] = every
 
     def set_gait(self, gait: Gait) -> None:
         """Track another walking pattern from now on (a gait family's blend for the coming step)."""
         self.gait = gait
         sway = gait.sigmas() if gait.has_sway else None
         self.outputs.set_pattern(gait.phis(), sway)
-        self.fast.set_pattern(gait.phis(), sway)
+        self.pattern = kernel.pattern(gait.phis(), sway)
 
     def reset(self, data, stance: str, x_st: float, y_st: float, t: float) -> None:
-        Controller.set_stance(self, stance, x_st, y_st, t)  # (the first step keeps the initial gait)
+        self._new_step(stance, x_st, y_st, t)  # (the first step keeps the initial gait)
 
     def set_stance(self, stance: str, x_st: float, y_st: float, t: float) -> None:
         """A new step: with a gait family, the blend for the hip speed the step will have (ṡ_d at
         the step's planned middle, from the current speed and the gait's step length)."""
-        super().set_stance(stance, x_st, y_st, t)
+        self._new_step(stance, x_st, y_st, t)
         if self.family is not None:
             self.set_gait(self.family.at(self.touchdown_speed(t, self.gait.step_length)))
+
+    def _new_step(self, stance: str, x_st: float, y_st: float, t: float) -> None:
+        Controller.set_stance(self, stance, x_st, y_st, t)
+        self.work.step[0], self.work.step[1] = SIDES.index(stance), x_st
 
     def touchdown_speed(self, t: float, distance: float) -> float:
         """ṡ_d (m/s) when s_d has advanced ``distance`` (m) from time t (s): the hip speed at the coming
@@ -123,35 +145,50 @@ class ContouringController(Controller):
                 return float(v)
         return float(self.s_d(tt)[1])
 
+    def phase_fraction(self) -> float:
+        return (self.diagnostics.theta - self.gait.theta0) / self.gait.step_length
+
+    def command_terms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(Kp, Kd, y_ref) of v = -Kp (y - y_ref) - Kd ẏ: the paper's eq. (13), y_ref = 0."""
+        return self.kp.copy(), self.kd.copy(), np.zeros(11)
+
     def command(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:
-        """v = -Kp y - Kd ẏ (eq. 13): the commanded output accelerations."""
-        return -self.kp * y - self.kd * yd
+        """v = -Kp (y - y_ref) - Kd ẏ: the commanded output accelerations."""
+        c = self.terms
+        return -c.kp * (y - c.y_ref) - c.kd * yd
+
+    def compiled(self) -> kernel.Compiled | None:
+        """The compiled parts, unless the reference classes or the contact QP (Python) compute."""
+        if self.reference or self.wrench_constraint is not None or self._own_command:
+            return None
+        return kernel.Compiled(self.robot, self.pattern, self.terms, self.work, self.s_d)
 
     def compute(self, t: float, data) -> np.ndarray:
         if self.reference:
             return self._compute_reference(t, data)
-        fast = self.fast
-        y, yd, J, drift = fast.outputs(data, self.stance, self.x_st, self.s_d(t))
-        v = fast.pd() if self._pd_command else self.command(t, y, yd)
-        qacc, u, wrench = fast.solve(data, self.stance, v)  # eq. (12)
+        if self._bound[0] is not data:
+            self._bound = (data, kernel.bind(self.biped.model, data))
+        dat, wk = self._bound[1], self.work
+        if self._own_command:  # a subclass's command(), in Python, between the kernel's parts
+            kernel.linearize(dat, self.robot, self.pattern, np.array(self.s_d(t)), wk)
+            wk.v[:] = self.command(t, wk.y, wk.ydot)
+            ok = kernel.solve_for(dat, self.robot, wk)
+        else:
+            ok = kernel.control(dat, self.robot, self.pattern, self.terms, np.array(self.s_d(t)), wk)
+        if not ok:
+            raise np.linalg.LinAlgError("singular decoupling matrix [J_st; J_y]")
         if self.wrench_constraint is not None:
-            self.v_pd[:] = v
-            v_c = self.wrench_constraint.project(data, self.stance, v, wrench, fast.A, fast.A[:6])
+            self.v_pd[:] = wk.v
+            v_c = self.wrench_constraint.project(data, self.stance, wk.v, wk.wrench, wk.A, wk.A[:6])
             if v_c is not None:  # the contact cannot supply what v needs: the nearest v it can
-                qacc, u, wrench = fast.solve(data, self.stance, v_c)
-        dg = self.diagnostics  # (as _record, inline: this runs at every physics step)
-        dg.y, dg.ydot, dg.v, dg.drift, dg.J, dg.qacc, dg.wrench = y, yd, fast.v, drift, J, qacc, wrench
-        dg.theta, dg.theta_dot = fast.theta, fast.theta_dot
-        self._calls += 1
-        if self.check_condition_every and self._calls % self.check_condition_every == 0:
-            dg.condition = fast.decoupling_condition()
-        return u
+                wk.v[:] = v_c
+                if not kernel.stance_solve(dat, self.robot, wk):  # (A, and so its condition, is unchanged)
+                    raise np.linalg.LinAlgError("singular decoupling matrix [J_st; J_y]")
+        return wk.u
 
     def _compute_reference(self, t: float, data) -> np.ndarray:
         """The same computation with the reference classes (slow, one class per quantity)."""
-        if self._bound is not data:
-            self.outputs.bind(data)
-            self._bound = data
+        self.outputs.bind(data)
         kin = self.kin.update(data)
         y, yd, J, drift = self.outputs.evaluate(kin, self.stance, self.x_st, t, self.s_d(t))
         v = self.command(t, y, yd)
@@ -162,14 +199,12 @@ class ContouringController(Controller):
             if v_c is not None:
                 v = v_c
                 qacc, u, wrench = self.solver.solve(data, kin, self.stance, J, v - drift)
-        return self._record(y, yd, v, drift, J, qacc, wrench, self.outputs.theta, self.outputs.theta_dot, u)
-
-    def _record(self, y, yd, v, drift, J, qacc, wrench, theta, theta_dot, u) -> np.ndarray:
         dg = self.diagnostics
         dg.y, dg.ydot, dg.v, dg.drift, dg.J = y, yd, v, drift, J
         dg.qacc, dg.wrench = qacc, wrench
-        dg.theta, dg.theta_dot = theta, theta_dot
+        dg.theta, dg.theta_dot = self.outputs.theta, self.outputs.theta_dot
         self._calls += 1
-        if self.check_condition_every and self._calls % self.check_condition_every == 0:
+        every = self.check_condition_every
+        if every and self._calls % every == 0:
             dg.condition = self.solver.decoupling_condition()
         return u

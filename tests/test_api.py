@@ -119,6 +119,7 @@ def test_an_interrupted_run_keeps_log_and_summary_and_draws_nothing(tmp_path):
         return real(t, data)
 
     ctrl.compute = compute
+    ctrl.compiled = lambda: None  # (the loop calls compute from Python, not the compiled parts)
     res = cw.run(scn, controller=ctrl, out_dir=tmp_path / "r", figures=True, video=tmp_path / "v.mp4")
     assert res.exit_status() == 130 and res.summary["stop_reason"] == "interrupted"
     assert sorted(p.name for p in (tmp_path / "r").iterdir()) == ["log.npz", "summary.json"]

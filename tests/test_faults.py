@@ -79,7 +79,8 @@ def test_singular_decoupling_when_the_gait_straightens_the_knee(tmp_path):
 
 
 def fail_after(monkeypatch, t_fail: float, fail) -> None:
-    """From t_fail on, the contouring controller's torques u become ``fail(u)`` (which may raise)."""
+    """From t_fail on, the contouring controller's torques u become ``fail(u)`` (which may raise):
+    its ``compute`` wrapped, and run from Python (not as compiled parts inside the loop)."""
     from contourwalk.controllers.contouring import ContouringController
 
     orig = ContouringController.compute
@@ -89,6 +90,7 @@ def fail_after(monkeypatch, t_fail: float, fail) -> None:
         return fail(u) if t > t_fail else u
 
     monkeypatch.setattr(ContouringController, "compute", compute)
+    monkeypatch.setattr(ContouringController, "compiled", lambda self: None)
 
 
 def test_an_exception_in_the_controller_keeps_the_log(tmp_path, monkeypatch):

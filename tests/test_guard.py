@@ -52,52 +52,67 @@ def guard():
     return TouchdownGuard(touchdown_force=20.0, contact_force_min=1.0, min_step_fraction=0.5, lift_height=0.002)
 
 
-def falling():
-    return -0.2
-
-
-def rising():
-    return 0.2
+FALLING, RISING = -0.2, 0.2
 
 
 def test_touchdown_needs_lift_off_first():
     g = guard()
-    assert not g(0.0, 0.0, 300.0, 0.9, falling)  # still on the floor from the last step
-    assert not g(0.1, 0.001, 0.0, 0.9, falling)  # in the air but below the lift height
+    assert not g(0.0, 0.0, 300.0, 0.9, FALLING)  # still on the floor from the last step
+    assert not g(0.1, 0.001, 0.0, 0.9, FALLING)  # in the air but below the lift height
     assert not g.lifted
-    assert not g(0.2, 0.01, 0.0, 0.9, falling)
+    assert not g(0.2, 0.01, 0.0, 0.9, FALLING)
     assert g.lifted
-    assert g(0.3, 0.0, 300.0, 0.9, falling)
+    assert g(0.3, 0.0, 300.0, 0.9, FALLING)
 
 
 def test_touchdown_rule():
     g = guard()
-    g(0.0, 0.05, 0.0, 0.1, falling)  # lifted
-    assert not g(0.1, 0.0, 300.0, 0.4, falling)  # firm, but before half the step: a scuff
-    assert not g(0.2, 0.0, 15.0, 0.8, falling)  # past half the step, lighter than 20 N: a scuff
-    assert not g(0.3, 0.0, 300.0, 0.8, rising)  # firm, but the sole moves up
-    assert g(0.4, 0.0, 21.0, 0.8, falling)  # a landing
+    g(0.0, 0.05, 0.0, 0.1, FALLING)  # lifted
+    assert not g(0.1, 0.0, 300.0, 0.4, FALLING)  # firm, but before half the step: a scuff
+    assert not g(0.2, 0.0, 15.0, 0.8, FALLING)  # past half the step, lighter than 20 N: a scuff
+    assert not g(0.3, 0.0, 300.0, 0.8, RISING)  # firm, but the sole moves up
+    assert g(0.4, 0.0, 21.0, 0.8, FALLING)  # a landing
     g.new_step()
-    g(0.5, 0.05, 0.0, 0.1, falling)
-    assert not g(0.6, 0.0, 0.9, 1.0, rising)
-    assert g(0.7, 0.0, 1.1, 1.0, rising)  # past theta*, any contact of 1 N: a gentle, late landing
+    g(0.5, 0.05, 0.0, 0.1, FALLING)
+    assert not g(0.6, 0.0, 0.9, 1.0, RISING)
+    assert g(0.7, 0.0, 1.1, 1.0, RISING)  # past theta*, any contact of 1 N: a gentle, late landing
 
 
-def test_switching_surface_time_is_noted_and_zdot_asked_only_when_needed():
+def test_switching_surface_time_is_noted():
     g = guard()
-    calls = []
-
-    def zdot():
-        calls.append(1)
-        return -0.3
-
-    g(0.0, 0.05, 0.0, 0.1, zdot)
-    g(0.1, 0.01, 0.0, 0.3, zdot)
-    assert not calls  # in the air, no contact: the rule needs no ż_sw
+    g(0.0, 0.05, 0.0, 0.1, FALLING)
+    g(0.1, 0.01, 0.0, 0.3, FALLING)
     assert g.surface_time is None
-    assert not g(0.2, -0.0001, 0.0, 0.45, zdot)
-    assert g.surface_time == 0.2 and calls  # S (eq. 3) reached before any contact force
-    g(0.3, -0.0002, 0.0, 0.5, zdot)
+    assert not g(0.2, -0.0001, 0.0, 0.45, FALLING)
+    assert g.surface_time == 0.2  # S (eq. 3) reached before any contact force
+    g(0.3, -0.0002, 0.0, 0.5, FALLING)
     assert g.surface_time == 0.2  # the first time
     g.new_step()
     assert g.surface_time is None and not g.lifted
+    g(0.4, 0.05, 0.0, 0.1, FALLING)
+    g(0.5, -0.0001, 0.0, 0.45, RISING)
+    assert g.surface_time is None  # below the floor but rising: not S
+
+
+def test_the_loop_runs_this_guard(biped):
+    """The loop's touchdown times are where this rule fires on the logged swing-foot signals."""
+    from contourwalk.runner import build_simulation
+    from contourwalk.scenario import default_scenario_path, scenario_from_dict
+    from contourwalk.yamlio import load_yaml
+
+    data = load_yaml(default_scenario_path())
+    data.update(gait="handmade", duration=3.0)
+    sim = build_simulation(scenario_from_dict(data, "g.yaml")).run()
+    log = sim.log.arrays()
+    assert len(sim.impacts) >= 2
+    g, found, surface = guard(), [], []
+    g.settings[:] = sim.guard.settings
+    gait = sim.ctrl.gait
+    for i in range(sim.log.n):
+        frac = (log["theta"][i] - gait.theta0) / gait.step_length
+        if g(log["t"][i], log["z_sw"][i], log["swing_force"][i], frac, log["zdot_sw"][i]):
+            found.append(log["t"][i])
+            surface.append(g.surface_time)
+            g.new_step()
+    assert found == [imp.t for imp in sim.impacts]
+    assert surface == [imp.surface_time for imp in sim.impacts]

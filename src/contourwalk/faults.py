@@ -1,20 +1,22 @@
 """The fault monitor: when a run must stop (fall, divergence, MuJoCo warning, singular decoupling).
 
-One checker, :meth:`FaultMonitor.check`, with its thresholds in :class:`FaultOptions`: every test
-is a margin that is >= 0 while the run is fine, and the first failing one names the fault.
+One checker, :func:`fault`, compiled and run by the loop after every step (contourwalk.flow), with
+its thresholds in :class:`FaultOptions`; :class:`FaultMonitor` names what it finds.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from math import acos, inf, isfinite
+from math import acos, isfinite
 
 import mujoco
 import numpy as np
+from numba import njit
 
+from . import kernel
 from .errors import SimulationFault
-from .gather import Gather
-from .model import SIDES, Biped
+from .kernel import HIP_LOW, LINK_DOWN, NOT_FINITE, OK, PELVIS_LOW, TILTED, TOO_FAST, WARNING
+from .model import Biped
 
 FAULT_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
                   mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_CNSTRFULL,
@@ -31,108 +33,95 @@ class FaultOptions:
     condition_every: int = 50  # check the condition number every N control calls, every call above 10 % of max
 
 
+def checks(plant: Biped, o: FaultOptions) -> tuple:
+    """What :func:`fault` tests: (settings [fall_height, fall_tilt, hip_height, max_speed], ids
+    [pelvis body, trunk body, hip site L, hip site R], the warnings' ids, the robot's capsule geoms,
+    their half lengths)."""
+    m = plant.model
+    feet = set(plant.foot_geom.values()) | {plant.floor_geom}
+    caps = np.array([g for g in range(m.ngeom) if g not in feet and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE
+                     and m.geom_bodyid[g] != 0], dtype=np.int64)  # the robot's links
+    ids = np.array([plant.pelvis, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk"),
+                    plant.hip_site["L"], plant.hip_site["R"]], dtype=np.int64)
+    return (np.array([o.fall_height, o.fall_tilt, o.hip_height, o.max_speed]), ids,
+            np.array([int(w) for w in FAULT_WARNINGS], dtype=np.int64), caps, m.geom_size[caps, 1].copy())
+
+
+@njit(cache=True)
+def fault(dat, checks):
+    """(code, index) of the first fault in the state of ``dat`` (kernel.OK: none): non-finite state,
+    a speed beyond max_speed, a MuJoCo warning, the pelvis below fall_height, the trunk tilted beyond
+    fall_tilt, a hip below hip_height, a link's lowest point below the floor (index: the lowest)."""
+    settings, ids, warnings, caps, half = checks
+    total = 0.0
+    for x in (dat.qpos, dat.qvel, dat.qacc):
+        for i in range(x.shape[0]):
+            total += x[i]
+    for k in range(caps.shape[0]):
+        total += dat.geom_xpos[caps[k], 2] + dat.geom_xmat[caps[k], 8]
+    if not isfinite(total):
+        return NOT_FINITE, 0
+    for i in range(dat.qvel.shape[0]):
+        if abs(dat.qvel[i]) > settings[3]:
+            return TOO_FAST, i
+    for w in warnings:
+        if dat.warnings[w] > 0:
+            return WARNING, w
+    if dat.xpos[ids[0], 2] < settings[0]:
+        return PELVIS_LOW, 0
+    if acos(min(1.0, max(-1.0, dat.xmat[ids[1], 8]))) > settings[1]:
+        return TILTED, 0
+    for k in (2, 3):
+        if dat.site_xpos[ids[k], 2] < settings[2]:
+            return HIP_LOW, k - 2
+    low, lowest = 0.0, -1
+    for k in range(caps.shape[0]):  # a capsule's axis ends: centre ± half-length along its z
+        z = dat.geom_xpos[caps[k], 2] - abs(dat.geom_xmat[caps[k], 8]) * half[k]
+        if z < low:
+            low, lowest = z, k
+    if lowest >= 0:
+        return LINK_DOWN, lowest
+    return OK, 0
+
+
 class FaultMonitor:
-    """Checks the state in MjData after each step.  ``check(d)`` raises :class:`SimulationFault`.
+    """Names the faults that :func:`fault` finds; ``check(d)`` raises :class:`SimulationFault`."""
 
-    Geometric margins (pelvis height, trunk tilt, hip heights, the lower ends of the robot's
-    capsules above the floor) are one affine map of a few gathered numbers; the speed, finiteness
-    and MuJoCo's warnings are tested beside them.
-    """
+    def __init__(self, plant: Biped, opts: FaultOptions):
+        self.plant, self.opts, self.m = plant, opts, plant.model
+        self.checks = checks(plant, opts)
+        self._bound: tuple | None = None
 
-    def __init__(self, plant: Biped, opts: FaultOptions, data: mujoco.MjData):
-        m = plant.model
-        self.plant, self.opts, self.m = plant, opts, m
-        self._trunk = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk")
-        feet = set(plant.foot_geom.values()) | {plant.floor_geom}
-        self._caps = [g for g in range(m.ngeom) if g not in feet and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE
-                      and m.geom_bodyid[g] != 0]  # the robot's links: any of them below the floor is a fall
-        d = data
-        self._gather = Gather(d, {
-            "pelvis_z": (d.xpos, [3 * plant.pelvis + 2]),
-            "trunk_zz": (d.xmat, [9 * self._trunk + 8]),
-            "hip_z": (d.site_xpos, [3 * plant.hip_site[s] + 2 for s in SIDES]),
-            "caps_z": (d.geom_xpos, [3 * g + 2 for g in self._caps]),
-            "caps_zz": (d.geom_xmat, [9 * g + 8 for g in self._caps]),
-        })
-        c, n = self._gather.cols, self._gather.size
-        rows, self._labels = [], []
+    def check(self, d: mujoco.MjData) -> None:
+        if self._bound is None or self._bound[0] is not d:
+            self._bound = (d, kernel.bind(self.m, d))
+        code, index = fault(self._bound[1], self.checks)
+        if code != OK:
+            raise self.fault(d, int(code), int(index))
 
-        def margin(label, coefs: dict[int, float], const: float) -> None:
-            r = np.zeros(n + 1)
-            for col, coef in coefs.items():
-                r[col] = coef
-            r[n] = const
-            rows.append(r)
-            self._labels.append(label)
-
-        margin("pelvis", {c["pelvis_z"].start: 1.0}, -opts.fall_height)
-        # arccos(z) > fall_tilt  <=>  z < cos(fall_tilt); the 1e-12 keeps the test on the safe side
-        margin("tilt", {c["trunk_zz"].start: 1.0}, -(np.cos(opts.fall_tilt) + 1e-12) if opts.fall_tilt < np.pi else 1.0)
-        for k in range(2):
-            margin("hip", {c["hip_z"].start + k: 1.0}, -opts.hip_height)
-        for k, g in enumerate(self._caps):  # a capsule's lower end z - |cos| h, as two linear margins z -/+ h cos
-            h = float(m.geom_size[g, 1])
-            for sign in (-1.0, 1.0):
-                margin(("capsule", g), {c["caps_z"].start + k: 1.0, c["caps_zz"].start + k: sign * h}, 0.0)
-        self._W = np.array(rows)
-        self._row = np.zeros(n + 1)
-        self._row[n] = 1.0
-        self._margins = np.zeros(len(rows))
-        self._speed2 = opts.max_speed**2
-        self._qpos, self._qvel, self._qacc = d.qpos, d.qvel, d.qacc
-        self._warnings = d.warning.number
-        self._warning_ids = [int(w) for w in FAULT_WARNINGS]
-        self._data = d
-
-    def check(self, d: mujoco.MjData | None = None) -> None:
-        """Raise SimulationFault if the state in ``d`` (default: the data it was made for) is a fault."""
-        if d is not None and d is not self._data:
-            FaultMonitor(self.plant, self.opts, d).check()
-            return
-        qvel = self._qvel
-        speed2 = qvel.dot(qvel)  # NaN or inf propagate, and any |q̇_i| > max_speed makes it exceed max_speed²
-        finite = isfinite(speed2 + self._qacc.dot(self._qacc) + self._qpos.dot(self._qpos))
-        self._gather(self._row[:-1])
-        margins = np.dot(self._W, self._row, out=self._margins).tolist()
-        warned = self._warnings.tolist()
-        if finite and speed2 < self._speed2 and min(margins) >= 0.0 and sum(margins) < inf \
-                and not any(warned[w] for w in self._warning_ids):
-            return
-        self._diagnose(margins, warned)
-
-    def _diagnose(self, margins: list[float], warned: list[int]) -> None:
-        d, o = self._data, self.opts
-        if not (all(isfinite(x) for x in margins) and np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))
-                and np.all(np.isfinite(d.qacc))):
-            raise SimulationFault("diverged", "state, acceleration or positions are not finite")
-        speed = float(np.max(np.abs(d.qvel)))
-        if speed > o.max_speed:
-            raise SimulationFault("diverged", f"|q̇| reached {speed:.1f} > {o.max_speed}")
-        for w in FAULT_WARNINGS:
-            if warned[int(w)] > 0:
-                raise SimulationFault("mujoco_warning", f"MuJoCo warning {w.name}")
-        low = None  # the lowest capsule end below the floor
-        for label, value in zip(self._labels, margins):
-            if value >= 0.0:
-                continue
-            if label == "pelvis":
-                raise SimulationFault("fell", f"pelvis height {value + o.fall_height:.3f} m < {o.fall_height}")
-            if label == "tilt":
-                tilt = acos(max(-1.0, min(1.0, float(d.xmat[self._trunk, 8]))))
-                if tilt > o.fall_tilt:
-                    raise SimulationFault("fell", f"trunk tilt {np.degrees(tilt):.0f} deg")
-            elif label == "hip":
-                raise SimulationFault("fell", "a hip reached the ground")
-            elif low is None or value < low[0]:
-                low = (value, label[1])
-        if low is not None:
-            body = mujoco.mj_id2name(self.m, mujoco.mjtObj.mjOBJ_BODY, int(self.m.geom_bodyid[low[1]]))
-            raise SimulationFault("fell", f"the {body} touched the ground (a contact other than the feet)")
+    def fault(self, d: mujoco.MjData, code: int, index: int) -> SimulationFault:
+        """The SimulationFault for a code and index of :func:`fault` at the state in ``d``."""
+        o = self.opts
+        if code == NOT_FINITE:
+            return SimulationFault("diverged", "state, acceleration or positions are not finite")
+        if code == TOO_FAST:
+            return SimulationFault("diverged", f"|q̇| reached {np.max(np.abs(d.qvel)):.1f} > {o.max_speed}")
+        if code == WARNING:
+            return SimulationFault("mujoco_warning", f"MuJoCo warning {mujoco.mjtWarning(index).name}")
+        if code == PELVIS_LOW:
+            return SimulationFault("fell", f"pelvis height {d.xpos[self.plant.pelvis][2]:.3f} m < {o.fall_height}")
+        if code == TILTED:
+            z = float(d.xmat[self.checks[1][1], 8])
+            return SimulationFault("fell", f"trunk tilt {np.degrees(acos(max(-1.0, min(1.0, z)))):.0f} deg")
+        if code == HIP_LOW:
+            return SimulationFault("fell", "a hip reached the ground")
+        body = mujoco.mj_id2name(self.m, mujoco.mjtObj.mjOBJ_BODY, int(self.m.geom_bodyid[self.checks[3][index]]))
+        return SimulationFault("fell", f"the {body} touched the ground (a contact other than the feet)")
 
     def condition_interval(self, condition: float) -> int:
-        """Raise if cond([J_st; J_y]) is beyond its maximum; else how often the controller should check
-        it: near a singular pose it grows within milliseconds (a knee snapping straight), so above
-        10 % of the maximum at every call."""
-        if condition > self.opts.condition_max:
-            raise SimulationFault("singular_decoupling", f"cond([J_st; J_y]) = {condition:.3g} > {self.opts.condition_max:g}")
-        return 1 if condition > 0.1 * self.opts.condition_max else self.opts.condition_every
+        """Raise if cond([J_st; J_y]) is beyond its maximum, else how often the controller should check it."""
+        every = kernel.condition_interval(condition, self.opts.condition_max, self.opts.condition_every)
+        if every < 0:
+            raise SimulationFault("singular_decoupling",
+                                  f"cond([J_st; J_y]) = {condition:.3g} > {self.opts.condition_max:g}")
+        return int(every)

@@ -1,26 +1,37 @@
 """The run's log: one row per physics step, preallocated; the columns derived after the run; log.npz.
 
-The loop writes, per step, the state at the step's start (``state_row``: one ``mj_getState``) and,
-after ``mj_step2``, the controller's vectors, the stance foot's contact wrench, the swing foot's
-contact force and one gather of what the derived columns need (``step_row``).  ``derive`` fills
-the rest for all rows at once: the stance measures, the switching surface, stance, x_st and s_d.
+The compiled loop (contourwalk.flow) writes, per step, the state at the step's start, the
+controller's vectors, the stance foot's contact wrench, the swing foot's contact force and the
+feet's numbers that the derived columns need (``raw``, :data:`FOOT_FIELDS`).  ``derive`` fills the
+rest for all rows at once: the stance measures, the switching surface, stance, x_st and s_d.
 """
 
 from __future__ import annotations
 
 import io
 
-import mujoco
 import numpy as np
 
 from .atomic import atomic_write
-from .gather import Gather
-from .guard import sole_zdot
+from .guard import sole_zdot_rows
 from .model import SIDES, Biped
 
 STANCE_CODE = {"L": 0, "R": 1}
-LOG_STATE = int(mujoco.mjtState.mjSTATE_TIME | mujoco.mjtState.mjSTATE_QPOS | mujoco.mjtState.mjSTATE_QVEL
-                | mujoco.mjtState.mjSTATE_CTRL)  # Log.state's columns, in mj_getState's order
+# per foot, in this order (contourwalk.flow copies them): the sole point, the foot's position,
+# quaternion, rotation (row-major), cfrc_ext (after mj_rnePostConstraint), its root's subtree com, cvel
+FOOT_FIELDS = (("sole", 3), ("pos", 3), ("quat", 4), ("mat", 9), ("cfrc", 6), ("com", 3), ("cvel", 6))
+
+
+def _raw_columns() -> dict[str, slice]:
+    cols, c = {}, 0
+    for side in SIDES:
+        for name, w in FOOT_FIELDS:
+            cols[f"{name}_{side}"] = slice(c, c + w)
+            c += w
+    return cols
+
+
+RAW_COLUMNS = _raw_columns()
 # names in log.npz that differ from the attributes
 SAVED_AS = {"t": "time", "qpos": "q", "qvel": "qdot", "wrench": "contact_wrench"}
 
@@ -37,7 +48,7 @@ class Log:
                "friction_ratio_needed", "slip", "rotation", "swing_force", "x_st")  # x_st: two columns
     BLOCKS = ("state", "vectors", "scalars", "raw")  # not logged arrays of their own
 
-    def __init__(self, plant: Biped, data: mujoco.MjData, n: int, ny: int = 11):
+    def __init__(self, plant: Biped, n: int, ny: int = 11):
         m = plant.model
         nq, nv, nu = m.nq, m.nv, m.nu
         self.n = 0
@@ -46,12 +57,10 @@ class Log:
         self.qpos = self.state[:, 1:1 + nq]
         self.qvel = self.state[:, 1 + nq:1 + nq + nv]
         self.u = self.state[:, 1 + nq + nv:]
-        # [y, ydot, v, qacc, wrench_needed | ydd | wrench | weld_wrench]: the first five are copied in
-        # one concatenate (n_concat columns), ydd computed in place, the wrenches by Support
+        # [y, ydot, v, qacc, wrench_needed, ydd, wrench, weld_wrench]
         widths = (("y", ny), ("ydot", ny), ("v", ny), ("qacc", nv), ("wrench_needed", 6), ("ydd", ny),
                   ("wrench", 6), ("weld_wrench", 6))
         self.vectors = np.zeros((n, sum(w for _, w in widths)))
-        self.n_concat = 3 * ny + nv + 6
         cols, col = {}, 0
         for name, w in widths:
             cols[name] = self.vectors[:, col:col + w]
@@ -70,49 +79,18 @@ class Log:
             setattr(self, name, self.scalars[:, j])
         self.x_st = self.scalars[:, k:k + 2]
         self.wrench_needed = cols["wrench_needed"]  # the ground wrench the controller's model needs (its λ)
-        # what the derived columns are computed from: per step, both feet's sole point, pose, cfrc_ext
-        # (after mj_rnePostConstraint), cvel and their root's subtree com, in one gather
-        fields = {}
-        for s in SIDES:
-            fb, site, root = plant.foot[s], plant.sole[s], int(m.body_rootid[plant.foot[s]])
-            fields.update({
-                f"sole_{s}": (data.site_xpos, [3 * site + k for k in range(3)]),
-                f"pos_{s}": (data.xpos, [3 * fb + k for k in range(3)]),
-                f"quat_{s}": (data.xquat, [4 * fb + k for k in range(4)]),
-                f"mat_{s}": (data.xmat, [9 * fb + k for k in range(9)]),
-                f"cfrc_{s}": (data.cfrc_ext, [6 * fb + k for k in range(6)]),
-                f"com_{s}": (data.subtree_com, [3 * root + k for k in range(3)]),
-                f"cvel_{s}": (data.cvel, [6 * fb + k for k in range(6)]),  # [ω; v at the root's subtree com]
-            })
-        self.gather = Gather(data, fields)
-        self.raw = np.zeros((n, self.gather.size))
+        self.raw = np.zeros((n, sum(w for _, w in FOOT_FIELDS) * len(SIDES)))
         self.segments: list[tuple] = []  # (first row, stance code, landing pos, landing quat, x_st, y_st)
-        self._m, self._d = m, data
 
     def segment(self, row: int, stance: str, landing_pos, landing_quat, x_st: float, y_st: float) -> None:
         """From ``row`` on, the stance leg, its landing pose and (x_st, y_st) are these."""
         self.segments.append((row, STANCE_CODE[stance], np.array(landing_pos), np.array(landing_quat), x_st, y_st))
 
-    def state_row(self, i: int) -> None:
-        """Row i's state [t, qpos, qvel, ctrl], at the step's start (before mj_step2)."""
-        mujoco.mj_getState(self._m, self._d, self.state[i], LOG_STATE)
-
-    def step_row(self, i: int, dg) -> None:
-        """Row i's controller vectors (``dg``: the controller's Diagnostics) and gathered numbers, after
-        mj_step2 and mj_rnePostConstraint (MjData still holds the step's starting kinematics)."""
-        self.gather(self.raw[i])
-        np.concatenate((dg.y, dg.ydot, dg.v, self._d.qacc, dg.wrench), out=self.vectors[i, :self.n_concat])
-        if dg.J is not None:
-            ydd = self.ydd[i]
-            np.dot(dg.J, self._d.qacc, out=ydd)
-            ydd += dg.drift
-        self.theta[i] = dg.theta
-        self.n = i + 1
-
     def derive(self, support, s_d) -> None:
         """The columns nothing in the loop decides on, for all rows at once: the stance measures
         (``support.measure_rows``), the same for the wrench the controller needed, the switching
-        surface z_sw, ż_sw (eq. 3), stance, x_st and s_d(t)."""
+        surface z_sw, ż_sw (eq. 3), stance, x_st and s_d(t) (``s_d``: the trajectory, or its values
+        at the rows' times)."""
         with np.errstate(invalid="ignore", divide="ignore"):  # (a diverged run's NaN rows stay NaN, quietly)
             self._derive(support, s_d)
 
@@ -128,7 +106,7 @@ class Log:
         landing_quat = np.array([seg[3] for seg in segs])[k]
         self.stance[:n] = side
         self.x_st[:n] = np.array([seg[4:6] for seg in segs])[k]
-        raw, c = self.raw[:n], self.gather.cols
+        raw, c = self.raw[:n], RAW_COLUMNS
         st = (side == 0)[:, None]
 
         def stance_foot(name):
@@ -147,8 +125,8 @@ class Log:
             side, mat, self.wrench_needed[:n])
         sole = swing_foot("sole")
         self.z_sw[:n] = sole[:, 2]
-        self.zdot_sw[:n] = sole_zdot(swing_foot("cvel"), sole, swing_foot("com"))
-        self.s_d[:n] = [s_d(t) for t in self.t[:n].tolist()]
+        sole_zdot_rows(swing_foot("cvel"), sole, swing_foot("com"), self.zdot_sw[:n])
+        self.s_d[:n] = s_d[:n] if isinstance(s_d, np.ndarray) else [s_d(t) for t in self.t[:n].tolist()]
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The logged arrays by attribute name, first ``n`` rows."""

@@ -19,8 +19,9 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from . import flow, kernel
 from .foot import cop_from_wrench, cop_margin
-from .model import SIDES, Biped
+from .model import SIDES, Biped, other
 
 SUPPORT_MODES = ("held", "contact")
 NAN = float("nan")
@@ -41,7 +42,8 @@ class Support:
         self.mode = mode
         self.landing_pos = {s: np.zeros(3) for s in SIDES}
         self.landing_quat = {s: np.array([1.0, 0, 0, 0]) for s in SIDES}
-        self._contact_force = np.zeros(6)
+        self._robot = kernel.robot(biped)
+        self._bound = (None, None)
         # below this normal force (N) the centre of pressure and friction ratio are undefined
         # (reported as NaN); the normal force itself is logged, a negative one means lift-off
         self.min_normal = 0.02 * biped.total_mass * biped.params.gravity
@@ -70,50 +72,21 @@ class Support:
         self.landing_quat[side][:] = data.xquat[b.foot[side]]
 
     # -------------------------------------------------------------- measures
+    def _contacts(self, data: mujoco.MjData, side: str) -> tuple[np.ndarray, float]:
+        if self._bound[0] is not data:
+            self._bound = (data, kernel.bind(self.biped.model, data))
+        wrench = np.zeros(6)
+        other_normal = flow.foot_contacts(self._bound[1], self._robot, SIDES.index(side), wrench)
+        return wrench, other_normal
+
     def foot_contact_normal(self, data: mujoco.MjData, side: str) -> float:
         """Total normal contact force (N) on foot ``side`` (valid after mj_step / mj_forward)."""
-        if data.ncon == 0:
-            return 0.0
-        g = self.biped.foot_geom[side]
-        total = 0.0
-        f = self._contact_force
-        for i, (g1, g2) in enumerate(data.contact.geom.tolist()):
-            if g1 == g or g2 == g:
-                mujoco.mj_contactForce(self.biped.model, data, i, f)
-                total += f[0]
-        return total
+        return float(self._contacts(data, other(side))[1])
 
-    def contact_wrench(self, data: mujoco.MjData, side: str, out: np.ndarray | None = None) -> np.ndarray:
+    def contact_wrench(self, data: mujoco.MjData, side: str) -> np.ndarray:
         """The ground contacts' wrench on foot ``side``: [F (N); τ (N·m) about its sole point], world
         axes, the sum of mj_contactForce over the foot's contacts (valid after mj_step / mj_forward)."""
-        out = np.zeros(6) if out is None else out
-        out[:] = 0.0
-        if data.ncon == 0:
-            return out
-        c = data.contact
-        g = self.biped.foot_geom[side]
-        m, f = self.biped.model, self._contact_force
-        px, py, pz = data.site_xpos[self.biped.sole[side]].tolist()
-        Fx = Fy = Fz = Tx = Ty = Tz = 0.0
-        mine = [i for i, (g1, g2) in enumerate(c.geom.tolist()) if g1 == g or g2 == g]
-        if mine:
-            frames, points, geom2 = c.frame.tolist(), c.pos.tolist(), c.geom[:, 1].tolist()
-        for i in mine:
-            mujoco.mj_contactForce(m, data, i, f)  # contact frame: [normal, t1, t2; torques]
-            s = 1.0 if geom2[i] == g else -1.0  # the force acts on geom2, its opposite on geom1
-            n0, n1, n2, a0, a1, a2, b0, b1, b2 = frames[i]  # rows: normal, t1, t2 (world)
-            f0, f1, f2, t0, t1, t2 = f.tolist()
-            fx = s * (n0 * f0 + a0 * f1 + b0 * f2)
-            fy = s * (n1 * f0 + a1 * f1 + b1 * f2)
-            fz = s * (n2 * f0 + a2 * f1 + b2 * f2)
-            x, y, z = points[i]
-            rx, ry, rz = x - px, y - py, z - pz
-            Fx, Fy, Fz = Fx + fx, Fy + fy, Fz + fz
-            Tx += s * (n0 * t0 + a0 * t1 + b0 * t2) + ry * fz - rz * fy
-            Ty += s * (n1 * t0 + a1 * t1 + b1 * t2) + rz * fx - rx * fz
-            Tz += s * (n2 * t0 + a2 * t1 + b2 * t2) + rx * fy - ry * fx
-        out[:] = (Fx, Fy, Fz, Tx, Ty, Tz)
-        return out
+        return self._contacts(data, side)[0]
 
     def total_wrench(self, data: mujoco.MjData, side: str) -> np.ndarray:
         """Every external wrench on foot ``side`` (contacts + weld, from ``cfrc_ext``; calls
