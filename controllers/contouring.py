@@ -186,6 +186,16 @@ class ContouringController(Controller):
                     raise np.linalg.LinAlgError("singular decoupling matrix [J_st; J_y]")
         return wk.u
 
+    def solve(self, data, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q̈, u, λ) of eq. (12) for the command v at the last ``compute``'s state (``data`` as there)."""
+        if self._bound[0] is not data:
+            self._bound = (data, kernel.bind(self.biped.model, data))
+        wk = self.work
+        wk.v[:] = v
+        if not kernel.stance_solve(self._bound[1], self.robot, wk):
+            raise np.linalg.LinAlgError("singular decoupling matrix [J_st; J_y]")
+        return wk.qacc.copy(), wk.u.copy(), wk.wrench.copy()
+
     def _compute_reference(self, t: float, data) -> np.ndarray:
         """The same computation with the reference classes (slow, one class per quantity)."""
         self.outputs.bind(data)

@@ -71,8 +71,8 @@ def test_qp_when_active_makes_the_needed_wrench_feasible(ground):
     assert not np.allclose(ctrl.diagnostics.v, ctrl.v_pd)
     # lambda(v) is affine: the map taken at the QP's v predicts the stance solve's wrench at v_PD
     v_qp, w_qp = ctrl.diagnostics.v.copy(), ctrl.diagnostics.wrench.copy()
-    lam0, Lam = wc.wrench_map(d, ctrl.fast.A, ctrl.fast.A[:6], w_qp, v_qp)
-    _, _, w_pd = ctrl.fast.solve(d, "L", ctrl.v_pd.copy())
+    lam0, Lam = wc.wrench_map(d, ctrl.work.A, ctrl.work.A[:6], w_qp, v_qp)
+    _, _, w_pd = ctrl.solve(d, ctrl.v_pd.copy())
     assert np.allclose(lam0 + Lam @ ctrl.v_pd, w_pd, rtol=1e-9, atol=1e-6)
     assert np.max(wc.margins(d, "L", w_pd)) >= 0 > np.min(wc.margins(d, "L", w_pd))  # v_PD violates
 
