@@ -1,5 +1,5 @@
 """Your own controller: the paper's contouring controller with its commanded output accelerations v
-clipped (a torque-friendly variant).  Used three ways: as an object in the loop, by name from a scenario
+clipped (a torque-friendly variant).  Used three ways: as a class in the loop, by name from a scenario
 (``controller.type: own_controller:ClippedContouring``, the module on the Python path), and stepped by hand.
 
     python examples/own_controller.py
@@ -22,17 +22,15 @@ class ClippedContouring(cw.ContouringController):
 
 if __name__ == "__main__":
     scn = cw.load("paper", duration=2.0)
-    # 1. an object: built on the scenario's plant, gait and s_d
-    sim = cw.simulation(scn)
-    mine = ClippedContouring(sim.plant, sim.ctrl.gait, scn.s_d, kp=scn.controller["kp"], kd=scn.controller["kd"])
-    res = cw.run(scn, controller=mine)
-    print(f"object:   {res.summary['controller']}, {res.summary['stop_reason']}, {res.summary['steps']} steps, "
+    # 1. a class: built on the run's plant, gait, s_d and gains, as the scenario's controller would be
+    res = cw.run(scn, controller=ClippedContouring)
+    print(f"class:    {res.summary['controller']}, {res.summary['stop_reason']}, {res.summary['steps']} steps, "
           f"max |u| {res.summary['torque_max']:.0f} N·m")
     # 2. by name, as a scenario file would say `controller: {type: own_controller:ClippedContouring}`
     res2 = cw.run(scn, controller__type="own_controller:ClippedContouring")
     print(f"by name:  {res2.summary['controller']}, {res2.summary['stop_reason']}, {res2.summary['steps']} steps")
     # 3. stepped by hand: physics and the controller only (no touchdown switch), 0.2 s
-    st = cw.Stepper(scn, controller=ClippedContouring(sim.plant, sim.ctrl.gait, scn.s_d))
+    st = cw.Stepper(scn, controller=ClippedContouring)
     while st.time < 0.2:
         u = st.step()
     print(f"by hand:  t = {st.time:.3f} s, y_h = {st.controller.diagnostics.y[1] * 1e3:.2f} mm, |u| <= "

@@ -76,9 +76,10 @@ def test_own_controller_by_object_and_by_name(tmp_path, monkeypatch, capsys):
     sim = cw.simulation(scn)
     obj = mine.Damped(sim.plant, sim.ctrl.gait, scn.s_d, kp=scn.controller["kp"], kd=scn.controller["kd"])
     by_obj = cw.run(scn, controller=obj)
+    by_class = cw.run(scn, controller=mine.Damped)
     by_name = cw.run(scn, controller__type="mine:Damped")
-    assert by_obj.summary["controller"] == by_name.summary["controller"] == "damped"
-    assert np.array_equal(by_obj.log["u"], by_name.log["u"])
+    assert by_obj.summary["controller"] == by_class.summary["controller"] == by_name.summary["controller"] == "damped"
+    assert np.array_equal(by_obj.log["u"], by_name.log["u"]) and np.array_equal(by_class.log["u"], by_name.log["u"])
     default = cw.run(scn)
     assert not np.allclose(default.log["u"], by_obj.log["u"])  # twice the damping: other torques
     # a class without the contact QP's keyword still runs with support: contact (the QP is the built-ins')

@@ -42,6 +42,6 @@ def test_own_s_d(tmp_path):
 
 
 def test_own_controller(tmp_path):
-    obj, by_name, by_hand = run_example("own_controller.py", tmp_path)
-    assert obj.startswith("object:   clipped, completed") and by_name.startswith("by name:  clipped, completed")
+    by_class, by_name, by_hand = run_example("own_controller.py", tmp_path)
+    assert by_class.startswith("class:    clipped, completed") and by_name.startswith("by name:  clipped, completed")
     assert by_hand.startswith("by hand:  t = 0.200 s")

@@ -6,7 +6,7 @@
     res = cw.run(scn)                                            # writes nothing unless out_dir is given
     res.summary["contour_error_max_last_5s"], res.log["y"][:, 1], res.figures("figs/")
 
-    sim = cw.simulation(scn, controller=MyController(...))       # the loop with your controller object
+    sim = cw.simulation(scn, controller=MyController)            # the loop with your controller (class or object)
     sim.run(probe=lambda sim, row: ...)                          # called after every physics step
 
     st = cw.Stepper(scn)                                         # MuJoCo's model and data, stepped by you
@@ -45,8 +45,9 @@ def load(source: str | Path | dict | Scenario | None = None, /, **overrides: Any
 def simulation(scenario: Scenario | str | dict | None = None, *, controller=None, duration: float | None = None):
     """The scenario's closed loop (contourwalk.sim.Simulation), ready to ``run()``.
 
-    ``controller``: your own controller object (a contourwalk.controllers.base.Controller) instead of the
-    scenario's; it gets the plant's MjData in ``compute(t, data)``.
+    ``controller``: your own controller class (a contourwalk.controllers.base.Controller, built on this run's
+    plant as ``cls(biped, gait, s_d, kp=, kd=)``) or object, instead of the scenario's; it gets the plant's
+    MjData in ``compute(t, data)``.
     """
     from .runner import build_simulation
 
@@ -90,7 +91,9 @@ class Stepper:
         self.model = self.plant.model
         self.data = mujoco.MjData(self.model)
         self.gait = load_gait_for(scn, self.plant)
-        self.controller = controller if controller is not None else make_controller(scn, self.plant, self.gait)[0]
+        if controller is None or isinstance(controller, type):
+            controller = make_controller(scn, self.plant, self.gait, controller)[0]
+        self.controller = controller
         self.data.qpos[:], self.data.qvel[:] = initial_state(scn, self.plant, self.gait)
         mujoco.mj_forward(self.model, self.data)
         sole = self.data.site_xpos[self.plant.sole["L"]]

@@ -55,12 +55,13 @@ def _accepts(cls, name: str) -> bool:
     return name in params or any(p.kind is p.VAR_KEYWORD for p in params.values())
 
 
-def make_controller(scn: Scenario, plant: Biped, gait: Gait):
-    """The scenario's controller, with its own model when the scenario asks for a mismatch."""
+def make_controller(scn: Scenario, plant: Biped, gait: Gait, cls: type | None = None):
+    """The scenario's controller (or one of class ``cls``), with its own model when the scenario asks for a
+    mismatch."""
     scale = scn.controller.get("model_mass_scale", 1.0)
     cbiped = plant if scale == 1.0 else Biped(plant.params.replace(mass_scale=plant.params.mass_scale * scale),
                                               support=plant.support)
-    cls = controller_class(scn.controller["type"], scn.source)
+    cls = cls or controller_class(scn.controller["type"], scn.source)
     kw = {}  # (the loop sets the condition check: Controller.set_condition_check)
     wc = scn.controller.get("wrench_constraint")
     if wc is not None and _accepts(cls, "wrench_constraint"):  # the contact QP (contourwalk.contact_qp)
@@ -230,7 +231,8 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
     """The plant, gait, controller and initial state of ``scn``, ready to ``run()``.
 
     ``duration`` overrides the scenario's (s_d is checked over the new length; ``scn`` is not changed).
-    ``controller``: a controller object of the caller's instead of the scenario's (it sees the plant).
+    ``controller``: a controller class (built like the scenario's: ``cls(biped, gait, s_d, kp=, kd=)``) or
+    an object of the caller's, instead of the scenario's.
     The controller is ``sim.ctrl``.  Raises ConfigError for what the files cannot give.
     """
     if duration is not None:
@@ -243,9 +245,9 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         scn.s_d.check(scn.duration, scn.source, "s_d")
     plant = Biped(scn.model, support=scn.support)
     gait = load_gait_for(scn, plant)
-    if controller is None:
-        ctrl, cbiped = make_controller(scn, plant, gait)
-    else:
+    if controller is None or isinstance(controller, type):  # the scenario's, or a class built as it would be
+        ctrl, cbiped = make_controller(scn, plant, gait, controller)
+    else:  # an object of the caller's
         ctrl, cbiped = controller, plant
     qpos0, qvel0 = initial_state(scn, plant, getattr(ctrl, "gait", gait))  # (a gait family: the first blend)
     opts = SimOptions(duration=scn.duration, support=scn.support, control_dt=scn.controller["control_dt"],
