@@ -672,44 +672,40 @@ def _choices(expected: str) -> str:
     return ", ".join(re.findall(r"'([^']*)'", expected)) or expected
 
 
+# pydantic's error types as our messages ({input} is the value given; the rest is pydantic's ctx)
+_MESSAGES = {
+    "unknown_key": "unknown key (expected one of: {expected})",
+    "missing": "missing (required)",
+    "finite_number": "expected a finite number, got {input!r}",
+    "greater_than_equal": "expected a number >= {ge:g}, got {input!r}",
+    "less_than_equal": "expected a number <= {le:g}, got {input!r}",
+    "less_than": "expected a number < {lt:g}, got {input!r}",
+    "string_type": "expected a string, got {input!r}",
+    "list_type": "expected a list, got {input!r}",
+    "too_short": "expected at least {min_length} items, got {actual_length}",
+    "too_long": "expected at most {max_length} items, got {actual_length}",
+}
+
+
 def _message(err: dict) -> str:
     t, v, ctx = err["type"], err.get("input"), err.get("ctx") or {}
     if t == "contourwalk":
         return ctx["message"]
-    if t == "unknown_key":
-        return f"unknown key (expected one of: {ctx['expected']})"
+    if t in _MESSAGES:
+        return _MESSAGES[t].format(input=v, **ctx)
     if t == "union_tag_invalid":
         return f"expected one of {_choices(ctx['expected_tags'])}, got {ctx['tag']!r}"
-    if t == "missing":
-        return "missing (required)"
-    if t.startswith("int") and isinstance(v, float):
-        return f"expected an integer, got {v!r}"
     if t.startswith(("float", "int")):
-        return f"expected a number, got {v!r}"
-    if t == "finite_number":
-        return f"expected a finite number, got {v!r}"
+        return f"expected an integer, got {v!r}" if t.startswith("int") and isinstance(v, float) else \
+            f"expected a number, got {v!r}"
     if t == "greater_than":
-        return f"expected a positive number, got {v!r}" if ctx["gt"] == 0 else f"expected a number > {ctx['gt']:g}, " \
-                                                                                f"got {v!r}"
-    if t == "greater_than_equal":
-        return f"expected a number >= {ctx['ge']:g}, got {v!r}"
-    if t == "less_than_equal":
-        return f"expected a number <= {ctx['le']:g}, got {v!r}"
-    if t == "less_than":
-        return f"expected a number < {ctx['lt']:g}, got {v!r}"
+        return f"expected a positive number, got {v!r}" if ctx["gt"] == 0 else \
+            f"expected a number > {ctx['gt']:g}, got {v!r}"
     if t == "literal_error":
         kind = "" if isinstance(v, str) else "a string, "
         return f"expected {kind}one of {_choices(ctx['expected'])}, got {v!r}"
-    if t == "string_type":
-        return f"expected a string, got {v!r}"
     if t in ("model_type", "dict_type", "model_attributes_type"):
         return f"expected a mapping, got {type(v).__name__}"
-    if t == "list_type":
-        return f"expected a list, got {v!r}"
-    if t == "too_short":
-        return f"expected at least {ctx['min_length']} items, got {ctx['actual_length']}"
-    if t == "too_long":
-        return f"expected at most {ctx['max_length']} items, got {ctx['actual_length']}"
     return err["msg"]
 
 
