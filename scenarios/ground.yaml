@@ -1,21 +1,22 @@
 # Walking on the ground alone (issue 10, docs/ground.md): no weld, no mocap body; MuJoCo's flat-foot
 # contacts are all that hold the stance foot.  A realistic foot (0.26 x 0.15 m, 0.4 kg; the ankle 5 cm
-# behind the sole's centre and 3 cm outside it), mu = 0.8, the gait `ground` (narrow steps of 0.12 m
+# behind the sole's centre and 3 cm outside it), mu = 0.8, the gait `ground` (narrow steps of 2-12 cm
 # with a lateral sway of the hip, made by `contourwalk gait optimize --config
 # controllers/gaits/optimize_ground.yaml`), and the contouring controller with the contact QP (the
-# feasible v nearest the PD law's, contourwalk.contact_qp).
+# feasible v nearest the PD law's, contourwalk.contact_qp).  The gait `ground` is a family of gaits
+# made for 0.07-0.4 m/s with the same step time (0.3 s), blended by speed once per step.
 #
 # What differs from the paper scenario, and why (numbers in docs/ground.md):
-# - s_d: the paper's form with the final speed 0.4 m/s and the time offset c = 9 s, so that s_d' rises
-#   from 0.37 to 0.40 m/s over the run; from rest (the paper's c = 0.5 s) the robot falls in the first
-#   1-3 s: a walking pattern in theta moves the centre of pressure between the feet with the sway's
-#   lateral acceleration, which scales with the speed squared.
-# - initial.phase: 0.0 (the paper: 0.1): with the paper's 2 cm errors the first step then lasts long
-#   enough for the QP-limited transient to settle before the first touchdown.
+# - s_d: the paper's form and shape from rest (A, d scaled to the final speed 0.4 m/s, the highest at
+#   which every bound holds; 0.5 and 0.6 m/s walk with more contour error and the QP active longer).
+# - initial.errors: none.  Starting from rest, even a quarter of the paper's errors (5 mm) makes the
+#   first, slow steps fall; scenarios/ground_errors.yaml starts from the paper's 2 cm errors at speed.
+# - initial.phase: 0.5 (the paper: 0.1): mid-step, where the sway holds the hip over the stance foot, so
+#   that the robot at rest stands on one foot.
 name: ground
 description: >
-  The contouring controller on a realistic foot on the ground alone: 15 s from the paper's initial
-  errors at 0.37-0.40 m/s, with a lateral sway of the hip that the straight line is tracked about.
+  The contouring controller on a realistic foot on the ground alone: 15 s along the paper's s_d(t)
+  from rest to 0.4 m/s, with a lateral sway of the hip that the straight line is tracked about.
 duration: 15.0
 support: contact
 gait: ground
@@ -34,17 +35,12 @@ s_d:
   type: paper
   A: 1.533333
   b: 0.3
-  c: 9.0
+  c: 0.5
   v: 0.4
   d: -1.466667
 initial:
-  phase: 0.0
-  errors:
-    position: 0.02
-    contour: 0.02
-    z_h: 0.005
-    theta_ph: 0.02
-    x_h2sw: 0.01
+  phase: 0.5
+  errors: {}
 video:
   fps: 30
   width: 640

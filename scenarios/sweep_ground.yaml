@@ -3,7 +3,7 @@
 # walks back to the line and to s_d(t).  The walking-pattern errors stay the paper's; 6 s per run.
 # Writes runs/sweeps/ground/{results.csv, summary.json, success.png}.
 name: ground
-base: ground
+base: ground_errors
 duration: 6.0
 sample: grid
 parameters:

@@ -24,7 +24,7 @@ GROUND_OPT = GAIT_DIR / "optimize_ground.yaml"
 def ground():
     """(plant, gait, optimizer settings) of the shipped ground gait, on the contact model."""
     cfg = OptimizerConfig.load(GROUND_OPT)
-    return cfg.biped(), Gait.load(GAIT_DIR / "ground.yaml"), cfg
+    return cfg.biped(), Gait.load(GAIT_DIR / "ground_0.40.yaml"), cfg
 
 
 def controller_at(plant, gait, errors, speed=0.4):
@@ -90,19 +90,22 @@ def test_the_ground_gait_holds_its_constraints(ground):
     assert gait.support == "contact" and gait.has_sway and gait.speed == pytest.approx(0.4)
 
 
-def test_a_family_blend_is_linear_and_keeps_A1(ground):
-    """GaitFamily.at interpolates members linearly in speed; A1 is linear in the coefficients, so a
-    blend of two A1-exact members is A1-exact."""
-    plant, g, cfg = ground
-    slow = Gait(g.a.copy(), g.theta0, g.theta_end, sway=g.sway.copy(), speed=0.3, support="contact")
-    slow.sway[2:-2] *= 1.5  # more sway mid-step; the ends (which A1 ties to y_h2sw) as the member's
-    assert np.max(np.abs(Evaluator(cfg, plant).impact(slow)["A1"][:9])) <= 1e-8
-    fam = GaitFamily([g, slow])
-    assert np.array_equal(fam.at(0.3).sway, slow.sway) and np.array_equal(fam.at(0.5).a, g.a)
-    mid = fam.at(0.35)
-    assert np.allclose(mid.sway, 0.5 * (g.sway + slow.sway))
-    a1 = Evaluator(cfg, plant).impact(mid)["A1"]
-    assert np.max(np.abs(a1[:9])) <= 1e-8
+def test_the_shipped_family_blends_linearly_and_keeps_A1(ground):
+    """The family `ground`: members made for 0.07-0.4 m/s with one step time; GaitFamily.at gives a
+    member at its speed and interpolates linearly in speed between; A1 is linear in the coefficients
+    and the phase ends, so a blend of two A1-exact members is A1-exact (A2/A3 are not: reported)."""
+    plant, _, cfg = ground
+    fam = GaitFamily.load(GAIT_DIR / "ground.yaml", expect_hash=plant.hash())
+    speeds = fam.speeds
+    assert speeds[0] <= 0.07 and speeds[-1] >= 0.4 and len(speeds) >= 4
+    times = [g.step_length / g.speed for g in fam.members]
+    assert max(times) / min(times) < 1.5  # the step time kept (the slowest step: step_min)
+    ev = Evaluator(cfg, plant)
+    for a, b in zip(fam.members[:-1], fam.members[1:]):
+        assert np.array_equal(fam.at(a.speed).a, a.a)
+        mid = fam.at(0.5 * (a.speed + b.speed))
+        assert np.allclose(mid.sway, 0.5 * (a.sway + b.sway)) and np.isclose(mid.theta_end, 0.5 * (a.theta_end + b.theta_end))
+        assert np.max(np.abs(ev.impact(mid)["A1"][:9])) <= 1e-8
 
 
 @pytest.fixture(scope="module")

@@ -1,5 +1,6 @@
 # Settings of `contourwalk gait optimize` for walking on the ground alone (support: contact, docs/ground.md):
 #   contourwalk gait optimize --config controllers/gaits/optimize_ground.yaml --out controllers/gaits/ground.yaml
+# (a gait family: ground.yaml lists the members ground_<speed>.yaml, one per speed, blended by speed)
 # A realistic foot (0.26 x 0.15 m, 0.4 kg, the ankle 5 cm behind the sole's centre and 3 cm outside it),
 # narrow steps (the landing foot 0.11 m from the line, 1 cm between the soles' edges) and a lateral
 # sway sigma(theta) of the hip; the ground wrench the model needs keeps its centre of pressure 1 cm
@@ -18,6 +19,11 @@ nominal_speed: 0.4
 speeds: [0.37, 0.43]
 accelerations: [0.0, 0.05]
 continuation: [0.3]
+# the family (controllers/gaits/ground.yaml lists the members ground_<speed>.yaml): the 0.4 m/s gait above,
+# then members for lower speeds with the step time kept (step length 0.3 s x speed, at least 2 cm)
+family: [0.3, 0.2, 0.13, 0.07]
+step_time: 0.3
+step_min: 0.02
 bounds:
   theta_end: [0.03, 0.13]
   theta0: [-0.2, -0.05]

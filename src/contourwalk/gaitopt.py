@@ -46,6 +46,7 @@ import scipy.linalg as sla
 from scipy.optimize import minimize
 
 from . import foot
+from .atomic import atomic_write
 from .coords import inverse_map, qpos_from_paper
 from .errors import ConfigError
 from .gait import GAIT_DIR, MIRROR_ROW, Gait, resolve_gait_path
@@ -97,6 +98,9 @@ class OptimizerConfig:
     feet_gap_min: float = _F.feet_gap_min
     lift_tol: float = _F.lift_tol
     continuation: tuple[float, ...] = tuple(_F.continuation)
+    family: tuple[float, ...] = tuple(_F.family)
+    step_time: float = _F.step_time
+    step_min: float = _F.step_min
     # bounds of the decision variables
     theta_end: tuple[float, float] = tuple(_F.bounds.theta_end)
     theta0: tuple[float, float] = tuple(_F.bounds.theta0)
@@ -140,7 +144,8 @@ class OptimizerConfig:
                     "accelerations": tuple(f.accelerations), "support": f.support, "sway": f.sway,
                     "y_land": f.y_land, "sway_max": f.sway_max, "sway_end": tuple(f.sway_end),
                     "sway_smoothness": f.sway_smoothness, "feet_gap_min": f.feet_gap_min, "lift_tol": f.lift_tol,
-                    "continuation": tuple(f.continuation)}
+                    "continuation": tuple(f.continuation), "family": tuple(f.family),
+                    "step_time": f.step_time, "step_min": f.step_min}
         kw.update({k: tuple(v) for k, v in f.bounds.model_dump().items()})
         kw.update(f.constraints.model_dump())
         kw.update({f"init_{k}": v for k, v in f.initial.model_dump().items()})
@@ -938,6 +943,56 @@ def optimize(cfg: OptimizerConfig, progress=print, x0: np.ndarray | None = None)
 # ----------------------------------------------------------------------------------- command line
 
 
+def member_config(cfg: OptimizerConfig, speed: float, length_ref: float) -> OptimizerConfig:
+    """A gait family member's settings: at ``speed`` (m/s) with the step length L = max(step_time speed,
+    step_min), theta* in [0.2, 0.9] L and theta_0 in [-0.8, -0.1] L (started at 0.583 L, -0.417 L), the
+    touchdown slope's bounds scaled by length_ref / L (the same downward speed of the sole), the rows
+    bounded per m of phase (A3, the old stance foot's lift) allowed max(1, length_ref / L) times more,
+    the contact constraints over 0.75 .. 1.25 of its speed.  With the step time kept, the sway's lateral
+    acceleration sigma'' θ̇² keeps its size at every speed: that is what lets it start from rest."""
+    L = max(cfg.step_time * speed, cfg.step_min)
+    k = length_ref / L
+    return dataclasses.replace(
+        cfg, family=(), continuation=(), name=f"{cfg.name}_{speed:.2f}", nominal_speed=speed,
+        speeds=(0.75 * speed, 1.25 * speed), step_length=(0.97 * L, 1.03 * L),
+        theta_end=(0.2 * L, 0.9 * L), theta0=(-0.8 * L, -0.1 * L), init_theta_end=0.583 * L, init_theta0=-0.417 * L,
+        touchdown_slope=(cfg.touchdown_slope[0] * k, cfg.touchdown_slope[1] * k),
+        init_touchdown_slope=cfg.init_touchdown_slope * k,
+        bounded_max=cfg.bounded_max * max(1.0, k), lift_tol=cfg.lift_tol * max(1.0, k))
+
+
+def scaled_start(x: np.ndarray, cfg: OptimizerConfig, f: float) -> np.ndarray:
+    """The decision vector x of a gait stretched by f along the phase: the phase values and x_h2sw's
+    interior coefficients times f, the slopes d/dtheta (touchdown, hip, sway) divided by f."""
+    n = cfg.order - 3
+    x = np.array(x, dtype=float)
+    x[[0, 1]] *= f
+    x[[3, 4]] /= f
+    x[5:5 + n] *= f
+    if cfg.sway:
+        x[5 + 4 * n + 1] /= f
+    return x
+
+
+def optimize_family(cfg: OptimizerConfig, progress=print) -> list[OptimizationResult]:
+    """A gait family: the gait at ``nominal_speed`` (after the continuation), then one member per speed of
+    ``cfg.family``, each started from the last one stretched to its step length (:func:`member_config`)."""
+    first = optimize(dataclasses.replace(cfg, family=()), progress)
+    first.gait.speed = cfg.nominal_speed
+    results, x, L_prev = [first], first.x, first.gait.step_length
+    L_ref = cfg.step_length[0]
+    for v in cfg.family:
+        if progress:
+            progress(f"gait optimize: family member at {v} m/s")
+        mc = member_config(cfg, v, L_ref)
+        L = 0.5 * (mc.step_length[0] + mc.step_length[1])
+        res = optimize(mc, progress, scaled_start(x, mc, L / L_prev))
+        res.gait.speed = v
+        results.append(res)
+        x, L_prev = res.x, res.gait.step_length
+    return results
+
+
 def optimize_main(argv=None) -> int:
     """``contourwalk gait optimize [--out FILE] [--config FILE]``: 0 when the result passes the check."""
     from .cli import parse_args
@@ -956,13 +1011,28 @@ def optimize_command(a) -> int:
     """The command on parsed options (contourwalk.cli)."""
     cfg = OptimizerConfig.load(a.config)
     out = Path(a.out) if a.out else DEFAULT_OUT
-    res = optimize(cfg, progress=None if a.quiet else print)
-    res.gait.save(out)
-    bad = [r for r in res.residuals if not r.ok]
-    print(format_table(res.residuals))
-    print(f"wrote {out}")
+    if cfg.family:  # members <out stem>_<speed>.yaml beside the family file ``out``
+        results = optimize_family(cfg, progress=None if a.quiet else print)
+        names = []
+        for r in results:
+            path = out.with_name(f"{out.stem}_{r.gait.speed:.2f}{out.suffix}")
+            r.gait.save(path)
+            names.append(path.name)
+        atomic_write(out, "# contourwalk gait family (docs/ground.md): members made by `contourwalk gait optimize`\n"
+                        f"name: {cfg.name}\nmembers: [{', '.join(sorted(names))}]\n")
+        bad = [(r.gait.speed, x.name) for r in results for x in r.residuals if not x.ok]
+        for r in results:
+            print(f"member {r.gait.speed:.2f} m/s: {r.message}; worst violation {r.max_violation:.3g}")
+        print(f"wrote {out} and {len(names)} members")
+    else:
+        res = optimize(cfg, progress=None if a.quiet else print)
+        res.gait.save(out)
+        bad = [(None, r.name) for r in res.residuals if not r.ok]
+        print(format_table(res.residuals))
+        print(f"wrote {out}")
     if bad:
-        print(f"gait optimize: violated: {', '.join(r.name for r in bad)}", file=sys.stderr)
+        print("gait optimize: violated: " + ", ".join(n if v is None else f"{n} ({v:.2f} m/s)" for v, n in bad),
+              file=sys.stderr)
         return 1
     return 0
 

@@ -576,6 +576,13 @@ class OptimizerFile(Section):
                                                   "passes (a constraint above -1)")
     lift_tol: float = Field(0.0, ge=0, description="m/s per m/s: how fast an old-stance sole corner may move down "
                                                    "at the impact")
+    family: list[Annotated[float, Field(gt=0)]] = Field(
+        default_factory=list, description="m/s: make a gait family instead of one gait: one member per speed, "
+                                          "each from the last (the first from nominal_speed's result), with the "
+                                          "step length step_time x speed (at least step_min) and the bounds "
+                                          "scaled with it (docs/ground.md)")
+    step_time: float = Field(0.3, gt=0, description="s: a family member's step length / its speed")
+    step_min: float = Field(0.02, gt=0, description="m: the shortest step of a family member")
     continuation: list[Annotated[float, Field(gt=0)]] = Field(
         default_factory=list, description="m/s: nominal speeds to optimize at first, each from the last result, "
                                           "before the final nominal_speed (a continuation from the initial guess)")
