@@ -266,7 +266,7 @@ def test_the_optimizer_model_is_the_library(name):
     impact map (used to eliminate A2/A3) predicts the rates of impact.rigid_impact."""
     cfg = OptimizerConfig.load(GAIT_DIR / ("optimize.yaml" if name == "default" else "optimize_ground.yaml"))
     b = cfg.biped()
-    g = Gait.load(GAIT_DIR / f"{name}.yaml")
+    g = Gait.load(GAIT_DIR / ("default.yaml" if name == "default" else "ground_0.40.yaml"))
     ev = gaitopt.Evaluator(cfg, b)
     man = ManifoldEvaluator(b, g)
     thd, thdd = 0.4, 0.03
