@@ -140,3 +140,16 @@ def test_a_short_ground_run_keeps_the_feet_put(ground_run):
     assert s["cop_margin_min_settled"] >= 0.0
     assert s["friction_ratio_max"] <= 0.8
     assert (out / "footprints.png").stat().st_size > 20_000
+
+
+def test_a_friction_the_qp_cannot_bound_is_refused(tmp_path, capsys):
+    """mu - mu_margin <= 0 leaves the QP no friction cone: a one-line error naming the key, exit 2."""
+    from contourwalk.cli import main
+
+    path = tmp_path / "slippery.yaml"
+    path.write_text("name: slippery\nsupport: contact\ngait: ground\ngait_model_check: warn\n"
+                    "model: {foot_length: 0.26, foot_width: 0.15, foot_inset: 0.03, foot_forward: 0.05, "
+                    "foot_mass: 0.4, friction: 0.2}\n")
+    rc = main(["run", "--config", str(path), "--out", str(tmp_path / "o"), "--no-video", "--duration", "0.01"])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2 and err.startswith(f"contourwalk: {path}: controller.wrench_constraint.mu_margin: expected less")

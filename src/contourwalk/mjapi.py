@@ -103,10 +103,18 @@ def _find_layout() -> np.ndarray:
     hits = [k for k in range(-ncon % 8, len(window) - 8, 8) if int.from_bytes(window[k:k + 8], "little") == base]
     if not hits:
         raise BindingError("d->contact not found")
-    layout = np.array([ncon, ncon + hits[-1], c.frame.ctypes.data - base, c.pos.ctypes.data - base,
-                       c.geom.ctypes.data - base, c.pos.strides[0]], dtype=np.int64)
-    check_layout(layout)
-    return layout
+    # more than one pointer in mjData may hold the contact array's address (the arena starts there):
+    # the one that is d->contact is the one that follows the contacts of other states too
+    error = None
+    for k in reversed(hits):
+        layout = np.array([ncon, ncon + k, c.frame.ctypes.data - base, c.pos.ctypes.data - base,
+                           c.geom.ctypes.data - base, c.pos.strides[0]], dtype=np.int64)
+        try:
+            check_layout(layout)
+            return layout
+        except BindingError as exc:
+            error = exc
+    raise error
 
 
 def check_layout(layout: np.ndarray) -> None:
