@@ -3,6 +3,7 @@ measured centre of pressure inside it, the hip's path and the desired contour (t
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 import mujoco
@@ -48,7 +49,7 @@ def settled_motion(plant: Biped, log: dict, settle: float = 0.02) -> dict:
     q, stance, t = log["q"], log["stance"], log["time"]
     bounds = list(step_starts(stance)) + [len(t)]
     rot, slip = 0.0, 0.0
-    for a, e in zip(bounds[:-1], bounds[1:]):
+    for a, e in itertools.pairwise(bounds):
         side = SIDES[int(stance[a])]
         i0 = int(np.searchsorted(t, t[a] + settle))
         if i0 >= e:
