@@ -47,7 +47,7 @@ def checks(plant: Biped, o: FaultOptions) -> tuple:
             np.array([int(w) for w in FAULT_WARNINGS], dtype=np.int64), caps, m.geom_size[caps, 1].copy())
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def fault(dat, checks):
     """(code, index) of the first fault in the state of ``dat`` (kernel.OK: none): non-finite state,
     a speed beyond max_speed, a MuJoCo warning, the pelvis below fall_height, the trunk tilted beyond

@@ -20,7 +20,6 @@ from .faults import fault
 from .guard import sole_zdot, touchdown
 from .kernel import END, FAULT, LOG_STATE, OK, RUNNING, SINGULAR, SOLE, TOUCHDOWN
 from .mjapi import (
-    LAYOUT,
     contact_base,
     contact_count,
     contact_record,
@@ -70,12 +69,12 @@ class Loop(NamedTuple):
 
 
 # ---------------------------------------------------------------------- contacts
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def foot_contacts(dat, rb, stance, wrench):
     """The ground contacts' wrench on the stance foot [F (N); τ (N·m) about its sole point], world
     axes, into ``wrench``; returns the swing foot's total normal contact force (N)."""
-    base = contact_base(dat.d, LAYOUT, dat.scratch)
-    ncon = contact_count(dat.d, LAYOUT, dat.scratch)
+    base = contact_base(dat.d, dat.layout, dat.scratch)
+    ncon = contact_count(dat.d, dat.layout, dat.scratch)
     g_st, g_sw = rb.geoms[stance], rb.geoms[1 - stance]
     sole = dat.site_xpos[rb.sites[SOLE[stance]]]
     for k in range(6):
@@ -83,12 +82,12 @@ def foot_contacts(dat, rb, stance, wrench):
     normal = 0.0
     f = np.zeros(6)
     for i in range(ncon):
-        rec = contact_record(base, i, LAYOUT, dat.scratch)
-        g = rec.view(np.int32)[LAYOUT[4] // 4:LAYOUT[4] // 4 + 2]
+        rec = contact_record(base, i, dat.layout, dat.scratch)
+        g = rec.view(np.int32)[dat.layout[4] // 4:dat.layout[4] // 4 + 2]
         if g[0] != g_st and g[1] != g_st and g[0] != g_sw and g[1] != g_sw:
             continue
-        frame = rec[LAYOUT[2] // 8:LAYOUT[2] // 8 + 9]  # rows: normal, t1, t2 (world)
-        pos = rec[LAYOUT[3] // 8:LAYOUT[3] // 8 + 3]
+        frame = rec[dat.layout[2] // 8:dat.layout[2] // 8 + 9]  # rows: normal, t1, t2 (world)
+        pos = rec[dat.layout[3] // 8:dat.layout[3] // 8 + 3]
         on_stance = g[0] == g_st or g[1] == g_st
         s = 1.0 if g[1] == g_st or g[1] == g_sw else -1.0  # the force acts on geom2, its opposite on geom1
         mj_contactForce(dat.m, dat.d, i, f.ctypes.data)  # [normal, t1, t2; torques], contact frame

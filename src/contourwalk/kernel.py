@@ -60,13 +60,14 @@ class Data(NamedTuple):
     geom_xmat: np.ndarray
     warnings: np.ndarray  # d.warning[:].number
     scratch: np.ndarray  # for reading contacts
+    layout: np.ndarray  # mjapi.LAYOUT (as an argument: a global array would compile the readers twice)
 
 
 def bind(model: mujoco.MjModel, data: mujoco.MjData) -> Data:
     return Data(model._address, data._address, data.qpos, data.qvel, data.qacc, data.ctrl, data.qfrc_bias,
                 data.xpos, data.xquat, data.xmat, data.site_xpos, data.cvel, data.subtree_com, data.cfrc_ext,
                 data.xfrc_applied, data.geom_xpos, data.geom_xmat, data.warning.number,
-                np.zeros(LAYOUT[5] // 8 + 2))
+                np.zeros(LAYOUT[5] // 8 + 2), LAYOUT.copy())
 
 
 class Robot(NamedTuple):
@@ -470,7 +471,7 @@ def solve_for(dat, rb, wk):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def control(dat, rb, pat, cmd, s_d, wk):
     """The contouring controller: outputs (eq. 11), the PD law (eq. 13), the stance solve (eq. 12);
     the torques in wk.u.  False where [J_st; J_y] is singular."""
