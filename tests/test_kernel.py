@@ -194,15 +194,14 @@ def test_the_kernel_runs_as_python_with_numba_disabled(tmp_path):
         "sim = build_simulation(scenario_from_dict(json.loads(data), 'j.yaml')).run()\n"
         "np.save(sys.argv[1], sim.log.state[:sim.log.n])\n"
         "import numba; print(numba.config.DISABLE_JIT, sim.stop_reason)\n")
-    out = {}
-    for jit in ("0", "1"):
-        env = {**os.environ, "NUMBA_DISABLE_JIT": jit}
-        path = tmp_path / f"state{jit}.npy"
-        res = subprocess.run([sys.executable, "-c", script, str(path)], env=env, capture_output=True, text=True,
-                             timeout=600, check=False)
-        assert res.returncode == 0, res.stderr
-        assert res.stdout.split() == [jit, "completed"]
-        out[jit] = np.load(path)
+    env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
+    path = tmp_path / "state.npy"
+    res = subprocess.run([sys.executable, "-c", script, str(path)], env=env, capture_output=True, text=True,
+                         timeout=600, check=False)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.split() == ["1", "completed"]
+    sim = build_simulation(scenario_from_dict(paper_data(duration=0.05), "j.yaml")).run()  # compiled, here
+    out = {"0": sim.log.state[:sim.log.n], "1": np.load(path)}
     assert out["0"].shape == out["1"].shape == (50, out["0"].shape[1])
     scale = np.maximum(np.abs(out["1"]).max(axis=0), 1.0)  # (compiled and interpreted arithmetic round apart)
     assert np.all(np.abs(out["0"] - out["1"]).max(axis=0) <= 1e-9 * scale)
