@@ -122,8 +122,8 @@ class ContouringController(Controller):
         self._new_step(stance, x_st, y_st, t)  # (the first step keeps the initial gait)
 
     def set_stance(self, stance: str, x_st: float, y_st: float, t: float) -> None:
-        """A new step: with a gait family, the blend for the hip speed the step will have (ṡ_d at
-        the step's planned middle, from the current speed and the gait's step length)."""
+        """A new step: with a gait family, the blend for the hip speed at the step's coming touchdown
+        (ṡ_d when s_d has advanced one step length of the last gait)."""
         self._new_step(stance, x_st, y_st, t)
         if self.family is not None:
             self.set_gait(self.family.at(self.touchdown_speed(t, self.gait.step_length)))

@@ -1,14 +1,13 @@
 # Walking on the ground alone (issue 10, docs/ground.md): no weld, no mocap body; MuJoCo's flat-foot
 # contacts are all that hold the stance foot.  A realistic foot (0.26 x 0.15 m, 0.4 kg; the ankle 5 cm
-# behind the sole's centre and 3 cm outside it), mu = 0.8, the gait `ground` (narrow steps of 2-12 cm
+# behind the sole's centre and 3 cm outside it), mu = 0.8, the gait `ground` (narrow steps of 2-18 cm
 # with a lateral sway of the hip, made by `contourwalk gait optimize --config
 # controllers/gaits/optimize_ground.yaml`), and the contouring controller with the contact QP (the
 # feasible v nearest the PD law's, contourwalk.contact_qp).  The gait `ground` is a family of gaits
-# made for 0.07-0.4 m/s with the same step time (0.3 s), blended by speed once per step.
+# made for 0.07-0.6 m/s with the same step time (0.3 s), blended by speed once per step.
 #
 # What differs from the paper scenario, and why (numbers in docs/ground.md):
-# - s_d: the paper's form and shape from rest (A, d scaled to the final speed 0.4 m/s, the highest at
-#   which every bound holds; 0.5 and 0.6 m/s walk with more contour error and the QP active longer).
+# - s_d: the paper's own, from rest to 0.6 m/s.
 # - initial.errors: none.  Starting from rest, even a quarter of the paper's errors (5 mm) makes the
 #   first, slow steps fall; scenarios/ground_errors.yaml starts from the paper's 2 cm errors at speed.
 # - initial.phase: 0.5 (the paper: 0.1): mid-step, where the sway holds the hip over the stance foot, so
@@ -16,7 +15,7 @@
 name: ground
 description: >
   The contouring controller on a realistic foot on the ground alone: 15 s along the paper's s_d(t)
-  from rest to 0.4 m/s, with a lateral sway of the hip that the straight line is tracked about.
+  from rest to 0.6 m/s, with a lateral sway of the hip that the straight line is tracked about.
 duration: 15.0
 support: contact
 gait: ground
@@ -32,12 +31,7 @@ controller:
   kd: 58.0
   wrench_constraint: {cop_margin: 0.01, mu_margin: 0.2, normal_min: 0.2, torsion: 0.05}
 s_d:
-  type: paper
-  A: 1.533333
-  b: 0.3
-  c: 0.5
-  v: 0.4
-  d: -1.466667
+  type: paper          # the paper's s_d(t) = 2.3 exp(-0.3 (t + 0.5)) + 0.6 t - 2.2: from rest to 0.6 m/s
 initial:
   phase: 0.5
   errors: {}

@@ -1,3 +1,3 @@
 # contourwalk gait family (docs/ground.md): members made by `contourwalk gait optimize`
 name: ground
-members: [ground_0.07.yaml, ground_0.13.yaml, ground_0.20.yaml, ground_0.30.yaml, ground_0.40.yaml]
+members: [ground_0.07.yaml, ground_0.13.yaml, ground_0.20.yaml, ground_0.30.yaml, ground_0.40.yaml, ground_0.50.yaml, ground_0.60.yaml]

@@ -20,8 +20,10 @@ speeds: [0.37, 0.43]
 accelerations: [0.0, 0.05]
 continuation: [0.3]
 # the family (controllers/gaits/ground.yaml lists the members ground_<speed>.yaml): the 0.4 m/s gait above,
-# then members for lower speeds with the step time kept (step length 0.3 s x speed, at least 2 cm)
-family: [0.3, 0.2, 0.13, 0.07]
+# then members for other speeds with the step time kept (step length 0.3 s x speed, at least 2 cm), each
+# from the member nearest in speed.  The 0.5 and 0.6 m/s members end 0.8 and 0.6 mm short of the CoP bound
+# on gait check's finer phase grid (docs/ground.md), so this command exits 1 naming them.
+family: [0.5, 0.6, 0.3, 0.2, 0.13, 0.07]
 step_time: 0.3
 step_min: 0.02
 bounds:

@@ -976,20 +976,21 @@ def scaled_start(x: np.ndarray, cfg: OptimizerConfig, f: float) -> np.ndarray:
 
 def optimize_family(cfg: OptimizerConfig, progress=print) -> list[OptimizationResult]:
     """A gait family: the gait at ``nominal_speed`` (after the continuation), then one member per speed of
-    ``cfg.family``, each started from the last one stretched to its step length (:func:`member_config`)."""
+    ``cfg.family`` in that order, each started from the member made so far nearest in speed, stretched
+    to its step length (:func:`member_config`)."""
     first = optimize(dataclasses.replace(cfg, family=()), progress)
     first.gait.speed = cfg.nominal_speed
-    results, x, L_prev = [first], first.x, first.gait.step_length
+    results = [first]
     L_ref = cfg.step_length[0]
     for v in cfg.family:
         if progress:
             progress(f"gait optimize: family member at {v} m/s")
+        near = min(results, key=lambda r: abs(r.gait.speed - v))
         mc = member_config(cfg, v, L_ref)
         L = 0.5 * (mc.step_length[0] + mc.step_length[1])
-        res = optimize(mc, progress, scaled_start(x, mc, L / L_prev))
+        res = optimize(mc, progress, scaled_start(near.x, mc, L / near.gait.step_length))
         res.gait.speed = v
         results.append(res)
-        x, L_prev = res.x, res.gait.step_length
     return results
 
 
