@@ -7,7 +7,7 @@ Wall-clock times on this shared 2-core machine vary by up to 2 x between runs (b
 change of a few per cent cannot be seen in them.  Executed instructions are deterministic.  Three
 child processes run under ``valgrind --tool=callgrind`` (needs valgrind: ``apt-get install valgrind``):
 
-  (a) build the paper scenario's simulation only;
+  (a) build the paper scenario's simulation only (and run a 2-step one: the compiled kernel loaded);
   (b) the same, then the closed loop for ``--duration`` s (``Simulation.run``: physics, controller,
       logging, the log's derived columns);
   (c) the same as (b), then the recorded inputs replayed open loop through ``mj_step``
@@ -16,6 +16,9 @@ child processes run under ``valgrind --tool=callgrind`` (needs valgrind: ``apt-g
 Per step: closed loop = (b - a) / n, physics alone = (c - b) / n.  Instructions are not time: MuJoCo's
 tight loops retire more instructions per cycle than the interpreter, so the time ratio of bench_loop.py
 is higher than the instruction ratio.  Each child takes ~1 min under valgrind; two run at once.
+The compiled kernel is compiled first, outside valgrind, for a generic x86-64 CPU with fixed features
+(valgrind reports a CPU of its own, for which Numba's cache would not match and the children would
+compile inside valgrind): the counts are of that code.
 """
 
 from __future__ import annotations
@@ -39,8 +42,9 @@ def child(stage: str, duration: float) -> None:
     import bench_loop as bl
 
     data, _ = bl.paper_scenario_data()
+    bl.build_simulation(bl.make_scenario(data, 0.002, None)).run()  # the compiled kernel, from the cache
     scn = bl.make_scenario(data, duration, None)
-    if stage == "build":
+    if stage in ("build", "warm"):
         bl.build_simulation(scn)
         return
     sim, d0, events, _ = bl.closed_loop(scn)
@@ -50,13 +54,18 @@ def child(stage: str, duration: float) -> None:
     print(json.dumps({"steps": n, "stop_reason": sim.stop_reason}))
 
 
+def child_env(tmp: Path) -> dict:
+    """Deterministic counts: no hash randomization, no BLAS worker threads (their spin-waiting adds a
+    varying number of instructions); the compiled kernel for one fixed CPU, in its own cache."""
+    return dict(os.environ, PYTHONHASHSEED="0", OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1",
+                NUMBA_CPU_NAME="generic", NUMBA_CPU_FEATURES="+sse2,+cx16", NUMBA_CACHE_DIR=str(tmp / "numba"))
+
+
 def measure(stage: str, duration: float, tmp: Path) -> dict:
     log, out = tmp / f"{stage}.log", tmp / f"{stage}.out"
     cmd = ["valgrind", "--tool=callgrind", f"--log-file={log}", f"--callgrind-out-file={out}",
            sys.executable, str(Path(__file__).resolve()), "--child", stage, "--duration", str(duration)]
-    # deterministic counts: no hash randomization, and no BLAS worker threads (their spin-waiting
-    # adds a varying number of instructions)
-    env = dict(os.environ, PYTHONHASHSEED="0", OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
+    env = child_env(tmp)
     proc = subprocess.run(cmd, check=False, capture_output=True, text=True, env=env)
     text = log.read_text() if log.exists() else ""
     m = re.search(r"Collected\s*:\s*([\d,]+)", text)
@@ -73,7 +82,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=1.0, help="simulated s (default: %(default)s)")
     ap.add_argument("--json", help="also write the results to this file")
-    ap.add_argument("--child", choices=("build", "closed", "replay"), help=argparse.SUPPRESS)
+    ap.add_argument("--child", choices=("warm", "build", "closed", "replay"), help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     if a.child:
         child(a.child, a.duration)
@@ -82,6 +91,8 @@ def main(argv=None) -> int:
         print("bench_instructions: valgrind is not installed (apt-get install valgrind)", file=sys.stderr)
         return 2
     with tempfile.TemporaryDirectory() as tmp, ThreadPoolExecutor(2) as pool:
+        subprocess.run([sys.executable, str(Path(__file__).resolve()), "--child", "warm"], check=True,
+                       env=child_env(Path(tmp)))  # compile the kernel once, outside valgrind
         jobs = {s: pool.submit(measure, s, a.duration, Path(tmp)) for s in ("build", "closed", "replay")}
         r = {s: j.result() for s, j in jobs.items()}
     n = r["closed"]["steps"]
