@@ -170,7 +170,8 @@ def report_lines(s: dict, out_dir, files, video) -> list[str]:
         rate = s.get("output_decay_rate")
         pole = s.get("designed_pole")
         designed = f" (designed {-pole:.3g})" if pole is not None else " (designed: n/a, gains not one double pole)"
-        lines.append(f"  last {w:g} s: |y_h| <= {_fmt(s['contour_error_max_last_5s'], 1e3, ' mm')}, "
+        contour = "|y_h - sigma|" if s.get("gait_sway") else "|y_h|"  # (a swaying gait's contour error)
+        lines.append(f"  last {w:g} s: {contour} <= {_fmt(s['contour_error_max_last_5s'], 1e3, ' mm')}, "
                      f"|x_h - s_d| <= {_fmt(s['position_error_max_last_5s'], 1e3, ' mm')}; "
                      f"decay rate {_fmt(rate, 1.0, ' 1/s', '.1f')}{designed}")
     names = ", ".join(Path(f).name for f in files)
@@ -280,6 +281,7 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     gait = getattr(ctrl, "gait", None)
     summary["source"] = str(Path(scn.source).resolve()) if scn.source else None  # the scenario file
     summary["gait"] = getattr(gait, "name", None)
+    summary["gait_sway"] = bool(getattr(gait, "has_sway", False))  # contour_error_* is of y_h - sigma(theta)
     if scn.support == "contact" and len(arrays["time"]) > 1:  # the stance foot once it lies flat
         from .footprints import settled_motion
 
