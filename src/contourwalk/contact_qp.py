@@ -45,7 +45,7 @@ class WrenchConstraint:
     biped: Biped
     cop_margin: float = 0.01
     mu: float = 0.6
-    torsion: float = 0.015
+    torsion: float = 0.05
     normal_min: float = 20.0
     weights: tuple[float, ...] = DEFAULT_WEIGHTS
     slack_weight: float = 1e8

@@ -14,55 +14,57 @@ from .analysis import step_starts
 from .model import SIDES, Biped
 
 
-def stance_geometry(plant: Biped, log: dict) -> dict:
-    """Per step: the stance sole's outline in the world (at the step's first row, (4, 2) m), and per
-    row the measured CoP in the world ((n, 2) m, NaN where the foot carries less than 2 % of the weight)."""
+def stance_poses(plant: Biped, log: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The stance foot at every row of the log, from its q: the sole site (n, 3), the foot body's
+    origin (n, 3) and its rotation (n, 3, 3), world axes."""
     m, d = plant.model, mujoco.MjData(plant.model)
-    q, stance, W = log["q"], log["stance"], log["contact_wrench"]
+    q, stance = log["q"], log["stance"]
     n = len(q)
-    cop = np.full((n, 2), np.nan)
-    fmin = 0.02 * plant.total_mass * plant.params.gravity
-    half, outlines = foot.half_size(plant.params), []
-    starts = step_starts(stance)
+    sole, origin, R = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3, 3))
     for i in range(n):
         side = SIDES[int(stance[i])]
         d.qpos[:] = q[i]
         mujoco.mj_kinematics(m, d)
-        R = d.xmat[plant.foot[side]].reshape(3, 3)
-        p = d.site_xpos[plant.sole[side]]
-        Fl, Tl = R.T @ W[i, :3], R.T @ W[i, 3:]
-        if Fl[2] > fmin:
-            c = foot.cop_from_wrench(Fl, Tl)
-            cop[i] = (p + R @ np.r_[c, 0.0])[:2]
-        if i in starts:
-            c0 = foot.sole_center(plant.params, side)
-            corners = [c0 + half * np.array(s) for s in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
-            outlines.append(np.array([(p + R @ np.r_[cc, 0.0])[:2] for cc in corners]))
-    return {"outlines": outlines, "cop": cop, "hip": q[:, :2], "starts": starts}
+        sole[i], origin[i] = d.site_xpos[plant.sole[side]], d.xpos[plant.foot[side]]
+        R[i] = d.xmat[plant.foot[side]].reshape(3, 3)
+    return sole, origin, R
+
+
+def stance_geometry(plant: Biped, log: dict) -> dict:
+    """Per step: the stance sole's outline in the world (at the step's first row, (4, 2) m), and per
+    row the measured CoP in the world ((n, 2) m, NaN where the foot carries less than 2 % of the weight)."""
+    stance, W = log["stance"], log["contact_wrench"]
+    sole, _, R = stance_poses(plant, log)
+    Fl = np.einsum("nji,nj->ni", R, W[:, :3])  # Rᵀ F, Rᵀ T: the wrench in the foot's axes
+    Tl = np.einsum("nji,nj->ni", R, W[:, 3:])
+    loaded = Fl[:, 2] > 0.02 * plant.total_mass * plant.params.gravity
+    c = np.zeros((len(W), 3))
+    c[loaded, :2] = foot.cop_from_wrench(Fl[loaded], Tl[loaded])
+    cop = np.where(loaded[:, None], (sole + np.einsum("nij,nj->ni", R, c))[:, :2], np.nan)
+    half, starts = foot.half_size(plant.params), step_starts(stance)
+    outlines = []
+    for i in starts:
+        c0 = foot.sole_center(plant.params, SIDES[int(stance[i])])
+        corners = [np.r_[c0 + half * np.array(s), 0.0] for s in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+        outlines.append(np.array([(sole[i] + R[i] @ cc)[:2] for cc in corners]))
+    return {"outlines": outlines, "cop": cop, "hip": log["q"][:, :2], "starts": starts}
 
 
 def settled_motion(plant: Biped, log: dict, settle: float = 0.02) -> dict:
     """The stance foot's largest rotation (rad) and horizontal slip (m) within each step, measured from its
     pose ``settle`` s after the step's touchdown (the window the CoP criterion also leaves out: a soft
     MuJoCo impact tilts the landing foot for a few ms before it lies flat)."""
-    m, d = plant.model, mujoco.MjData(plant.model)
-    q, stance, t = log["q"], log["stance"], log["time"]
-    bounds = list(step_starts(stance)) + [len(t)]
+    t = log["time"]
+    _, origin, R = stance_poses(plant, log)
+    bounds = list(step_starts(log["stance"])) + [len(t)]
     rot, slip = 0.0, 0.0
     for a, e in itertools.pairwise(bounds):
-        side = SIDES[int(stance[a])]
         i0 = int(np.searchsorted(t, t[a] + settle))
-        if i0 >= e:
+        if i0 + 1 >= e:
             continue
-        poses = []
-        for i in range(i0, e):
-            d.qpos[:] = q[i]
-            mujoco.mj_kinematics(m, d)
-            poses.append((d.xpos[plant.foot[side]].copy(), d.xmat[plant.foot[side]].reshape(3, 3).copy()))
-        p0, R0 = poses[0]
-        for p, R in poses[1:]:
-            rot = max(rot, float(np.arccos(np.clip((np.trace(R0.T @ R) - 1.0) / 2.0, -1.0, 1.0))))
-            slip = max(slip, float(np.hypot(*(p - p0)[:2])))
+        cos = (np.einsum("ij,nij->n", R[i0], R[i0 + 1:e]) - 1.0) / 2.0  # (tr(R0ᵀ R) - 1) / 2
+        rot = max(rot, float(np.max(np.arccos(np.clip(cos, -1.0, 1.0)))))
+        slip = max(slip, float(np.max(np.hypot(*(origin[i0 + 1:e, :2] - origin[i0, :2]).T))))
     return {"stance_rotation_max_settled": rot, "stance_slip_max_settled": slip}
 
 

@@ -139,10 +139,10 @@ class Gait:
                    margins=margins, notes=notes, sway=sway, support=support, speed=speed)
 
     @classmethod
-    def load(cls, path: str | Path, expect_hash: str | None = None) -> Gait:
-        """Load and validate a gait file; ``expect_hash`` refuses a gait made for another model."""
-        data = load_yaml(path)
-        g = cls.from_dict(data, str(path))
+    def load(cls, path: str | Path, expect_hash: str | None = None, data: dict | None = None) -> Gait:
+        """Load and validate a gait file; ``expect_hash`` refuses a gait made for another model;
+        ``data``: the file's contents when already read."""
+        g = cls.from_dict(load_yaml(path) if data is None else data, str(path))
         if expect_hash is not None and g.model_hash and g.model_hash != expect_hash:
             raise ConfigError(str(path), "model_hash",
                               f"gait was made for model {g.model_hash}, this model is {expect_hash} "
@@ -202,12 +202,13 @@ class GaitFamily:
         return self.members[0].model_hash
 
     @classmethod
-    def load(cls, path: str | Path, expect_hash: str | None = None) -> GaitFamily:
-        """A family file: ``name``, ``members``: a list of gait files (relative to the family file)."""
+    def load(cls, path: str | Path, expect_hash: str | None = None, data: dict | None = None) -> GaitFamily:
+        """A family file: ``name``, ``members``: a list of gait files (relative to the family file);
+        ``data``: the file's contents when already read."""
         from .schema import GaitFamilyFile, validate
 
         path = Path(path)
-        f = validate(GaitFamilyFile, load_yaml(path), str(path))
+        f = validate(GaitFamilyFile, load_yaml(path) if data is None else data, str(path))
         name, files = f.name or path.stem, f.members
         members = []
         for f in files:
@@ -230,5 +231,5 @@ def load_gait_or_family(path: str | Path, expect_hash: str | None = None) -> Gai
     """A gait file, or a gait family file (one with a ``members`` key)."""
     data = load_yaml(path)
     if isinstance(data, dict) and "members" in data:
-        return GaitFamily.load(path, expect_hash=expect_hash)
-    return Gait.load(path, expect_hash=expect_hash)
+        return GaitFamily.load(path, expect_hash=expect_hash, data=data)
+    return Gait.load(path, expect_hash=expect_hash, data=data)
