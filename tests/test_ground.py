@@ -166,3 +166,15 @@ def test_from_zero_errors_the_unconstrained_law_walks_the_ground_gaits(tmp_path)
     assert s["stop_reason"] == "completed" and s["steps"] >= 12
     assert "contact_constraint_active_fraction" not in s  # no QP in this run
     assert s["stance_rotation_max"] <= 2e-3 and s["cop_margin_min_settled"] >= 0.01
+
+
+def test_gait_check_of_the_family_checks_every_member(capsys):
+    """`gait check` of a family file checks each member against its own settings; the shipped family
+    holds every row but the 1 cm CoP bound of its 0.5 and 0.6 m/s members (9.2, 9.4 mm: docs/ground.md)."""
+    from contourwalk.cli import main
+
+    rc = main(["gait", "check", "ground", "--config", str(GROUND_OPT)])
+    out, err = capsys.readouterr()
+    assert out.count("made for ") == 7
+    assert rc == 1 and err.strip() == ("gait check: violated: contact.cop_margin_min (0.5 m/s), "
+                                       "contact.cop_margin_min (0.6 m/s)")

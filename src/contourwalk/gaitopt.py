@@ -49,7 +49,7 @@ from . import foot
 from .atomic import atomic_write
 from .coords import inverse_map, qpos_from_paper
 from .errors import ConfigError
-from .gait import GAIT_DIR, MIRROR_ROW, Gait, resolve_gait_path
+from .gait import GAIT_DIR, MIRROR_ROW, Gait, GaitFamily, load_gait_or_family, resolve_gait_path
 from .impact import cop_margin, rigid_impact, sole_corners
 from .kinematics import Kinematics
 from .model import HINGES, PAPER, Biped, ModelParams, other
@@ -1042,19 +1042,27 @@ def check_command(a) -> int:
     """The command on parsed options (contourwalk.cli); ``a.file`` a gait file or a shipped gait's name."""
     cfg = OptimizerConfig.load(a.config)
     path = resolve_gait_path(a.file)
-    gait = Gait.load(path)  # (the schema holds the order to >= 2)
+    loaded = load_gait_or_family(path)  # (the schema holds the order to >= 2)
     b = cfg.biped()
-    try:
-        with np.errstate(all="ignore"):
-            rows = check(gait, cfg, b)
-    except (np.linalg.LinAlgError, ValueError) as exc:
-        raise ConfigError(str(path), None, f"the gait cannot be evaluated on this model ({exc})") from None
-    print(f"gait {gait.name} ({path}): order {gait.order}, theta0 {gait.theta0:.4f} m, "
-          f"theta* {gait.theta_end:.4f} m, y_std {gait.y_std:.4f} m")
-    print(format_table(rows))
-    bad = [r for r in rows if not r.ok]
+    # a family: each member against its own settings (member_config: its speed window, step, bounds)
+    members = loaded.members if isinstance(loaded, GaitFamily) else [loaded]
+    bad = []
+    for gait in members:
+        mc = cfg if len(members) == 1 or gait.speed == cfg.nominal_speed else \
+            member_config(cfg, gait.speed, cfg.step_length[0])
+        try:
+            with np.errstate(all="ignore"):
+                rows = check(gait, mc, b)
+        except (np.linalg.LinAlgError, ValueError) as exc:
+            raise ConfigError(str(path), None, f"the gait cannot be evaluated on this model ({exc})") from None
+        speed = f", made for {gait.speed:g} m/s" if gait.speed is not None else ""
+        print(f"gait {gait.name} ({path}{speed}): order {gait.order}, theta0 {gait.theta0:.4f} m, "
+              f"theta* {gait.theta_end:.4f} m, y_std {gait.y_std:.4f} m")
+        print(format_table(rows))
+        tag = f" ({gait.speed:g} m/s)" if len(members) > 1 else ""
+        bad += [r.name + tag for r in rows if not r.ok]
     if bad:
-        print(f"gait check: violated: {', '.join(r.name for r in bad)}", file=sys.stderr)
+        print(f"gait check: violated: {', '.join(bad)}", file=sys.stderr)
         return 1
     print("gait check: all residuals and margins hold")
     return 0
