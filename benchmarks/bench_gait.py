@@ -18,7 +18,7 @@ TARGET_SECONDS = 60.0
 
 
 def main(argv=None) -> int:
-    from contourwalk.gaitopt import DEFAULT_CONFIG, OptimizerConfig, check, optimize
+    from contourwalk.gaitopt.optimize import DEFAULT_CONFIG, OptimizerConfig, check, optimize
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3, help="optimizations to time (default: %(default)s)")

@@ -13,7 +13,7 @@ the peak memory of ``contourwalk run --no-video`` and the video's rendering rate
   reported, with the controller at every physics step and at the scenario's default control rate.
 * **Real-time factor**: simulated seconds per wall second of the closed loop (no video).
 * **Start-up**: a cold start (an empty Numba cache: the kernel compiles) and a cached one, each in
-  a child process: the import of contourwalk.flow and the first run's extra time, and a whole
+  a child process: the import of contourwalk.hybrid.flow and the first run's extra time, and a whole
   ``contourwalk run --no-video``.
 * **Peak memory**: the maximum resident set size of a ``contourwalk run --no-video`` child process
   (the whole command: start-up, initial state, simulation, log.npz, summary and figures).
@@ -38,7 +38,7 @@ from pathlib import Path
 
 # rendering: MuJoCo picks its OpenGL back-end when first imported (the memory benchmark's child
 # process gets the environment as it was, so that it loads no OpenGL libraries it would not load)
-from contourwalk.render import configure_gl
+from contourwalk.analysis.render import configure_gl
 
 ENV_BEFORE = dict(os.environ)
 configure_gl()
@@ -46,9 +46,9 @@ configure_gl()
 import mujoco
 import numpy as np
 
-from contourwalk.runner import build_simulation
-from contourwalk.scenario import default_scenario_path, scenario_from_dict
-from contourwalk.yamlio import load_yaml
+from contourwalk.app.runner import build_simulation
+from contourwalk.app.scenario import default_scenario_path, scenario_from_dict
+from contourwalk.config.yamlio import load_yaml
 
 TARGET_RATIO = 2.0  # closed-loop cost per step <= 2 x physics alone, controller at every step
 TARGET_RTF = 30.0  # simulated s per wall s, no video
@@ -58,7 +58,7 @@ TARGET_CACHED = 1.0  # s: what the compiled kernel costs a later start (loading 
 
 def paper_scenario_data() -> tuple[dict, str]:
     """The shipped paper scenario as a dict, and a note if its gait had to be replaced."""
-    from contourwalk.gait import resolve_gait_path
+    from contourwalk.control.gait import resolve_gait_path
 
     path = default_scenario_path()
     data = load_yaml(path)
@@ -172,7 +172,7 @@ def peak_memory(data: dict) -> dict:
         import yaml
 
         cfg.write_text(yaml.safe_dump(data, sort_keys=False))
-        cmd = [sys.executable, "-m", "contourwalk.cli", "run", "--config", str(cfg), "--no-video", "--quiet",
+        cmd = [sys.executable, "-m", "contourwalk.app.cli", "run", "--config", str(cfg), "--no-video", "--quiet",
                "--out", str(Path(tmp) / "out")]
         t0 = time.perf_counter()
         proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=ENV_BEFORE)
@@ -188,10 +188,10 @@ def peak_memory(data: dict) -> dict:
 STARTUP = """
 import sys, time
 t0 = time.perf_counter()
-from contourwalk import flow  # numba, MuJoCo's C API and its layout check
+from contourwalk.hybrid import flow  # numba, MuJoCo's C API and its layout check
 t1 = time.perf_counter()
-from contourwalk.runner import build_simulation
-from contourwalk.scenario import scenario_from_dict
+from contourwalk.app.runner import build_simulation
+from contourwalk.app.scenario import scenario_from_dict
 import json
 sim = build_simulation(scenario_from_dict(json.loads(sys.argv[1]), "paper.yaml"), duration=0.002)
 t2 = time.perf_counter()
@@ -203,7 +203,7 @@ print(t1 - t0, t3 - t2)
 
 def startup(data: dict) -> dict:
     """What the compiled kernel costs a process's start: cold (an empty Numba cache: compiling) and
-    cached (the second start), each as (import of contourwalk.flow, the first run's extra time);
+    cached (the second start), each as (import of contourwalk.hybrid.flow, the first run's extra time);
     and the wall time of a whole cold and cached ``contourwalk run --no-video``."""
     import yaml
 
@@ -220,14 +220,14 @@ def startup(data: dict) -> dict:
         env["NUMBA_CACHE_DIR"] = str(Path(tmp) / "numba2")
         for kind in ("cold", "cached"):
             t0 = time.perf_counter()
-            subprocess.run([sys.executable, "-m", "contourwalk.cli", "run", "--config", str(cfg), "--no-video", "--quiet",
+            subprocess.run([sys.executable, "-m", "contourwalk.app.cli", "run", "--config", str(cfg), "--no-video", "--quiet",
                             "--out", str(Path(tmp) / "out")], env=env, capture_output=True, check=True)
             out[kind]["contourwalk_run"] = time.perf_counter() - t0
     return out
 
 
 def render_rate(sim, video: dict, seconds: float) -> dict:
-    from contourwalk import render
+    from contourwalk.analysis import render
 
     log = sim.log.arrays()
     keep = log["t"] <= log["t"][0] + seconds

@@ -23,7 +23,7 @@ TARGET_RUNS, TARGET_DURATION, TARGET_MINUTES, TARGET_SPEEDUP = 1000, 5.0, 5.0, 1
 
 
 def _executor(n: int, scheduler: str | None):
-    from contourwalk.sweep import _dask_executor, _local_executor
+    from contourwalk.app.sweep import _dask_executor, _local_executor
 
     if scheduler:
         ex, close, _ = _dask_executor(scheduler, n)
@@ -33,8 +33,8 @@ def _executor(n: int, scheduler: str | None):
 
 
 def main(argv=None) -> int:
-    from contourwalk.scenario import SCENARIO_DIR
-    from contourwalk.sweep import default_workers, load_sweep, run_sweep, run_task
+    from contourwalk.app.scenario import SCENARIO_DIR
+    from contourwalk.app.sweep import default_workers, load_sweep, run_sweep, run_task
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=16, help="runs per worker count (default: %(default)s)")

@@ -1,6 +1,6 @@
 """The interface between the simulation loop and a controller.
 
-The loop (contourwalk.sim) uses exactly what :class:`Controller` declares: ``reset`` once,
+The loop (contourwalk.hybrid.simulation) uses exactly what :class:`Controller` declares: ``reset`` once,
 ``set_stance`` at every touchdown, ``compute`` at the control rate (zero-order hold in between) or,
 where ``compiled`` gives them, the controller's compiled parts inside its own compiled steps,
 ``phase_fraction`` for the touchdown guard, ``set_condition_check`` from the fault monitor, and the
@@ -54,7 +54,7 @@ class Controller:
         return 1.0
 
     def compiled(self):
-        """The controller as compiled parts (a contourwalk.kernel.Compiled) that the loop runs inside
+        """The controller as compiled parts (a contourwalk.control.kernel.Compiled) that the loop runs inside
         its compiled steps; None (this default): the loop calls ``compute`` from Python."""
         return
 

@@ -4,8 +4,8 @@ of eq. (11) with PD output feedback (eq. 12-13).
     y = [x_h - s_d(t), y_h - sigma(theta), h_c(q) - phi(theta), n_x,sw, n_y,sw]
     v = -Kp y - Kd ẏ,   u such that ÿ = v  with the stance foot in full static contact
 
-Computed by the compiled kernel (contourwalk.kernel) or by the reference classes (contourwalk.outputs,
-contourwalk.dynamics.StanceSolver); with a contact QP (contourwalk.contact_qp) v is the feasible
+Computed by the compiled kernel (contourwalk.control.kernel) or by the reference classes (contourwalk.control.outputs,
+contourwalk.control.dynamics.StanceSolver); with a contact QP (contourwalk.control.contact_qp) v is the feasible
 command closest to the PD law's.  The two swing-foot tilt outputs are
 MuJoCo's addition (the paper's swing foot is massless and unactuated): they keep the swing
 foot level so that it lands flat.
@@ -15,15 +15,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from contourwalk import kernel
-from contourwalk.analysis import hurwitz_margin
-from contourwalk.dynamics import StanceSolver
-from contourwalk.errors import ConfigError
-from contourwalk.gait import Gait, GaitFamily
-from contourwalk.kinematics import Kinematics
-from contourwalk.model import SIDES, Biped
-from contourwalk.outputs import OUTPUT_NAMES, OutputFunction
-from contourwalk.trajectory import Trajectory
+from contourwalk.analysis.metrics import hurwitz_margin
+from contourwalk.config.errors import ConfigError
+from contourwalk.control import kernel
+from contourwalk.control.dynamics import StanceSolver
+from contourwalk.control.gait import Gait, GaitFamily
+from contourwalk.control.outputs import OUTPUT_NAMES, OutputFunction
+from contourwalk.control.trajectory import Trajectory
+from contourwalk.model.biped import SIDES, Biped
+from contourwalk.model.kinematics import Kinematics
 
 from .base import Controller, Diagnostics
 
@@ -65,7 +65,7 @@ class ContouringController(Controller):
     kp, kd : scalars or 11 per-output gains (defaults: the paper's 841, 58)
     check_condition_every : evaluate cond([J_st; J_y]) every this many calls (0: never)
     reference : compute with the reference classes (Kinematics, OutputFunction, StanceSolver)
-        instead of the compiled kernel (contourwalk.kernel); the two agree to ~1e-15
+        instead of the compiled kernel (contourwalk.control.kernel); the two agree to ~1e-15
     """
 
     name = "contouring"
@@ -78,7 +78,7 @@ class ContouringController(Controller):
         if self.family is not None:  # the first step's blend: for the speed at the start
             gait = self.family.at(s_d(0.0)[1])
         self.s_d = s_d
-        # contourwalk.contact_qp.WrenchConstraint or None (the paper's unconstrained law)
+        # contourwalk.control.contact_qp.WrenchConstraint or None (the paper's unconstrained law)
         self.wrench_constraint = wrench_constraint
         self.v_pd = np.zeros(11)  # the PD law's v of the last call (v differs where the QP was active)
         self.kp = np.broadcast_to(np.asarray(kp, dtype=float), (11,)).copy()

@@ -25,7 +25,7 @@
     <light name="sun" pos="0 0 5" dir="0.2 0.3 -1" directional="true" diffuse="0.7 0.7 0.7"/>
     <!-- the ground contact of biped.xml's class "contact", the feet's -->
     <geom name="floor" class="contact" type="plane" size="0 0 0.05" material="grid" contype="0" conaffinity="1"/>
-    <!-- keeps its offset from the centre of mass: the view of src/contourwalk/render.py's "follow" camera (3.4 m from
+    <!-- keeps its offset from the centre of mass: the view of src/contourwalk/analysis/render.py's "follow" camera (3.4 m from
          a point 0.8 m up, azimuth 105 deg, elevation -12 deg) at the initial state, whole robot in frame -->
     <camera name="track" mode="trackcom" pos="0.66 -3.21 1.51" xyaxes="0.966 0.259 0 -0.054 0.201 0.978"/>
   </worldbody>

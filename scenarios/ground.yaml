@@ -3,7 +3,7 @@
 # behind the sole's centre and 3 cm outside it), mu = 0.8, the gait `ground` (narrow steps of 2-18 cm
 # with a lateral sway of the hip, made by `contourwalk gait optimize --config
 # controllers/gaits/optimize_ground.yaml`), and the contouring controller with the contact QP (the
-# feasible v nearest the PD law's, contourwalk.contact_qp).  The gait `ground` is a family of gaits
+# feasible v nearest the PD law's, contourwalk.control.contact_qp).  The gait `ground` is a family of gaits
 # made for 0.07-0.6 m/s with the same step time (0.3 s), blended by speed once per step.
 #
 # What differs from the paper scenario, and why (numbers in docs/ground.md):

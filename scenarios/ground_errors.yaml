@@ -4,7 +4,7 @@
 # behind the sole's centre and 3 cm outside it), mu = 0.8, the gait `ground` (narrow steps of 2-12 cm
 # with a lateral sway of the hip, made by `contourwalk gait optimize --config
 # controllers/gaits/optimize_ground.yaml`), and the contouring controller with the contact QP (the
-# feasible v nearest the PD law's, contourwalk.contact_qp).
+# feasible v nearest the PD law's, contourwalk.control.contact_qp).
 #
 # What differs from the paper scenario, and why (numbers in docs/ground.md):
 # - s_d: the paper's form with the final speed 0.4 m/s and the time offset c = 9 s, so that s_d' rises

@@ -13,7 +13,7 @@ if os.environ["MUJOCO_GL"] in ("egl", "osmesa"):
 @pytest.fixture(scope="session")
 def biped():
     """The default biped (the raw mjcf/scene.xml).  Shared: do not change its model."""
-    from contourwalk.model import Biped
+    from contourwalk.model.biped import Biped
 
     return Biped()
 
@@ -26,8 +26,8 @@ def random_states(biped):
     import mujoco
     import numpy as np
 
-    from contourwalk import coords
-    from contourwalk.model import HINGES
+    from contourwalk.model import coords
+    from contourwalk.model.biped import HINGES
 
     def make(n: int, seed: int) -> list[tuple[str, np.ndarray, np.ndarray]]:
         rng = np.random.default_rng(seed)

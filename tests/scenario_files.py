@@ -11,7 +11,7 @@ from pathlib import Path
 
 import yaml
 
-from contourwalk.gait import GAIT_DIR
+from contourwalk.control.gait import GAIT_DIR
 
 GAIT = "handmade"
 

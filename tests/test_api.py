@@ -11,7 +11,7 @@ import pytest
 from scenario_files import scenario, write
 
 import contourwalk as cw
-from contourwalk import cli
+from contourwalk.app import cli
 
 NO_PUSH = {"disturbances.push": None}
 

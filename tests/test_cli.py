@@ -11,8 +11,9 @@ import numpy as np
 import pytest
 from scenario_files import scenario, write
 
-from contourwalk import __version__, cli
-from contourwalk.paths import shipped_scenarios
+from contourwalk import __version__
+from contourwalk.app import cli
+from contourwalk.config.paths import shipped_scenarios
 
 NO_PUSH = {"disturbances.push": None, "initial.errors": {"contour": 0.0}}
 
@@ -45,7 +46,7 @@ def test_run_help_lists_the_shipped_scenarios(capsys):
 
 
 def test_shipped_scenarios_by_name_from_any_directory(tmp_path, monkeypatch):
-    from contourwalk.scenario import load_scenario
+    from contourwalk.app.scenario import load_scenario
 
     monkeypatch.chdir(tmp_path)
     assert load_scenario("compare").name == "compare"
@@ -111,9 +112,9 @@ def test_view_replay_scene(tmp_path):
     """The replay's scene: the logged configuration, the contour and the s_d marker."""
     import mujoco
 
-    from contourwalk.runner import run_scenario
-    from contourwalk.scenario import load_scenario
-    from contourwalk.viewer import load_replay
+    from contourwalk.app.runner import run_scenario
+    from contourwalk.app.scenario import load_scenario
+    from contourwalk.app.viewer import load_replay
 
     scn = load_scenario(write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=0.2, gait_model_check="warn",
                                                             **{"model.foot_length": 0.26})))
@@ -130,7 +131,7 @@ def test_view_replay_scene(tmp_path):
 
 
 def test_the_installed_command_runs_from_another_directory(tmp_path):
-    p = subprocess.run([sys.executable, "-m", "contourwalk.cli", "run", "--config", "compare", "--duration", "0.05",
+    p = subprocess.run([sys.executable, "-m", "contourwalk.app.cli", "run", "--config", "compare", "--duration", "0.05",
                         "--no-video", "--no-figures", "--quiet", "--out", str(tmp_path / "o")],
                        cwd=tmp_path, capture_output=True, text=True, timeout=120, check=False,
                        env={**os.environ, "PYTHONUNBUFFERED": "1"})
@@ -154,7 +155,7 @@ def test_ci_setup_waits_for_the_dpkg_lock():
 
 def test_progress_while_figures_and_video_render(tmp_path, capsys):
     """After the simulation's bar: a line for the figures, a bar for the video (no silence)."""
-    from contourwalk.render import probe_gl
+    from contourwalk.analysis.render import probe_gl
 
     path = write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=0.3, video={"fps": 10, "width": 160,
                                                                                "height": 120}))
@@ -205,7 +206,7 @@ def test_view_live_runs_the_loop_at_real_time(monkeypatch):
 
     import mujoco.viewer
 
-    from contourwalk import viewer
+    from contourwalk.app import viewer
 
     fake = FakeViewer(frames=10**6)
     monkeypatch.setattr(viewer, "display_problem", lambda: None)
@@ -222,9 +223,9 @@ def test_view_live_runs_the_loop_at_real_time(monkeypatch):
 def test_view_replay_shows_the_log_until_closed(tmp_path, monkeypatch):
     import mujoco.viewer
 
-    from contourwalk import viewer
-    from contourwalk.runner import run_scenario
-    from contourwalk.scenario import load_scenario
+    from contourwalk.app import viewer
+    from contourwalk.app.runner import run_scenario
+    from contourwalk.app.scenario import load_scenario
 
     run_scenario(load_scenario(write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=0.3))),
                  out_dir=tmp_path / "r", video=False, figures=False, progress=False)

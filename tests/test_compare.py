@@ -17,7 +17,7 @@ import json
 import numpy as np
 import pytest
 
-from contourwalk import cli
+from contourwalk.app import cli
 
 
 @pytest.fixture(scope="module")
@@ -85,7 +85,7 @@ def test_compare_writes_one_video_of_both_runs(tmp_path, capsys):
     import mediapy
     from scenario_files import scenario, write
 
-    from contourwalk.render import RenderingUnavailable, probe_gl
+    from contourwalk.analysis.render import RenderingUnavailable, probe_gl
 
     if probe_gl() is None and not os.environ.get("CI"):
         pytest.skip(str(RenderingUnavailable("no OpenGL")))

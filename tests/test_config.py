@@ -1,4 +1,4 @@
-"""The user files' schemas (contourwalk.schema): one source for validation, defaults and docs/scenario.md;
+"""The user files' schemas (contourwalk.config.schema): one source for validation, defaults and docs/scenario.md;
 the YAML reader refuses what it used to accept silently."""
 
 from __future__ import annotations
@@ -6,10 +6,11 @@ from __future__ import annotations
 import pytest
 from scenario_files import scenario, write
 
-from contourwalk import cli, schema
-from contourwalk.errors import ConfigError
-from contourwalk.scenario import load_scenario, scenario_from_dict
-from contourwalk.yamlio import parse_yaml
+from contourwalk.app import cli
+from contourwalk.app.scenario import load_scenario, scenario_from_dict
+from contourwalk.config import schema
+from contourwalk.config.errors import ConfigError
+from contourwalk.config.yamlio import parse_yaml
 
 REFERENCE = schema.__file__.rsplit("/src/", 1)[0] + "/docs/scenario.md"
 
@@ -23,7 +24,7 @@ def one_line_error(capsys, *args):
 
 def test_the_key_reference_is_up_to_date():
     """docs/scenario.md is generated from the schemas: regenerate it with
-    `python -m contourwalk.schema > docs/scenario.md`."""
+    `python -m contourwalk.config.schema > docs/scenario.md`."""
     with open(REFERENCE, encoding="utf-8") as f:
         assert f.read() == schema.reference()
 
@@ -94,7 +95,7 @@ def test_keyword_overrides():
 
 
 def test_optimizer_defaults_are_the_schemas():
-    from contourwalk.gaitopt import OptimizerConfig
+    from contourwalk.gaitopt.optimize import OptimizerConfig
 
     cfg, f = OptimizerConfig(), schema.OptimizerFile()
     assert cfg.clearance == f.constraints.clearance and cfg.theta_end == tuple(f.bounds.theta_end)
@@ -105,7 +106,7 @@ def test_a_new_model_parameter_is_a_scenario_key():
     """The model section is made from ModelParams: every field is a key with ModelParams' default."""
     import dataclasses
 
-    from contourwalk.model import ModelParams
+    from contourwalk.model.biped import ModelParams
 
     names = [f.name for f in dataclasses.fields(ModelParams)]
     assert list(schema.ModelSection.model_fields) == names

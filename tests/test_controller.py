@@ -11,10 +11,10 @@ import json
 import numpy as np
 import pytest
 
-from contourwalk.errors import ConfigError
-from contourwalk.runner import run_scenario
-from contourwalk.scenario import default_scenario_path, load_scenario, scenario_from_dict
-from contourwalk.yamlio import load_yaml
+from contourwalk.app.runner import run_scenario
+from contourwalk.app.scenario import default_scenario_path, load_scenario, scenario_from_dict
+from contourwalk.config.errors import ConfigError
+from contourwalk.config.yamlio import load_yaml
 
 
 @pytest.fixture(scope="module")
@@ -150,7 +150,7 @@ def test_bad_s_d_is_refused(sd, msg):
 
 def test_pattern_continues_linearly_beyond_the_step():
     """Outside [theta0, theta*] the tracked pattern is phi continued along its end tangents (C¹)."""
-    from contourwalk.gait import Gait, resolve_gait_path
+    from contourwalk.control.gait import Gait, resolve_gait_path
 
     g = Gait.load(resolve_gait_path("default"))
     bz = g.phi("L")

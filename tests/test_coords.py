@@ -14,11 +14,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from contourwalk import coords
-from contourwalk.kinematics import Kinematics
-from contourwalk.model import HINGES, other
-from contourwalk.outputs import pattern_quantities
-from contourwalk.reset import paper_reset_map
+from contourwalk.control.outputs import pattern_quantities
+from contourwalk.hybrid.reset import paper_reset_map
+from contourwalk.model import coords
+from contourwalk.model.biped import HINGES, other
+from contourwalk.model.kinematics import Kinematics
 
 S = np.diag(coords.MIRROR_SIGNS)
 

@@ -16,10 +16,10 @@ import numpy as np
 import pytest
 from scenario_files import gait_file, scenario, write
 
-from contourwalk import atomic
-from contourwalk.runner import build_simulation, run_scenario
-from contourwalk.scenario import load_scenario
-from contourwalk.sim import SimulationFault
+from contourwalk.app.runner import build_simulation, run_scenario
+from contourwalk.app.scenario import load_scenario
+from contourwalk.config import atomic
+from contourwalk.hybrid.simulation import SimulationFault
 
 NO_PUSH = {"disturbances.push": None}
 
@@ -121,7 +121,7 @@ def test_a_nan_torque_ends_the_run_at_that_step(tmp_path, monkeypatch):
 def test_contourwalk_run_leaves_no_mujoco_log_in_the_working_directory(tmp_path, monkeypatch):
     """MuJoCo's warning (here: a NaN torque) is in summary.json and on the console, not in a
     MUJOCO_LOG.TXT that MuJoCo's default handler would append to in the user's directory."""
-    from contourwalk import cli
+    from contourwalk.app import cli
 
     monkeypatch.chdir(tmp_path)
     path = write(tmp_path / "s.yaml", scenario(**NO_PUSH))
@@ -304,7 +304,7 @@ def test_ctrl_c_keeps_a_whole_summary_and_log(tmp_path):
     path = write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=60.0))
     out = tmp_path / "out"
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
-    p = subprocess.Popen([sys.executable, "-m", "contourwalk.cli", "run", "--config", str(path), "--out", str(out),
+    p = subprocess.Popen([sys.executable, "-m", "contourwalk.app.cli", "run", "--config", str(path), "--out", str(out),
                           "--no-video", "--no-figures"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
     # wait until the simulation runs (the progress bar shows simulated time), then interrupt
     buf = b""
@@ -329,13 +329,13 @@ def test_ctrl_c_keeps_a_whole_summary_and_log(tmp_path):
 def test_ctrl_c_while_the_video_renders(tmp_path):
     """SIGINT while `contourwalk run` renders its video: exit 130 with one line, summary.json and log.npz
     whole, no video and no temporary file left."""
-    from contourwalk.render import probe_gl
+    from contourwalk.analysis.render import probe_gl
 
     if probe_gl() is None and not os.environ.get("CI"):
         pytest.skip("no OpenGL back-end here")
     path = write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=3.0))
     out, video = tmp_path / "out", tmp_path / "v.mp4"
-    p = subprocess.Popen([sys.executable, "-m", "contourwalk.cli", "run", "--config", str(path), "--out", str(out),
+    p = subprocess.Popen([sys.executable, "-m", "contourwalk.app.cli", "run", "--config", str(path), "--out", str(out),
                           "--video", str(video), "--no-figures"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          env={**os.environ, "PYTHONUNBUFFERED": "1"})
     buf = b""

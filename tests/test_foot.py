@@ -1,4 +1,4 @@
-"""The sole rectangle (contourwalk.foot): centre of pressure and its margin with a forward and a
+"""The sole rectangle (contourwalk.model.foot): centre of pressure and its margin with a forward and a
 lateral offset of the sole, against hand-computed values, and the compiled foot geom where foot.py
 says the sole is."""
 
@@ -6,9 +6,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from contourwalk import foot
-from contourwalk.errors import ConfigError
-from contourwalk.model import Biped, ModelParams
+from contourwalk.config.errors import ConfigError
+from contourwalk.model import foot
+from contourwalk.model.biped import Biped, ModelParams
 
 # sole 0.2 x 0.1 m, centre 4 cm forward of the ankle and 2 cm towards the midline:
 # left foot x in [-0.06, 0.14], y in [-0.07, 0.03]; right foot y in [-0.03, 0.07]

@@ -22,13 +22,13 @@ import mujoco
 import numpy as np
 import pytest
 
-from contourwalk import coords
-from contourwalk.bezier import Bezier
-from contourwalk.impact import rigid_impact
-from contourwalk.impactcheck import make_cases
-from contourwalk.kinematics import Kinematics
-from contourwalk.model import Biped, ModelParams
-from contourwalk.outputs import OutputFunction
+from contourwalk.analysis.impactcheck import make_cases
+from contourwalk.control.bezier import Bezier
+from contourwalk.control.outputs import OutputFunction
+from contourwalk.model import coords
+from contourwalk.model.biped import Biped, ModelParams
+from contourwalk.model.impact import rigid_impact
+from contourwalk.model.kinematics import Kinematics
 
 LIGHT = 1e-3  # kg: the stand-in for the paper's massless foot
 

@@ -11,7 +11,7 @@ import numpy as np
 import yaml
 from scenario_files import scenario, write
 
-from contourwalk import cli
+from contourwalk.app import cli
 
 N_CASES = 200
 STOP_REASONS = {"completed", "fell", "diverged", "mujoco_warning", "singular_decoupling", "controller_error",

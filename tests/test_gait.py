@@ -13,12 +13,13 @@ import mujoco
 import numpy as np
 import pytest
 
-from contourwalk import gaitopt
-from contourwalk.bezier import Bezier
-from contourwalk.coords import MIRROR_SIGNS, q11_qadr
-from contourwalk.errors import ConfigError
-from contourwalk.gait import GAIT_DIR, MIRROR_ROW, Gait
-from contourwalk.gaitopt import (
+from contourwalk.config.errors import ConfigError
+from contourwalk.control.bezier import Bezier
+from contourwalk.control.gait import GAIT_DIR, MIRROR_ROW, Gait
+from contourwalk.control.manifold import ManifoldEvaluator
+from contourwalk.control.outputs import OutputFunction
+from contourwalk.gaitopt import optimize as gaitopt
+from contourwalk.gaitopt.optimize import (
     ABSORBED_ROWS,
     BOUNDED_ROWS,
     EXACT_ROWS,
@@ -30,11 +31,10 @@ from contourwalk.gaitopt import (
     check,
     check_main,
 )
-from contourwalk.impact import rigid_impact
-from contourwalk.kinematics import Kinematics
-from contourwalk.manifold import ManifoldEvaluator
-from contourwalk.model import other
-from contourwalk.outputs import OutputFunction
+from contourwalk.model.biped import other
+from contourwalk.model.coords import MIRROR_SIGNS, q11_qadr
+from contourwalk.model.impact import rigid_impact
+from contourwalk.model.kinematics import Kinematics
 
 DEFAULT = GAIT_DIR / "default.yaml"
 CONFIG = GAIT_DIR / "optimize.yaml"

@@ -9,13 +9,13 @@ import numpy as np
 import pytest
 from contourwalk.controllers.contouring import ContouringController
 
-from contourwalk.contact_qp import WrenchConstraint
-from contourwalk.gait import GAIT_DIR, Gait, GaitFamily
-from contourwalk.gaitopt import Evaluator, OptimizerConfig, check
-from contourwalk.manifold import ManifoldEvaluator
-from contourwalk.runner import build_simulation, run_scenario
-from contourwalk.scenario import SCENARIO_DIR, load_scenario
-from contourwalk.trajectory import ConstantSpeed
+from contourwalk.app.runner import build_simulation, run_scenario
+from contourwalk.app.scenario import SCENARIO_DIR, load_scenario
+from contourwalk.control.contact_qp import WrenchConstraint
+from contourwalk.control.gait import GAIT_DIR, Gait, GaitFamily
+from contourwalk.control.manifold import ManifoldEvaluator
+from contourwalk.control.trajectory import ConstantSpeed
+from contourwalk.gaitopt.optimize import Evaluator, OptimizerConfig, check
 
 GROUND_OPT = GAIT_DIR / "optimize_ground.yaml"
 
@@ -144,7 +144,7 @@ def test_a_short_ground_run_keeps_the_feet_put(ground_run):
 
 def test_a_friction_the_qp_cannot_bound_is_refused(tmp_path, capsys):
     """mu - mu_margin <= 0 leaves the QP no friction cone: a one-line error naming the key, exit 2."""
-    from contourwalk.cli import main
+    from contourwalk.app.cli import main
 
     path = tmp_path / "slippery.yaml"
     path.write_text("name: slippery\nsupport: contact\ngait: ground\ngait_model_check: warn\n"
@@ -171,7 +171,7 @@ def test_from_zero_errors_the_unconstrained_law_walks_the_ground_gaits(tmp_path)
 def test_gait_check_of_the_family_checks_every_member(capsys):
     """`gait check` of a family file checks each member against its own settings; the shipped family
     holds every row but the 1 cm CoP bound of its 0.5 and 0.6 m/s members (9.2, 9.4 mm: docs/ground.md)."""
-    from contourwalk.cli import main
+    from contourwalk.app.cli import main
 
     rc = main(["gait", "check", "ground", "--config", str(GROUND_OPT)])
     out, err = capsys.readouterr()

@@ -7,9 +7,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from contourwalk import coords
-from contourwalk.guard import TouchdownGuard, on_switching_surface, sole_zdot
-from contourwalk.model import other
+from contourwalk.hybrid.guard import TouchdownGuard, on_switching_surface, sole_zdot
+from contourwalk.model import coords
+from contourwalk.model.biped import other
 
 
 def test_on_switching_surface_truth_table():
@@ -96,9 +96,9 @@ def test_switching_surface_time_is_noted():
 
 def test_the_loop_runs_this_guard(biped):
     """The loop's touchdown times are where this rule fires on the logged swing-foot signals."""
-    from contourwalk.runner import build_simulation
-    from contourwalk.scenario import default_scenario_path, scenario_from_dict
-    from contourwalk.yamlio import load_yaml
+    from contourwalk.app.runner import build_simulation
+    from contourwalk.app.scenario import default_scenario_path, scenario_from_dict
+    from contourwalk.config.yamlio import load_yaml
 
     data = load_yaml(default_scenario_path())
     data.update(gait="handmade", duration=3.0)

@@ -10,11 +10,12 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 
-from contourwalk import coords, impactcheck
-from contourwalk.impact import cop_margin, rigid_impact, sole_corners
-from contourwalk.impactcheck import ContactSet, make_cases, run_row
-from contourwalk.kinematics import Kinematics
-from contourwalk.model import Biped, ModelParams, other
+from contourwalk.analysis import impactcheck
+from contourwalk.analysis.impactcheck import ContactSet, make_cases, run_row
+from contourwalk.model import coords
+from contourwalk.model.biped import Biped, ModelParams, other
+from contourwalk.model.impact import cop_margin, rigid_impact, sole_corners
+from contourwalk.model.kinematics import Kinematics
 
 # ------------------------------------------------------------------ the rigid map and its checks
 

@@ -1,6 +1,6 @@
 """The compiled kernel against its specification, the reference classes.
 
-* the controller (contourwalk.kernel) against Kinematics + OutputFunction + StanceSolver:
+* the controller (contourwalk.control.kernel) against Kinematics + OutputFunction + StanceSolver:
   u, y, ẏ, v, J, drift, q̈, the predicted wrench, the phase and cond([J_st; J_y]) on seeded states,
   for both stances, the contouring controller and the baseline;
 * its walking pattern and linear solve against Bezier and numpy;
@@ -16,11 +16,11 @@ import numpy as np
 import pytest
 from contourwalk.controllers import make as make_controller
 
-from contourwalk.gait import GAIT_DIR, Gait
-from contourwalk.runner import build_simulation
-from contourwalk.scenario import default_scenario_path, scenario_from_dict
-from contourwalk.trajectory import PaperTrajectory
-from contourwalk.yamlio import load_yaml
+from contourwalk.app.runner import build_simulation
+from contourwalk.app.scenario import default_scenario_path, scenario_from_dict
+from contourwalk.config.yamlio import load_yaml
+from contourwalk.control.gait import GAIT_DIR, Gait
+from contourwalk.control.trajectory import PaperTrajectory
 
 RTOL = 1e-9
 
@@ -73,7 +73,7 @@ def test_fast_controller_equals_reference_on_seeded_states(biped, gait, kind, ra
 
 
 def test_bezier_equals_the_reference_inside_and_beyond_the_step(gait):
-    from contourwalk import kernel
+    from contourwalk.control import kernel
 
     pat = kernel.pattern(gait.phis(), gait.sigmas() if gait.has_sway else None)
     val, d1, d2 = np.zeros(8), np.zeros(8), np.zeros(8)
@@ -88,7 +88,7 @@ def test_bezier_equals_the_reference_inside_and_beyond_the_step(gait):
 
 
 def test_linear_solve_equals_numpy():
-    from contourwalk import kernel
+    from contourwalk.control import kernel
 
     rng = np.random.default_rng(4)
     for n in (6, 17):
@@ -132,7 +132,8 @@ def test_closed_loop_fast_equals_reference():
 def test_contacts_read_through_the_c_api_equal_the_bindings():
     """The compiled loop's contact scan (d->ncon, d->contact at the offsets found at import) gives
     the bindings' own contacts and mj_contactForce sums, step by step through touchdowns."""
-    from contourwalk import flow, kernel
+    from contourwalk.control import kernel
+    from contourwalk.hybrid import flow
 
     sim = build_simulation(scenario_from_dict(paper_data(duration=2.0), "c.yaml"))
     m, d, b = sim.m, sim.d, sim.plant
@@ -169,7 +170,7 @@ def test_contacts_read_through_the_c_api_equal_the_bindings():
 def test_a_layout_that_does_not_fit_fails_loudly_naming_the_version():
     import mujoco as mj
 
-    from contourwalk import mjapi
+    from contourwalk.model import mjapi
 
     mjapi.check_layout(mjapi.LAYOUT)
     for k, shift in ((0, 4), (1, 8), (2, 8), (4, 4)):
@@ -188,8 +189,8 @@ def test_the_kernel_runs_as_python_with_numba_disabled(tmp_path):
 
     script = (
         "import json, sys, numpy as np\n"
-        "from contourwalk.runner import build_simulation\n"
-        "from contourwalk.scenario import scenario_from_dict\n"
+        "from contourwalk.app.runner import build_simulation\n"
+        "from contourwalk.app.scenario import scenario_from_dict\n"
         f"data = {json.dumps(paper_data(duration=0.05))!r}\n"
         "sim = build_simulation(scenario_from_dict(json.loads(data), 'j.yaml')).run()\n"
         "np.save(sys.argv[1], sim.log.state[:sim.log.n])\n"

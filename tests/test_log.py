@@ -8,11 +8,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from contourwalk.foot import cop_from_wrench, cop_margin
-from contourwalk.log import STANCE_CODE
-from contourwalk.runner import build_simulation
-from contourwalk.scenario import default_scenario_path, scenario_from_dict
-from contourwalk.yamlio import load_yaml
+from contourwalk.app.runner import build_simulation
+from contourwalk.app.scenario import default_scenario_path, scenario_from_dict
+from contourwalk.config.yamlio import load_yaml
+from contourwalk.hybrid.log import STANCE_CODE
+from contourwalk.model.foot import cop_from_wrench, cop_margin
 
 
 def paper_data(**changes):

@@ -9,9 +9,9 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from contourwalk.model import MJCF_DIR, SCENE_XML, Biped, ModelParams, mjcf_defaults, mjcf_paper_parameters
-from contourwalk.runner import build_simulation
-from contourwalk.scenario import default_scenario_path, load_scenario
+from contourwalk.app.runner import build_simulation
+from contourwalk.app.scenario import default_scenario_path, load_scenario
+from contourwalk.model.biped import MJCF_DIR, SCENE_XML, Biped, ModelParams, mjcf_defaults, mjcf_paper_parameters
 
 
 def numeric_arrays(m: mujoco.MjModel) -> dict[str, np.ndarray]:

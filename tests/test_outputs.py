@@ -15,11 +15,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from contourwalk import coords
-from contourwalk.bezier import Bezier
-from contourwalk.kinematics import Kinematics
-from contourwalk.model import HINGES, Biped
-from contourwalk.outputs import (
+from contourwalk.control.bezier import Bezier
+from contourwalk.control.outputs import (
     FootTilt,
     HipRollAngle,
     JointAngle,
@@ -28,6 +25,9 @@ from contourwalk.outputs import (
     TrunkPitchAngle,
     pattern_quantities,
 )
+from contourwalk.model import coords
+from contourwalk.model.biped import HINGES, Biped
+from contourwalk.model.kinematics import Kinematics
 
 TOL = 1e-6
 FLOOR = 0.01  # relative-error floor for drifts and rates that may be (near) zero

@@ -10,8 +10,8 @@ import mediapy
 import numpy as np
 import pytest
 
-from contourwalk.model import Biped
-from contourwalk.render import RenderingUnavailable, frame_indices, probe_gl, render_video
+from contourwalk.analysis.render import RenderingUnavailable, frame_indices, probe_gl, render_video
+from contourwalk.model.biped import Biped
 
 DURATION = 1.0  # s
 LOG_RATE = 500  # Hz, like a simulation log
@@ -109,8 +109,8 @@ def test_no_backend_gives_a_one_line_hint():
     env.pop("PYOPENGL_PLATFORM", None)
     code = (
         "import numpy as np\n"
-        "from contourwalk.model import Biped\n"
-        "from contourwalk.render import RenderingUnavailable, render_video\n"
+        "from contourwalk.model.biped import Biped\n"
+        "from contourwalk.analysis.render import RenderingUnavailable, render_video\n"
         "b = Biped()\n"
         "try:\n"
         "    render_video(b.model, b.model.qpos0[None], np.zeros(1), 'never.mp4')\n"
@@ -147,7 +147,7 @@ def _leg_separation(m, q, camera):
     """The smallest image distance (tan of the angle) over a walk between the two knees and the two feet."""
     import mujoco
 
-    from contourwalk.render import aim, make_camera
+    from contourwalk.analysis.render import aim, make_camera
 
     d = mujoco.MjData(m)
     cam = make_camera(m, camera)

@@ -6,11 +6,11 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from contourwalk.impact import rigid_impact
-from contourwalk.reset import Impact, ImpactReset, LandingTransient
-from contourwalk.runner import build_simulation
-from contourwalk.scenario import default_scenario_path, scenario_from_dict
-from contourwalk.yamlio import load_yaml
+from contourwalk.app.runner import build_simulation
+from contourwalk.app.scenario import default_scenario_path, scenario_from_dict
+from contourwalk.config.yamlio import load_yaml
+from contourwalk.hybrid.reset import Impact, ImpactReset, LandingTransient
+from contourwalk.model.impact import rigid_impact
 
 
 def test_impact_reset_is_the_rigid_map_with_the_legs_swapped(biped):

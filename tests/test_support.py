@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from contourwalk.runner import build_simulation
-from contourwalk.scenario import default_scenario_path, scenario_from_dict
-from contourwalk.yamlio import load_yaml
+from contourwalk.app.runner import build_simulation
+from contourwalk.app.scenario import default_scenario_path, scenario_from_dict
+from contourwalk.config.yamlio import load_yaml
 
 
 def run_with_totals(support: str, duration: float, **changes):

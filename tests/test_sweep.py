@@ -10,8 +10,8 @@ import pytest
 import yaml
 from scenario_files import scenario, write
 
-from contourwalk import cli
-from contourwalk.sweep import ROW_FIELDS, load_sweep, read_results, run_sweep, run_task, set_path
+from contourwalk.app import cli
+from contourwalk.app.sweep import ROW_FIELDS, load_sweep, read_results, run_sweep, run_task, set_path
 
 NO_PUSH_BASE = {"disturbances.push": {"magnitude": 0.0, "direction_deg": 90.0, "start": 0.1, "duration": 0.1}}
 
@@ -132,7 +132,7 @@ def test_success_plot_for_one_and_categorical_parameters(tmp_path):
 
 def test_an_interrupted_sweep_keeps_its_rows(tmp_path, monkeypatch):
     """Ctrl-C after the first finished run: that row is written, the summary says interrupted."""
-    import contourwalk.sweep as sweep_mod
+    import contourwalk.app.sweep as sweep_mod
 
     write(tmp_path / "base.yaml", scenario(**NO_PUSH_BASE))
     sw = load_sweep(write(tmp_path / "s.yaml", {
@@ -154,7 +154,7 @@ def test_an_interrupted_sweep_keeps_its_rows(tmp_path, monkeypatch):
 
 
 def test_success_plot_axes_have_units():
-    from contourwalk.sweep import axis_label
+    from contourwalk.app.sweep import axis_label
 
     assert axis_label("disturbances.push.magnitude") == "disturbances.push.magnitude (N)"
     assert axis_label("disturbances.push.0.start") == "disturbances.push.0.start (s)"
@@ -165,7 +165,7 @@ def test_success_plot_axes_have_units():
 
 def test_a_copied_sweep_file_finds_its_shipped_base(tmp_path):
     """`base: compare.yaml` next to the shipped sweep file; a copy elsewhere resolves it to the shipped one."""
-    from contourwalk.paths import SCENARIO_DIR
+    from contourwalk.config.paths import SCENARIO_DIR
 
     copy = write(tmp_path / "mine.yaml", (SCENARIO_DIR / "sweep_push.yaml").read_text())
     sw = load_sweep(copy)
@@ -178,7 +178,7 @@ def test_a_copied_sweep_file_finds_its_shipped_base(tmp_path):
 def test_the_hardest_pushes_of_the_shipped_sweep_are_walked_off(tmp_path):
     """docs/robustness.md: every point of scenarios/sweep_push.yaml succeeds, the 400 N pushes in the 0.4 s
     before the touchdown at about 2.8 s included (the corner of the grid that used to fail)."""
-    from contourwalk.paths import SCENARIO_DIR
+    from contourwalk.config.paths import SCENARIO_DIR
 
     data = yaml.safe_load((SCENARIO_DIR / "sweep_push.yaml").read_text())
     data["base"] = str(SCENARIO_DIR / data["base"])

@@ -10,7 +10,7 @@ import pytest
 import yaml
 from scenario_files import gait_file, scenario, write
 
-from contourwalk import cli
+from contourwalk.app import cli
 
 
 def run_cli(capsys, *args):
@@ -101,7 +101,7 @@ def test_malformed_yaml(tmp_path, capsys, text, expected):
 
 def test_gait_for_another_model(tmp_path, capsys):
     """A gait records the model it was made for; a scenario that changes the robot refuses it."""
-    from contourwalk.gait import GAIT_DIR
+    from contourwalk.control.gait import GAIT_DIR
 
     path = write(tmp_path / "bigfoot.yaml", scenario(**{"model.foot_length": 0.26}))
     rc, _, err = run_cli(capsys, "run", "--config", path, "--out", tmp_path / "o", "--no-video", "--duration", "0.01")
@@ -125,7 +125,7 @@ def test_bad_gait_file(tmp_path, capsys):
 
 
 def test_malformed_mjcf(tmp_path, capsys, monkeypatch):
-    from contourwalk import model
+    from contourwalk.model import biped as model
 
     bad = write(tmp_path / "scene.xml", "<mujoco><worldbody><body name='a'></worldbody></mujoco>")
     monkeypatch.setattr(model, "SCENE_XML", bad)
@@ -149,7 +149,7 @@ def test_bad_command_line(tmp_path, capsys):
 def test_the_installed_command(tmp_path):
     """The same through a real process: status 2, one line on stderr, nothing on stdout."""
     path = write(tmp_path / "s.yaml", scenario(**{"controller.kp": -3}))
-    p = subprocess.run([sys.executable, "-m", "contourwalk.cli", "run", "--config", str(path), "--no-video"],
+    p = subprocess.run([sys.executable, "-m", "contourwalk.app.cli", "run", "--config", str(path), "--no-video"],
                        capture_output=True, text=True, timeout=120, check=False)
     assert p.returncode == 2
     assert p.stdout == ""
@@ -209,8 +209,8 @@ def test_sweep_base_must_be_valid(tmp_path, capsys):
 
 def test_sweep_file_round_trips_as_yaml(tmp_path):
     """The shipped sweep file is valid."""
-    from contourwalk.scenario import SCENARIO_DIR
-    from contourwalk.sweep import load_sweep
+    from contourwalk.app.scenario import SCENARIO_DIR
+    from contourwalk.app.sweep import load_sweep
 
     shipped = sorted(SCENARIO_DIR.glob("sweep_*.yaml"))
     assert shipped  # scenarios/sweep_push.yaml at least

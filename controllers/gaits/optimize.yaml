@@ -41,4 +41,4 @@ solver:                   # scipy.optimize.minimize(method="SLSQP")
   maxiter: 100
   ftol: 1.0e-7
   fd_step: 1.0e-7         # forward-difference step of the gradients
-model: {}                 # contourwalk.model.ModelParams overrides (foot_length, foot_inset, ...)
+model: {}                 # contourwalk.model.biped.ModelParams overrides (foot_length, foot_inset, ...)

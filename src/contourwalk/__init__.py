@@ -12,11 +12,11 @@ from importlib import import_module
 __version__ = "0.1.0"
 
 _EXPORTS = {
-    "load": "api", "run": "api", "simulation": "api", "Stepper": "api",
-    "Scenario": "scenario", "RunResult": "runner", "ConfigError": "errors", "SimulationFault": "errors",
-    "Controller": "controllers.base", "Diagnostics": "controllers.base",
-    "ContouringController": "controllers.contouring", "OUTPUT_NAMES": "outputs", "ERROR_KEYS": "schema",
-    "HINGES": "model",
+    "load": "app.api", "run": "app.api", "simulation": "app.api", "Stepper": "app.api",
+    "Scenario": "app.scenario", "RunResult": "app.runner", "ConfigError": "config.errors",
+    "SimulationFault": "config.errors", "Controller": "controllers.base", "Diagnostics": "controllers.base",
+    "ContouringController": "controllers.contouring", "OUTPUT_NAMES": "control.outputs",
+    "ERROR_KEYS": "config.schema", "HINGES": "model.biped",
 }
 __all__ = ["ERROR_KEYS", "HINGES", "OUTPUT_NAMES", "ConfigError", "ContouringController", "Controller",
            "Diagnostics", "RunResult", "Scenario", "SimulationFault", "Stepper", "__version__", "load", "run",

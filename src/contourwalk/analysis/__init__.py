@@ -1,0 +1,1 @@
+"""After a run: summary metrics, figures, footprints, videos, the impact check."""

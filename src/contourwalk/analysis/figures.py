@@ -1,0 +1,122 @@
+"""Figures like the paper's Figs. 2-4, from a run's log."""
+
+from __future__ import annotations
+
+import io
+import os
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from contourwalk.config.atomic import atomic_write
+from contourwalk.control.outputs import PATTERN_NAMES
+
+PATTERN_LABELS = {"q9": r"$q_9$ (rad)", "theta_rh": r"$\theta_{r,h}$ (rad)", "theta_ph": r"$\theta_{p,h}$ (rad)",
+                  "x_h2sw": r"$x_{h2sw}$ (m)", "y_h2sw": r"$y_{h2sw}$ (m)", "z_sw": r"$z_{sw}$ (m)",
+                  "z_h": r"$z_h$ (m)"}
+
+
+def save_figure(fig, path: str | os.PathLike, dpi: int = 120) -> Path:
+    """Write a matplotlib figure as PNG, atomically, and close it."""
+    buf = io.BytesIO()
+    try:
+        fig.savefig(buf, format="png", dpi=dpi)
+    finally:
+        plt.close(fig)
+    atomic_write(path, buf.getvalue())
+    return Path(path)
+
+
+
+def _impact_lines(ax, impacts_t):
+    for ti in impacts_t:
+        ax.axvline(ti, color="0.85", lw=0.6, zorder=0)
+
+
+def _error_panels(ax_lin, ax_log, t, err_m, impacts_t, label: str, color: str) -> None:
+    """An error (m) against t: in mm on a linear axis, and its magnitude on a log axis, where an
+    exponential decay is a straight line and the floor the impacts leave is visible."""
+    ax_lin.plot(t, err_m * 1e3, color=color, lw=1.2)
+    _impact_lines(ax_lin, impacts_t)
+    ax_lin.axhline(0.0, color="k", lw=0.8)
+    ax_lin.set_ylabel(f"{label} (mm)")
+    ax_lin.grid(alpha=0.3)
+    ax_log.semilogy(t, np.maximum(np.abs(err_m), 1e-9) * 1e3, color=color, lw=1.0)
+    _impact_lines(ax_log, impacts_t)
+    ax_log.set_ylabel(f"|{label}| (mm, log)")
+    ax_log.set_xlabel("t (s)")
+    ax_log.grid(alpha=0.3, which="both")
+
+
+def contour_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
+    """Fig. 2: the hip path (x_h, y_h) against the desired contour (X_w axis), and y_h(t)."""
+    t, y = log["time"], log["y"]
+    hip = log["q"][:, :2]  # pelvis position = hip H
+    fig = plt.figure(figsize=(8, 8.5))
+    gs = fig.add_gridspec(3, 1)
+    ax0 = fig.add_subplot(gs[0])
+    ax0.axhline(0.0, color="k", lw=1.2, label=r"desired contour $\Gamma_d$ ($X_w$ axis)")
+    ax0.plot(hip[:, 0], hip[:, 1] * 1e3, color="C0", lw=1.4, label=r"hip path $(x_h, y_h)$")
+    ax0.set_xlabel(r"$x_h$ (m)")
+    ax0.set_ylabel(r"$y_h$ (mm)")
+    ax0.legend(loc="upper right", fontsize=9)
+    ax0.grid(alpha=0.3)
+    ax0.set_title(title or "Contour tracking (cf. paper Fig. 2)")
+    ax1 = fig.add_subplot(gs[1])
+    ax2 = fig.add_subplot(gs[2], sharex=ax1)
+    _error_panels(ax1, ax2, t, y[:, 1], impacts_t, r"contour error $y_h$", "C0")
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def position_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
+    """Fig. 3: x_h(t) against s_d(t), and the position error x_h - s_d."""
+    t, y = log["time"], log["y"]
+    fig, ax = plt.subplots(3, 1, figsize=(8, 8.5), sharex=True)
+    ax[0].plot(t, log["s_d"][:, 0], "k--", lw=1.4, label=r"desired $s_d(t)$")
+    ax[0].plot(t, log["q"][:, 0], color="C1", lw=1.2, label=r"hip $x_h(t)$")
+    ax[0].set_ylabel("position along the contour (m)")
+    ax[0].legend(loc="upper left", fontsize=9)
+    ax[0].grid(alpha=0.3)
+    ax[0].set_title(title or "Position tracking along the contour (cf. paper Fig. 3)")
+    _error_panels(ax[1], ax[2], t, y[:, 0], impacts_t, r"$x_h - s_d$", "C1")
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def pattern_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
+    """Fig. 4: the seven walking-pattern errors h_c(q) - phi(theta)."""
+    t, y = log["time"], log["y"]
+    fig, axs = plt.subplots(4, 2, figsize=(10, 9), sharex=True)
+    for i, name in enumerate(PATTERN_NAMES):
+        ax = axs.flat[i]
+        ax.plot(t, y[:, 2 + i], color=f"C{i}", lw=1.0)
+        _impact_lines(ax, impacts_t)
+        ax.axhline(0.0, color="k", lw=0.6)
+        ax.set_ylabel(PATTERN_LABELS[name], fontsize=9)
+        ax.grid(alpha=0.3)
+    ax = axs.flat[7]
+    ax.plot(t, y[:, 9], lw=1.0, label=r"$n_x$")
+    ax.plot(t, y[:, 10], lw=1.0, label=r"$n_y$")
+    _impact_lines(ax, impacts_t)
+    ax.set_ylabel("swing-foot tilt (-)", fontsize=9)
+    ax.legend(fontsize=8, loc="upper right")
+    ax.grid(alpha=0.3)
+    for ax in axs[-1]:
+        ax.set_xlabel("t (s)")
+    fig.suptitle(title or r"Walking-pattern errors $h_c(q) - \phi(\theta)$ (cf. paper Fig. 4); grey: touchdowns")
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def write_figures(log: dict, impacts_t, out_dir: Path, name: str) -> list[Path]:
+    out_dir = Path(out_dir)
+    paths = [out_dir / "contour.png", out_dir / "position.png", out_dir / "pattern.png"]
+    contour_figure(log, impacts_t, paths[0], f"{name}: contour tracking (cf. paper Fig. 2)")
+    position_figure(log, impacts_t, paths[1], f"{name}: position tracking along the contour (cf. Fig. 3)")
+    pattern_figure(log, impacts_t, paths[2])
+    return paths

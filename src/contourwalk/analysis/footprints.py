@@ -1,0 +1,104 @@
+"""The footprint figure of a run on the ground: each stance foot's sole outline where it stood, the
+measured centre of pressure inside it, the hip's path and the desired contour (the X_w axis)."""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from contourwalk.analysis.metrics import step_starts
+from contourwalk.model import foot
+from contourwalk.model.biped import SIDES, Biped
+
+
+def stance_poses(plant: Biped, log: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The stance foot at every row of the log, from its q: the sole site (n, 3), the foot body's
+    origin (n, 3) and its rotation (n, 3, 3), world axes."""
+    m, d = plant.model, mujoco.MjData(plant.model)
+    q, stance = log["q"], log["stance"]
+    n = len(q)
+    sole, origin, R = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3, 3))
+    for i in range(n):
+        side = SIDES[int(stance[i])]
+        d.qpos[:] = q[i]
+        mujoco.mj_kinematics(m, d)
+        sole[i], origin[i] = d.site_xpos[plant.sole[side]], d.xpos[plant.foot[side]]
+        R[i] = d.xmat[plant.foot[side]].reshape(3, 3)
+    return sole, origin, R
+
+
+def stance_geometry(plant: Biped, log: dict) -> dict:
+    """Per step: the stance sole's outline in the world (at the step's first row, (4, 2) m), and per
+    row the measured CoP in the world ((n, 2) m, NaN where the foot carries less than 2 % of the weight)."""
+    stance, W = log["stance"], log["contact_wrench"]
+    sole, _, R = stance_poses(plant, log)
+    Fl = np.einsum("nji,nj->ni", R, W[:, :3])  # Rᵀ F, Rᵀ T: the wrench in the foot's axes
+    Tl = np.einsum("nji,nj->ni", R, W[:, 3:])
+    loaded = Fl[:, 2] > 0.02 * plant.total_mass * plant.params.gravity
+    c = np.zeros((len(W), 3))
+    c[loaded, :2] = foot.cop_from_wrench(Fl[loaded], Tl[loaded])
+    cop = np.where(loaded[:, None], (sole + np.einsum("nij,nj->ni", R, c))[:, :2], np.nan)
+    half, starts = foot.half_size(plant.params), step_starts(stance)
+    outlines = []
+    for i in starts:
+        c0 = foot.sole_center(plant.params, SIDES[int(stance[i])])
+        corners = [np.r_[c0 + half * np.array(s), 0.0] for s in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+        outlines.append(np.array([(sole[i] + R[i] @ cc)[:2] for cc in corners]))
+    return {"outlines": outlines, "cop": cop, "hip": log["q"][:, :2], "starts": starts}
+
+
+def settled_motion(plant: Biped, log: dict, settle: float = 0.02) -> dict:
+    """The stance foot's largest rotation (rad) and horizontal slip (m) within each step, measured from its
+    pose ``settle`` s after the step's touchdown (the window the CoP criterion also leaves out: a soft
+    MuJoCo impact tilts the landing foot for a few ms before it lies flat)."""
+    t = log["time"]
+    _, origin, R = stance_poses(plant, log)
+    bounds = list(step_starts(log["stance"])) + [len(t)]
+    rot, slip = 0.0, 0.0
+    for a, e in itertools.pairwise(bounds):
+        i0 = int(np.searchsorted(t, t[a] + settle))
+        if i0 + 1 >= e:
+            continue
+        cos = (np.einsum("ij,nij->n", R[i0], R[i0 + 1:e]) - 1.0) / 2.0  # (tr(R0ᵀ R) - 1) / 2
+        rot = max(rot, float(np.max(np.arccos(np.clip(cos, -1.0, 1.0)))))
+        slip = max(slip, float(np.max(np.hypot(*(origin[i0 + 1:e, :2] - origin[i0, :2]).T))))
+    return {"stance_rotation_max_settled": rot, "stance_slip_max_settled": slip}
+
+
+def plot_footprints(plant: Biped, log: dict, path: Path, title: str = "") -> Path:
+    """footprints.png: the whole walk (top) and its last four steps to scale (bottom)."""
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Polygon
+
+    from contourwalk.analysis.figures import save_figure
+
+    g = stance_geometry(plant, log)
+    fig, axes = plt.subplots(2, 1, figsize=(11, 7.5), gridspec_kw={"height_ratios": [1, 1.6]})
+    starts = list(g["starts"]) + [len(g["hip"])]
+    for k, ax in enumerate(axes):
+        first = 0 if k == 0 else max(0, len(g["outlines"]) - 4)
+        rows = slice(starts[first], len(g["hip"]))
+        for j in range(first, len(g["outlines"])):
+            ax.add_patch(Polygon(g["outlines"][j], closed=True, fill=True, fc="0.88", ec="0.35", lw=0.8))
+        cop = g["cop"][rows]
+        ax.plot(cop[:, 0], cop[:, 1], ".", ms=1.5, color="tab:orange", label="measured centre of pressure")
+        hip = g["hip"][rows]
+        ax.plot(hip[:, 0], hip[:, 1], "-", lw=1.2, color="tab:blue", label="hip path (x_h, y_h)")
+        lo, hi = hip[:, 0].min() - 0.2, hip[:, 0].max() + 0.2
+        ax.plot([lo, hi], [0, 0], "-", color="tab:red", lw=0.8, label="desired contour (X_w axis)")
+        ax.set_xlim(lo, hi)
+        ax.set_xlabel("X_w (m)")
+        ax.set_ylabel("Y_w (m)")
+        ax.grid(alpha=0.3)
+        if k == 1:
+            ax.set_aspect("equal")
+            ax.set_title("the last four steps, to scale")
+    axes[0].set_title("the whole walk (Y_w stretched)")
+    fig.suptitle(title or "stance footprints and centre of pressure")
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=9, markerscale=6, frameon=False)
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    return save_figure(fig, path, dpi=110)

@@ -1,0 +1,296 @@
+"""The ``contourwalk`` command-line tool: one argparse parser with a subparser per command.
+
+Bad input (a missing or malformed file, an unknown key, a bad value, a bad option) prints one line
+``contourwalk: <file>: <key>: <what was expected>`` on stderr and exits with status 2; Ctrl-C exits
+with status 130.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+from contourwalk import __version__
+
+
+def _die(msg: str, code: int = 2) -> int:
+    msg = " ".join(line.strip() for line in str(msg).splitlines() if line.strip())  # always one line
+    print(f"contourwalk: {msg}", file=sys.stderr)
+    return code
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2 (argparse prints usage + message)
+        prog = self.prog.removeprefix("contourwalk").strip()
+        self.exit(2, f"contourwalk: {prog + ': ' if prog else ''}{message}\n")
+
+
+def _shipped() -> str:
+    from contourwalk.config.paths import shipped_scenarios
+
+    return ", ".join(shipped_scenarios())
+
+
+def _duration(value: float | None) -> float | None:
+    """--duration: positive and capped like the file's ``duration``."""
+    from contourwalk.config.errors import ConfigError
+    from contourwalk.config.schema import MAX_DURATION
+
+    if value is not None and not 0 < value <= MAX_DURATION:
+        what = "a positive number of seconds" if not value > 0 else f"at most {MAX_DURATION:g} s"
+        raise ConfigError(None, "--duration", f"expected {what}, got {value}")
+    return value
+
+
+def _writable_dir(path, option: str) -> None:
+    """Refuse, before any simulation, a folder that cannot be made or written (what the test makes, it removes)."""
+    import tempfile
+    from pathlib import Path
+
+    from contourwalk.config.errors import ConfigError
+
+    p = Path(path)
+    made, q = [], p
+    while not q.exists() and q != q.parent:
+        made.append(q)
+        q = q.parent
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+        tempfile.TemporaryFile(dir=p).close()
+    except OSError as exc:
+        raise ConfigError(None, option, f"cannot write to {p}: {exc.strerror or exc}") from None
+    finally:
+        for d in made:  # deepest first
+            try:
+                d.rmdir()
+            except OSError:
+                break
+
+
+def _video_path(path) -> None:
+    from pathlib import Path
+
+    from contourwalk.config.errors import ConfigError
+
+    p = Path(path)
+    if p.suffix.lower() != ".mp4":
+        raise ConfigError(None, "--video", f"expected a .mp4 file, got {str(p)!r}")
+    _writable_dir(p.parent if str(p.parent) else ".", "--video")
+
+
+# ---------------------------------------------------------------------- commands
+def cmd_run(a) -> int:
+    from pathlib import Path
+
+    if not a.no_video:
+        from contourwalk.analysis.render import configure_gl
+
+        configure_gl()
+    _duration(a.duration)
+    from contourwalk.app.runner import no_mujoco_log_file, run_scenario
+    from contourwalk.app.scenario import default_scenario_path, load_scenario
+
+    no_mujoco_log_file()
+    scn = load_scenario(a.config or default_scenario_path())
+    out = Path(a.out) if a.out else Path("runs") / scn.name
+    _writable_dir(out, "--out")
+    video = None if a.no_video else Path(a.video or Path("videos") / f"{scn.name}.mp4")
+    if video is not None:
+        _video_path(video)
+    res = run_scenario(scn, out_dir=out, video=video or False, duration=a.duration, progress=not a.quiet,
+                       figures=not a.no_figures, camera=a.camera)
+    for line in res.report_lines():
+        print(line)
+    return res.exit_status()
+
+
+def cmd_view(a) -> int:
+    from contourwalk.app.viewer import view
+
+    return view(config=a.config, log=a.log, duration=_duration(a.duration))
+
+
+def cmd_sweep(a) -> int:
+    from contourwalk.app.sweep import load_sweep, run_sweep
+
+    sw = load_sweep(a.config)
+    if a.out:
+        _writable_dir(a.out, "--out")
+    res = run_sweep(sw, out_dir=a.out, workers=a.workers, scheduler=a.scheduler, progress=not a.quiet)
+    s = res.summary
+    reasons = ", ".join(f"{k} {v}" for k, v in sorted(s["stop_reasons"].items()))
+    print(f"{s['sweep']}: {s['successes']}/{s['runs_done']} runs succeeded ({reasons}) of {s['runs']}; "
+          f"{s['wall_time']:.1f} s wall, {s['runs_per_minute'] or 0:.1f} runs/min on {s['workers']} workers"
+          + ("; INTERRUPTED" if s["interrupted"] else ""))
+    print(f"  wrote {res.out_dir}/" + ", ".join(s["files"]))
+    return 130 if s["interrupted"] else 0
+
+
+def cmd_compare(a) -> int:
+    from pathlib import Path
+
+    video = None
+    if a.video:
+        from contourwalk.analysis.render import configure_gl
+
+        configure_gl()
+        video = Path(a.video)
+        _video_path(video)
+    _duration(a.duration)
+    from contourwalk.app.compare import run_compare
+    from contourwalk.app.runner import no_mujoco_log_file
+
+    if a.out:
+        _writable_dir(a.out, "--out")
+    no_mujoco_log_file()
+    rep = run_compare(a.config, out_dir=a.out, duration=a.duration, progress=not a.quiet, video=video,
+                      camera=a.camera)
+    w = rep["window"]
+    for name, r in rep["controllers"].items():
+        print(f"{name:>10}: {r['stop_reason']} after {r['sim_time']:.2f} s, {r['steps']} steps; last {w:g} s: "
+              f"mean y_h {_mm(r.get('contour_error_mean_last'))}, "
+              f"mean x_h - s_d {_mm(r.get('position_error_mean_last'))}")
+    print(f"  wrote {rep['out_dir']}/compare.png, compare.json, contouring/, baseline/"
+          + (f"; video {rep['video']}" if rep.get("video") else ""))
+    if any(r["stop_reason"] == "interrupted" for r in rep["controllers"].values()):
+        return 130
+    return 0 if all(r["stop_reason"] == "completed" for r in rep["controllers"].values()) else 1
+
+
+def _mm(x) -> str:
+    return "n/a" if x is None else f"{x * 1e3:+7.2f} mm"
+
+
+def cmd_impact_check(a) -> int:
+    from contourwalk.analysis.impactcheck import impact_check
+
+    return impact_check(a)
+
+
+def cmd_gait_optimize(a) -> int:
+    from contourwalk.gaitopt.optimize import optimize_command
+
+    return optimize_command(a)
+
+
+def cmd_gait_check(a) -> int:
+    from contourwalk.gaitopt.optimize import check_command
+
+    return check_command(a)
+
+
+# ---------------------------------------------------------------------- the parser
+def _scenario_help() -> str:
+    return f"scenario file, or a shipped scenario by name ({_shipped()}); default: paper"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="contourwalk", description="Straight-line contouring control of a 3-D biped in MuJoCo.",
+                epilog="`contourwalk COMMAND --help` for a command's options; docs/scenario.md for the files' keys.")
+    p.add_argument("--version", action="version", version=f"contourwalk {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser, required=True)
+
+    r = sub.add_parser("run", help="run a scenario (default: the paper's, Sec. VI.B)",
+                       description="Run a scenario and write runs/<name>/ (summary.json, log.npz, figures) and "
+                                   f"videos/<name>.mp4.  Shipped scenarios: {_shipped()}.")
+    r.add_argument("--config", metavar="FILE|NAME", help=_scenario_help())
+    r.add_argument("--out", metavar="DIR", help="output folder (default: runs/<scenario>/)")
+    r.add_argument("--video", metavar="PATH.mp4", help="video path (default: videos/<scenario>.mp4)")
+    r.add_argument("--camera", choices=("follow", "side"), help="video camera (default: the scenario's "
+                                                                "video.camera, follow)")
+    r.add_argument("--duration", type=float, metavar="S", help="simulated seconds (overrides the scenario)")
+    r.add_argument("--no-video", action="store_true", help="do not render a video")
+    r.add_argument("--no-figures", action="store_true", help="do not draw the figures")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.set_defaults(func=cmd_run)
+
+    c = sub.add_parser("compare", help="the contouring controller against the velocity-tracking baseline",
+                       description="Run one scenario with the contouring controller and with the baseline (same "
+                                   "pushes); write compare.png, compare.json and both runs.")
+    c.add_argument("--config", metavar="FILE|NAME", help="scenario file or shipped name (default: compare)")
+    c.add_argument("--out", metavar="DIR", help="output folder (default: runs/compare/<scenario>/)")
+    c.add_argument("--duration", type=float, metavar="S", help="simulated seconds (overrides the scenario)")
+    c.add_argument("--video", metavar="PATH.mp4", help="also render both runs side by side into this video")
+    c.add_argument("--camera", choices=("follow", "side"), help="video camera (default: the scenario's)")
+    c.add_argument("--quiet", action="store_true", help="no progress bar")
+    c.set_defaults(func=cmd_compare)
+
+    s = sub.add_parser("sweep", help="many runs of a scenario over a grid or a random sample of its keys",
+                       description="Many runs of a scenario over a grid or a seeded random sample of its "
+                                   "parameters (docs/robustness.md, scenarios/sweep_push.yaml).")
+    s.add_argument("--config", required=True, metavar="SWEEP.yaml", help="sweep file (docs/scenario.md)")
+    s.add_argument("--out", metavar="DIR", help="output folder (default: runs/sweeps/<sweep>/)")
+    s.add_argument("--workers", type=int, help="local worker processes (default: one per core; 0: in this process)")
+    s.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler address (tcp://host:port), or 'local' "
+                                                          "for a local Dask cluster of --workers processes")
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
+    s.set_defaults(func=cmd_sweep)
+
+    v = sub.add_parser("view", help="MuJoCo's interactive viewer: a live run or the replay of a log",
+                       description="Open mujoco.viewer: a scenario live at real time (--config), or the replay of "
+                                   "a run's log.npz with the contour and the s_d marker (--log).  Needs a display.")
+    g = v.add_mutually_exclusive_group()
+    g.add_argument("--config", metavar="FILE|NAME", help=_scenario_help())
+    g.add_argument("--log", metavar="runs/X/log.npz", help="replay a log")
+    v.add_argument("--duration", type=float, metavar="S", help="simulated seconds of a live run")
+    v.set_defaults(func=cmd_view)
+
+    ic = sub.add_parser("impact-check", help="MuJoCo's touchdowns against the rigid impact map",
+                        description="Compare MuJoCo's touchdowns with the analytic rigid impact map over timestep x "
+                                    "contact parameters (gravity off, no actuation, old stance foot without "
+                                    "contact); docs/impact.md.")
+    ic.add_argument("--timesteps", type=float, nargs="+", metavar="DT",
+                    help="timesteps in s (default: those of docs/impact.md's table)")
+    ic.add_argument("--cases", type=int, default=48, help="touchdown cases (default: %(default)s)")
+    ic.add_argument("--seed", type=int, default=0, help="seed of the cases (default: %(default)s)")
+    ic.add_argument("--quick", action="store_true", help="8 cases, and only the project's and MuJoCo's defaults")
+    ic.add_argument("--defaults-only", action="store_true",
+                    help="only the project's default contact parameters and timestep")
+    ic.set_defaults(func=cmd_impact_check)
+
+    gp = sub.add_parser("gait", help="gait optimization and checks",
+                        description="Optimize a gait, or check one (docs/gait.md).")
+    gsub = gp.add_subparsers(dest="action", metavar="ACTION", parser_class=_Parser, required=True)
+    go = gsub.add_parser("optimize", help="optimize a hybrid-invariant Bezier gait",
+                         description="Optimize a Bezier walking pattern (Sec. VI.A) with hybrid invariance (A1-A3); "
+                                     "exit 1 when the result violates a constraint.")
+    go.add_argument("--out", metavar="FILE", help="gait file to write (default: controllers/gaits/default.yaml)")
+    go.add_argument("--config", metavar="FILE", help="optimizer settings (default: controllers/gaits/optimize.yaml)")
+    go.add_argument("--quiet", action="store_true", help="no progress lines")
+    go.set_defaults(func=cmd_gait_optimize)
+    gc = gsub.add_parser("check", help="every residual and margin of a gait",
+                         description="Print every residual and margin of a gait; exit 1 naming a violated one.")
+    gc.add_argument("file", metavar="GAIT", help="gait file, or a shipped gait by name (default, handmade, ...)")
+    gc.add_argument("--config", metavar="FILE", help="bounds to check against (default: "
+                                                     "controllers/gaits/optimize.yaml)")
+    gc.set_defaults(func=cmd_gait_check)
+    return p
+
+
+def parse_args(argv) -> argparse.Namespace:
+    """The parsed command line (SystemExit(2) with one line on a usage error)."""
+    return build_parser().parse_args(argv)
+
+
+def main(argv=None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    from contourwalk.config.errors import ConfigError
+
+    try:
+        a = parse_args([str(x) for x in argv])
+        return int(a.func(a) or 0)
+    except ConfigError as exc:
+        return _die(str(exc))
+    except SystemExit as exc:  # argparse: usage errors (status 2, already printed) and --help/--version (0)
+        return exc.code if isinstance(exc.code, int) else 2
+    except KeyboardInterrupt:
+        return _die("interrupted", 130)
+    except Exception as exc:  # an internal error: one line, the traceback on request
+        if os.environ.get("CONTOURWALK_DEBUG"):
+            raise
+        return _die(f"internal error: {type(exc).__name__}: {exc} (set CONTOURWALK_DEBUG=1 for the traceback)", 1)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,345 @@
+"""A scenario from file to results: build the plant, gait, s_d and controller, run, and write
+summary.json, log.npz, the three figures and the video.  Used by ``contourwalk run`` and the API."""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+import inspect
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from contourwalk.analysis.metrics import summarize
+from contourwalk.app.scenario import Scenario
+from contourwalk.config.atomic import write_json
+from contourwalk.config.errors import ConfigError
+from contourwalk.control.gait import Gait, load_gait_or_family, resolve_gait_path
+from contourwalk.control.manifold import ManifoldEvaluator
+from contourwalk.hybrid.simulation import SimOptions, Simulation
+from contourwalk.model.biped import Biped
+
+
+def controller_class(type_: str, source: str | None = None):
+    """The class a scenario's ``controller.type`` names: ``contouring``, ``baseline`` or ``module:Class``
+    (a subclass of contourwalk.controllers.base.Controller, constructed as ``Class(biped, gait, s_d, kp=, kd=)``)."""
+    from contourwalk.controllers.base import Controller
+
+    if type_ == "contouring":
+        from contourwalk.controllers.contouring import ContouringController
+
+        return ContouringController
+    if type_ == "baseline":
+        from contourwalk.controllers.baseline import VelocityTrackingController
+
+        return VelocityTrackingController
+    mod_name, _, cls_name = type_.partition(":")
+    try:
+        mod = importlib.import_module(mod_name)
+    except ImportError as exc:
+        raise ConfigError(source, "controller.type", f"cannot import {mod_name!r} ({exc}); the module must be "
+                                                     "importable (on sys.path / PYTHONPATH)") from None
+    cls = getattr(mod, cls_name, None)
+    if not (isinstance(cls, type) and issubclass(cls, Controller)):
+        raise ConfigError(source, "controller.type", f"expected {cls_name!r} in {mod_name} to be a subclass of "
+                                                     "contourwalk.controllers.base.Controller")
+    return cls
+
+
+def _accepts(cls, name: str) -> bool:
+    """Whether ``cls(...)`` takes the keyword ``name`` (a user's controller need not)."""
+    params = inspect.signature(cls).parameters
+    return name in params or any(p.kind is p.VAR_KEYWORD for p in params.values())
+
+
+def make_controller(scn: Scenario, plant: Biped, gait: Gait, cls: type | None = None):
+    """The scenario's controller (or one of class ``cls``), with its own model when the scenario asks for a
+    mismatch."""
+    scale = scn.controller.get("model_mass_scale", 1.0)
+    cbiped = plant if scale == 1.0 else Biped(plant.params.replace(mass_scale=plant.params.mass_scale * scale),
+                                              support=plant.support)
+    cls = cls or controller_class(scn.controller["type"], scn.source)
+    kw = {}  # (the loop sets the condition check: Controller.set_condition_check)
+    wc = scn.controller.get("wrench_constraint")
+    if wc is not None and _accepts(cls, "wrench_constraint"):  # the contact QP (contourwalk.control.contact_qp)
+        from contourwalk.control.contact_qp import WrenchConstraint
+
+        weight = cbiped.total_mass * cbiped.params.gravity
+        if cbiped.params.friction - wc["mu_margin"] <= 0:
+            raise ConfigError(scn.source, "controller.wrench_constraint.mu_margin",
+                              f"expected less than the friction mu = {cbiped.params.friction:g} "
+                              f"(the QP bounds the friction ratio by mu - mu_margin), got {wc['mu_margin']:g}")
+        kw["wrench_constraint"] = WrenchConstraint(
+            cbiped, cop_margin=wc["cop_margin"], mu=cbiped.params.friction - wc["mu_margin"],
+            torsion=wc["torsion"], normal_min=wc["normal_min"] * weight)
+    ctrl = cls(cbiped, gait, scn.s_d, kp=scn.controller["kp"], kd=scn.controller["kd"], **kw)
+    return ctrl, cbiped
+
+
+def load_gait_for(scn: Scenario, plant: Biped) -> Gait:
+    path = resolve_gait_path(scn.gait, scn.base_dir)
+    if not path.exists():
+        raise ConfigError(scn.source, "gait", f"gait file not found: {path}")
+    if scn.gait_model_check == "strict":
+        return load_gait_or_family(path, expect_hash=plant.hash())
+    gait = load_gait_or_family(path)
+    if gait.model_hash and gait.model_hash != plant.hash():
+        print(f"contourwalk: warning: {path} was made for model {gait.model_hash}, this one is {plant.hash()}; "
+              "its hybrid invariance does not carry over", file=sys.stderr)
+    return gait
+
+
+GROUND_SINK = 1e-4  # m
+
+
+def initial_state(scn: Scenario, plant: Biped, gait: Gait):
+    """Left stance at the scenario's phase, with the outputs y(0) = scenario errors and ẏ(0) = 0.
+
+    The hip starts at x_h(0) = s_d(0) + position error; the stance foot is placed accordingly.
+    """
+    ev = ManifoldEvaluator(plant, gait)
+    theta = gait.theta0 + scn.phase * gait.step_length
+    s0, v0, a0 = scn.s_d(0.0)
+    x_st = s0 - theta
+    q0 = ev.configuration("L", theta, x_st)
+    try:
+        q0 = ev.solve_outputs(q0, "L", x_st, 0.0, scn.s_d, scn.errors)
+    except (ValueError, np.linalg.LinAlgError):
+        raise ConfigError(scn.source, "initial.errors", "no configuration has these initial output errors") from None
+    st = ev.state("L", theta, v0, a0, x_st=x_st, qpos=q0)
+    qpos = st.qpos
+    if scn.support == "contact":  # the stance sole 0.1 mm into the floor: MuJoCo generates no contact at a
+        qpos[2] -= GROUND_SINK     # distance of exactly 0, and a foot without one falls at the first step
+    return qpos, st.qvel
+
+
+@dataclass
+class RunResult:
+    """A finished run: ``summary`` (summary.json's keys), ``log`` (log.npz's arrays, by the same names),
+    where the files went, and figures on demand."""
+
+    sim: Simulation
+    summary: dict
+    out_dir: Path | None
+    video: Path | None
+    files: list[Path]
+    scenario: Scenario | None = None
+    _log: dict | None = field(default=None, repr=False)
+
+    @property
+    def log(self) -> dict[str, np.ndarray]:
+        """log.npz's arrays: ``time``, ``q``, ``qdot``, ``u``, ``y``, ... (README, "What a run gives")."""
+        if self._log is None:
+            self._log = log_arrays(self.sim)
+        return self._log
+
+    @property
+    def interrupted(self) -> bool:
+        return self.summary.get("stop_reason") == "interrupted"
+
+    def figures(self, out_dir: str | Path | None = None) -> list[Path]:
+        """Draw contour.png, position.png, pattern.png (into ``out_dir``, default the run's folder)."""
+        from contourwalk.analysis.figures import write_figures
+
+        out = Path(out_dir) if out_dir is not None else (self.out_dir or Path("."))
+        name = self.summary.get("scenario", "run")
+        return write_figures(self.log, [i.t for i in self.sim.impacts], out, name)
+
+    def report_lines(self) -> list[str]:
+        """What ``contourwalk run`` prints: only figures that hold for this run, else n/a."""
+        return report_lines(self.summary, self.out_dir, self.files, self.video)
+
+    def exit_status(self) -> int:
+        """0 completed, 130 interrupted, 1 any other stop."""
+        r = self.summary.get("stop_reason")
+        return 0 if r == "completed" else (130 if r == "interrupted" else 1)
+
+
+def _fmt(x, scale: float = 1.0, unit: str = "", spec: str = ".2f") -> str:
+    return "n/a" if x is None else f"{x * scale:{spec}}{unit}"
+
+
+def report_lines(s: dict, out_dir, files, video) -> list[str]:
+    lines = [(f"{s['scenario']}: {s['stop_reason']} after {s['sim_time']:.2f} s simulated, {s['steps']} steps, "
+              f"{s['wall_time']:.1f} s wall")]
+    if s.get("contour_error_max_last_5s") is not None:
+        w = min(5.0, s["sim_time"])
+        rate = s.get("output_decay_rate")
+        pole = s.get("designed_pole")
+        designed = f" (designed {-pole:.3g})" if pole is not None else " (designed: n/a, gains not one double pole)"
+        contour = "|y_h - sigma|" if s.get("gait_sway") else "|y_h|"  # (a swaying gait's contour error)
+        lines.append(f"  last {w:g} s: {contour} <= {_fmt(s['contour_error_max_last_5s'], 1e3, ' mm')}, "
+                     f"|x_h - s_d| <= {_fmt(s['position_error_max_last_5s'], 1e3, ' mm')}; "
+                     f"decay rate {_fmt(rate, 1.0, ' 1/s', '.1f')}{designed}")
+    names = ", ".join(Path(f).name for f in files)
+    lines.append(f"  wrote {out_dir}/: {names}" + (f"; video {video}" if video else ""))
+    return lines
+
+
+class Progress:
+    """The simulation's progress bar (tqdm, on stderr): simulated seconds, steps, wall time."""
+
+    def __init__(self, enabled: bool = True, desc: str = "  sim"):
+        self.enabled, self.desc = enabled, desc
+        self.bar = None
+
+    def __call__(self, t, total, steps, done=False):
+        if not self.enabled:
+            return
+        if self.bar is None:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=round(total, 3), desc=self.desc, unit="s", file=sys.stderr, leave=True,
+                            bar_format="{desc} |{bar:30}| {n:.2f}/{total:.2f} s simulated, {postfix} "
+                                       "[{elapsed}<{remaining}]", mininterval=0.2)
+        self.bar.n = round(min(t, total), 3)
+        self.bar.set_postfix_str(f"steps {steps}", refresh=False)
+        self.bar.refresh() if done else self.bar.update(0)
+        if done:
+            self.bar.close()
+            self.bar = None
+
+
+def status(msg: str, enabled: bool = True) -> None:
+    """A progress line on stderr (figures, video)."""
+    if enabled:
+        print(f"  {msg}", file=sys.stderr, flush=True)
+
+
+def no_mujoco_log_file() -> None:
+    """MuJoCo's default log handler appends every warning to MUJOCO_LOG.TXT in the working directory.
+    The command-line tool and the sweep's workers report MuJoCo's warnings themselves (stop_reason,
+    summary.json) and MuJoCo still prints them: they leave no such file in the user's directory.
+    (MjLogConfig is MuJoCo 4's; an older MuJoCo keeps its default.)"""
+    cfg = getattr(mujoco, "MjLogConfig", None)
+    if cfg is not None:
+        c = cfg.get()
+        c.logto_file = False
+        c.set()
+
+
+def log_arrays(sim: Simulation) -> dict[str, np.ndarray]:
+    """The run's log by log.npz's names: per-step arrays (``time``, ``q``, ``qdot``, ``contact_wrench``, ...)
+    and per impact ``impact_*`` (contourwalk.hybrid.log)."""
+    return sim.log.saved(sim.impacts)
+
+
+def save_log(path: Path, sim: Simulation, arrays: dict | None = None) -> None:
+    """log.npz: :func:`log_arrays`, written atomically."""
+    sim.log.save(path, sim.impacts, arrays)
+
+
+def build_simulation(scn: Scenario, duration: float | None = None, controller=None) -> Simulation:
+    """The plant, gait, controller and initial state of ``scn``, ready to ``run()``.
+
+    ``duration`` overrides the scenario's (s_d is checked over the new length; ``scn`` is not changed).
+    ``controller``: a controller class (built like the scenario's: ``cls(biped, gait, s_d, kp=, kd=)``) or
+    an object of the caller's, instead of the scenario's.
+    The controller is ``sim.ctrl``.  Raises ConfigError for what the files cannot give.
+    """
+    if duration is not None:
+        from contourwalk.config.schema import MAX_DURATION
+
+        if not 0 < duration <= MAX_DURATION:
+            raise ConfigError(None, "--duration", f"expected a positive number of seconds up to {MAX_DURATION:g}, "
+                                                  f"got {duration}")
+        scn = dataclasses.replace(scn, duration=float(duration))
+        scn.s_d.check(scn.duration, scn.source, "s_d")
+    plant = Biped(scn.model, support=scn.support)
+    gait = load_gait_for(scn, plant)
+    if controller is None or isinstance(controller, type):  # the scenario's, or a class built as it would be
+        ctrl, cbiped = make_controller(scn, plant, gait, controller)
+    else:  # an object of the caller's
+        ctrl, cbiped = controller, plant
+    qpos0, qvel0 = initial_state(scn, plant, getattr(ctrl, "gait", gait))  # (a gait family: the first blend)
+    opts = SimOptions(duration=scn.duration, support=scn.support, control_dt=scn.controller["control_dt"],
+                      push=scn.pushes or None, noise_q=scn.noise_q, noise_qd=scn.noise_qd, seed=scn.noise_seed)
+    return Simulation(plant, ctrl, qpos0, qvel0, "L", scn.s_d, opts, controller_model=cbiped.model)
+
+
+def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None | bool = None,
+                 duration: float | None = None, progress: bool = True, figures: bool = True,
+                 log: bool = True, camera: str | None = None, write: bool = True, controller=None) -> RunResult:
+    """Run ``scn`` and write its results.  ``video``: a path, None (default videos/<name>.mp4) or False;
+    ``log=False`` skips log.npz; ``write=False`` writes nothing (the result holds it all).
+
+    Every file is written atomically; log.npz and summary.json are written before the figures and
+    the video.  A run interrupted (Ctrl-C) keeps both and draws nothing more.  A Ctrl-C while the
+    figures or the video render propagates (KeyboardInterrupt) after summary.json is whole.
+    """
+    sim = build_simulation(scn, duration, controller)
+    plant, ctrl = sim.plant, sim.ctrl
+    sim.run(progress=Progress(progress))
+    arrays = log_arrays(sim)
+    kp, kd = getattr(ctrl, "kp", scn.controller["kp"]), getattr(ctrl, "kd", scn.controller["kd"])
+    summary = summarize(arrays, sim.impacts, scenario=scn.name, support=scn.support, stop_reason=sim.stop_reason,
+                        stop_message=sim.stop_message, wall_time=sim.wall_time, kp=kp, kd=kd,
+                        timestep=plant.model.opt.timestep)
+    gait = getattr(ctrl, "gait", None)
+    summary["source"] = str(Path(scn.source).resolve()) if scn.source else None  # the scenario file
+    summary["gait"] = getattr(gait, "name", None)
+    summary["gait_sway"] = bool(getattr(gait, "has_sway", False))  # contour_error_* is of y_h - sigma(theta)
+    if scn.support == "contact" and len(arrays["time"]) > 1:  # the stance foot once it lies flat
+        from contourwalk.analysis.footprints import settled_motion
+
+        summary.update(settled_motion(plant, arrays))
+    wc = getattr(ctrl, "wrench_constraint", None)
+    if wc is not None:  # the contact QP: how often v_PD needed more than the foot can give
+        summary["contact_constraint_active_fraction"] = wc.active_calls / wc.calls if wc.calls else 0.0
+        summary["contact_constraint_slack_max"] = wc.slack_max
+    summary["controller"] = getattr(ctrl, "name", type(ctrl).__name__)
+    summary["timestep"] = plant.model.opt.timestep
+    summary["control_dt"] = scn.controller["control_dt"] or plant.model.opt.timestep
+    res = RunResult(sim, summary, None, None, [], scn, arrays)
+    if not write:
+        return res
+    out_dir = Path(out_dir) if out_dir is not None else Path("runs") / scn.name
+    out_dir.mkdir(parents=True, exist_ok=True)
+    res.out_dir = out_dir
+    files = res.files
+    if log:
+        save_log(out_dir / "log.npz", sim, arrays)
+        files.append(out_dir / "log.npz")
+    write_json(out_dir / "summary.json", summary)
+    files.append(out_dir / "summary.json")
+    if sim.stop_reason == "interrupted" or len(arrays["time"]) < 2:
+        return res
+    if figures:
+        status("figures: contour.png, position.png, pattern.png" + (", footprints.png" if scn.support == "contact"
+                                                                   else "") + " ...", progress)
+        files += write_figures_for(arrays, sim, out_dir, scn.name)
+        if scn.support == "contact":  # walking on the ground: where the feet stood and the CoP in them
+            from contourwalk.analysis.footprints import plot_footprints
+
+            files.append(plot_footprints(plant, arrays, out_dir / "footprints.png",
+                                         f"{scn.name}: stance footprints and centre of pressure"))
+    if video is not False:
+        video_path = Path(video) if video else Path("videos") / f"{scn.name}.mp4"
+        summary["video"] = _render(plant, arrays, scn, video_path, camera or scn.video.get("camera", "follow"),
+                                   progress)
+        if not summary["video"].get("error"):
+            res.video = video_path
+        write_json(out_dir / "summary.json", summary)
+    return res
+
+
+def write_figures_for(arrays: dict, sim: Simulation, out_dir: Path, name: str) -> list[Path]:
+    from contourwalk.analysis.figures import write_figures
+
+    return write_figures(arrays, [i.t for i in sim.impacts], out_dir, name)
+
+
+def _render(plant: Biped, log: dict, scn: Scenario, path: Path, camera: str = "follow", progress: bool = True) -> dict:
+    from contourwalk.analysis import render
+
+    try:
+        info = render.render_video(plant.model, log["q"], log["time"], path, s_d_values=log["s_d"][:, 0],
+                                   fps=scn.video["fps"], width=scn.video["width"], height=scn.video["height"],
+                                   camera=camera, progress=progress)
+        return {"path": str(path), **{k: v for k, v in info.items() if isinstance(v, (int, float, str))}}
+    except render.RenderingUnavailable as exc:
+        print(f"contourwalk: video skipped: {exc}", file=sys.stderr)
+        return {"error": str(exc)}

@@ -1,0 +1,487 @@
+"""Sweeps: many runs of one scenario over a grid or a seeded random sample of its parameters.
+
+``contourwalk sweep --config SWEEP.yaml [--workers N] [--scheduler ADDRESS] [--out DIR]``.  A sweep
+file names a base scenario and the parameters to vary by their dotted key paths
+(``disturbances.push.0.start``); its keys: ``schema.SweepFile``, docs/scenario.md; an example:
+scenarios/sweep_push.yaml.  Each point is a picklable task; :func:`run_task` turns it into a row and
+never raises (a failed run is a failed row).  Local processes or a Dask cluster run the tasks, both
+as ``concurrent.futures`` executors.  Written atomically: results.csv (checkpointed as runs finish),
+summary.json, success.png (docs/robustness.md).
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import io
+import itertools
+import json
+import math
+import os
+import signal
+import sys
+import time
+from concurrent.futures import Executor, as_completed
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from contourwalk.app.scenario import set_path
+from contourwalk.config.atomic import atomic_write, write_json
+from contourwalk.config.errors import ConfigError
+from contourwalk.config.paths import SCENARIO_DIR, resolve_scenario_path
+from contourwalk.config.schema import ParameterSpec, SuccessSection, SweepFile, validate
+from contourwalk.config.yamlio import load_yaml
+
+DEFAULT_SUCCESS = SuccessSection().model_dump()
+ROW_FIELDS = ("success", "stop_reason", "sim_time", "steps", "contour_error_final", "position_error_final",
+              "contour_error_max_window", "position_error_max_window", "wall_time", "cpu_time", "message")
+CHECKPOINT_EVERY = 10.0  # s of wall time between rewrites of results.csv while the sweep runs
+
+
+@dataclass
+class Sweep:
+    """A validated sweep file."""
+
+    name: str
+    source: str | None
+    base_path: Path
+    base: dict  # the base scenario's mapping
+    parameters: dict  # path -> spec mapping
+    points: list[dict]  # path -> value, one per run
+    duration: float | None = None
+    success: dict = field(default_factory=lambda: dict(DEFAULT_SUCCESS))
+    plot: tuple[str, ...] = ()
+    sample: str = "grid"
+    seed: int = 0
+
+    def tasks(self) -> list[dict]:
+        return [{"index": i, "scenario": apply_point(self.base, p), "source": str(self.base_path), "params": p,
+                 "duration": self.duration, "success": self.success} for i, p in enumerate(self.points)]
+
+
+# ---------------------------------------------------------------------- sweep files
+def _is_number(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def apply_point(base: dict, point: dict) -> dict:
+    data = copy.deepcopy(base)
+    for path, value in point.items():
+        set_path(data, path, value)
+    return data
+
+
+def _grid_values(spec: ParameterSpec) -> list:
+    if spec.values is not None:
+        return spec.values
+    lo, hi, n = spec.linspace
+    return [float(f"{x:.12g}") for x in np.linspace(lo, hi, int(n))]  # 0.94, not 0.9400000000000001
+
+
+def _random_sampler(spec: ParameterSpec):
+    if spec.values is not None:
+        v = spec.values
+        return lambda rng: v[int(rng.integers(len(v)))]
+    if spec.uniform is not None:
+        lo, hi = spec.uniform
+        return lambda rng: float(rng.uniform(lo, hi))
+    lo, hi = spec.integers
+    return lambda rng: int(rng.integers(int(lo), int(hi)))
+
+
+def resolve_base(name: str, sweep_dir: Path | None) -> Path:
+    """The sweep's base scenario: a file relative to the sweep file, else a shipped scenario (by name, or by
+    its file name when the sweep file was copied elsewhere)."""
+    p = Path(name)
+    if p.suffix in (".yaml", ".yml"):
+        local = p if p.is_absolute() or sweep_dir is None else sweep_dir / p
+        if local.exists() or p.is_absolute():
+            return local
+        shipped = SCENARIO_DIR / p.name
+        return shipped if len(p.parts) == 1 and shipped.exists() else local
+    return resolve_scenario_path(name)
+
+
+def sweep_from_dict(data: dict, source: str | None = None) -> Sweep:
+    from contourwalk.app.scenario import scenario_from_dict
+
+    f: SweepFile = validate(SweepFile, data, source)
+    name = f.name or (Path(source).stem if source else "sweep")
+    base_path = resolve_base(f.base, Path(source).parent if source else None)
+    paths = list(f.parameters)
+    if f.sample == "grid":
+        axes = {path: _grid_values(spec) for path, spec in f.parameters.items()}
+        points = [dict(zip(axes, combo)) for combo in itertools.product(*axes.values())]
+        if len(points) > 1_000_000:
+            raise ConfigError(source, "parameters", f"the grid has {len(points)} points; at most 1000000")
+    else:
+        samplers = {path: _random_sampler(spec) for path, spec in f.parameters.items()}
+        rng = np.random.default_rng(f.seed)
+        points = [{path: fn(rng) for path, fn in samplers.items()} for _ in range(f.samples)]
+    plot = tuple(a for a in (f.plot.x, f.plot.y) if a is not None)
+    base = load_yaml(base_path)
+    scenario_from_dict(copy.deepcopy(base), str(base_path))  # the base must be valid on its own
+    for path, value in f.set.items():
+        if not path:
+            raise ConfigError(source, "set", f"expected dotted key paths, got {path!r}")
+        set_path(base, path, copy.deepcopy(value), source, f"set.{path}")
+    try:
+        scenario_from_dict(copy.deepcopy(base), str(base_path))
+    except ConfigError as exc:
+        raise ConfigError(source, "set", f"the base with these changes is not a valid scenario: {exc}") from None
+    # a path that is not a scenario key fails the same way for every value: say so here, naming it
+    for path in paths:
+        first = points[0][path]
+        trial = copy.deepcopy(base)
+        set_path(trial, path, first, source, f"parameters.{path}")
+        try:
+            scenario_from_dict(trial, str(base_path))
+        except ConfigError as exc:
+            if exc.key and (exc.key == path or exc.key.startswith(path + ".") or path.startswith(exc.key)) and \
+                    "unknown key" in exc.message:
+                raise ConfigError(source, f"parameters.{path}", f"not a scenario key: {exc}") from None
+    success = f.success.model_dump()
+    return Sweep(name=name, source=source, base_path=base_path, base=base,
+                 parameters={p: spec.model_dump(exclude_none=True) for p, spec in f.parameters.items()},
+                 points=points, duration=f.duration, success=success, plot=plot or tuple(paths[:2]),
+                 sample=f.sample, seed=f.seed)
+
+
+def load_sweep(path: str | Path) -> Sweep:
+    """A sweep file, or a shipped one by name (``sweep_push``)."""
+    p = resolve_scenario_path(path)
+    return sweep_from_dict(load_yaml(p), str(p))
+
+
+# ---------------------------------------------------------------------- one run
+def _row_from_sim(sim, success: dict) -> dict:
+    from contourwalk.app.runner import log_arrays
+
+    log = log_arrays(sim)
+    t, y = log["time"], log["y"]
+    row = {"stop_reason": sim.stop_reason, "steps": len(sim.impacts), "message": sim.stop_message,
+           "wall_time": sim.wall_time}
+    if len(t) == 0:
+        row.update(sim_time=0.0, success=False)
+        return row
+    row["sim_time"] = float(t[-1] + sim.m.opt.timestep)
+    win = t >= t[-1] - success["window"]
+    row["contour_error_final"] = float(abs(y[-1, 1]))
+    row["position_error_final"] = float(abs(y[-1, 0]))
+    row["contour_error_max_window"] = float(np.max(np.abs(y[win, 1])))
+    row["position_error_max_window"] = float(np.max(np.abs(y[win, 0])))
+    row["success"] = bool(sim.stop_reason == "completed"
+                          and row["contour_error_max_window"] <= success["contour_error"]
+                          and row["position_error_max_window"] <= success["position_error"])
+    return row
+
+
+def run_task(task: dict) -> dict:
+    """Run one sweep point; return its row.  Never raises."""
+    global _IN_RUN
+    t0, c0 = time.perf_counter(), time.process_time()
+    row = {"index": task.get("index"), **task.get("params", {}), "success": False}
+    _IN_RUN = True
+    try:
+        from contourwalk.app.runner import build_simulation, no_mujoco_log_file
+        from contourwalk.app.scenario import scenario_from_dict
+
+        no_mujoco_log_file()
+        scn = scenario_from_dict(task["scenario"], task.get("source"))
+        sim = build_simulation(scn, task.get("duration"))
+        sim.run()
+        row.update(_row_from_sim(sim, task.get("success", DEFAULT_SUCCESS)))
+    except ConfigError as exc:
+        row.update(stop_reason="config_error", message=str(exc))
+    except KeyboardInterrupt:
+        row.update(stop_reason="interrupted", message="interrupted")
+    except BaseException as exc:  # noqa: BLE001 - a sweep records every failure as a row
+        row.update(stop_reason="error", message=f"{type(exc).__name__}: {exc}")
+    finally:
+        _IN_RUN = False
+    row["wall_time"] = time.perf_counter() - t0
+    row["cpu_time"] = time.process_time() - c0  # this process's CPU: what the run cost, whatever else runs
+    return row
+
+
+_IN_RUN = False  # a worker process: a run is in progress
+
+
+def _worker_sigint(signum, frame) -> None:
+    """A local worker stops its run at a Ctrl-C (the run ends as interrupted); idle, it leaves the Ctrl-C
+    to the parent, which stops the sweep and keeps its rows."""
+    if _IN_RUN:
+        raise KeyboardInterrupt
+
+
+def _init_worker() -> None:
+    signal.signal(signal.SIGINT, _worker_sigint)
+
+
+# ---------------------------------------------------------------------- the sweep
+class SweepProgress:
+    """The sweep's progress bar (tqdm, on stderr): runs done, successes, failures, rate and ETA."""
+
+    def __init__(self, total: int, enabled: bool = True):
+        self.total, self.enabled = total, enabled
+        self.bar = None
+        if enabled:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, desc="  sweep", unit="run", file=sys.stderr, mininterval=0.25)
+
+    def __call__(self, done: int, ok: int, final: bool = False) -> None:
+        if self.bar is None:
+            return
+        self.bar.n = done
+        self.bar.set_postfix_str(f"ok {ok}, failed {done - ok}", refresh=False)
+        self.bar.refresh()
+        if final:
+            self.bar.close()
+            self.bar = None
+
+
+@dataclass
+class SweepResult:
+    rows: list[dict]
+    summary: dict
+    out_dir: Path
+    files: list[Path]
+
+
+def _local_executor(workers: int) -> Executor:
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")  # one core per run: the matrices are small
+    return ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"), initializer=_init_worker)
+
+
+def _dask_executor(address: str, workers: int):
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise ConfigError(None, "--scheduler", "needs Dask: pip install 'contourwalk[dask]'") from None
+    cluster = None
+    try:
+        if address == "local":
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                   dashboard_address=None)
+            client = Client(cluster)
+        else:
+            client = Client(address, timeout=10)
+    except (OSError, TimeoutError, ValueError) as exc:
+        if cluster is not None:
+            cluster.close()
+        raise ConfigError(None, "--scheduler", f"cannot connect to {address!r}: {exc}") from None
+
+    def close():
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+    return client.get_executor(pure=False), close, len(client.scheduler_info().get("workers", {}))
+
+
+def default_workers() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, workers: int | None = None,
+              scheduler: str | None = None, progress: bool = True, executor: Executor | None = None) -> SweepResult:
+    """Run every point of ``sweep``; write results.csv, summary.json and success.png into ``out_dir``.
+
+    ``workers``: local processes (default: one per core; 0 runs in this process); ``scheduler``: a
+    Dask scheduler address (``tcp://host:port``) or ``local`` for a local Dask cluster of ``workers``;
+    ``executor``: an executor of the caller's instead (``workers`` then only labels the summary; it is
+    left running).  A Ctrl-C stops the sweep: what finished is written, the summary says ``interrupted``.
+    """
+    out = Path(out_dir) if out_dir is not None else Path("runs") / "sweeps" / sweep.name
+    out.mkdir(parents=True, exist_ok=True)
+    workers = default_workers() if workers is None else int(workers)
+    if workers < 0 or (workers == 0 and scheduler):
+        raise ConfigError(None, "--workers", f"expected a positive number of workers, got {workers}")
+    tasks = sweep.tasks()
+    rows: list[dict] = []
+    bar = SweepProgress(len(tasks), progress)
+    t0 = time.perf_counter()
+    interrupted = False
+    close = None
+    own_executor = executor is None
+    n_workers = workers
+    last_write = time.perf_counter()
+    futures: dict = {}
+    try:
+        if workers == 0 and executor is None:
+            for task in tasks:
+                rows.append(run_task(task))
+                if rows[-1]["stop_reason"] == "interrupted":
+                    raise KeyboardInterrupt
+                bar(len(rows), sum(r["success"] for r in rows))
+        else:
+            if own_executor and scheduler:
+                executor, close, n_workers = _dask_executor(scheduler, workers)
+            elif own_executor:
+                executor = _local_executor(workers)
+            futures = {executor.submit(run_task, task): task for task in tasks}
+            for fut in as_completed(futures):
+                task = futures[fut]
+                try:
+                    row = fut.result()
+                except BaseException as exc:  # noqa: BLE001 - a worker died: a failed row
+                    row = {"index": task["index"], **task["params"], "success": False,
+                           "stop_reason": "worker_error", "message": f"{type(exc).__name__}: {exc}"}
+                rows.append(row)
+                bar(len(rows), sum(r["success"] for r in rows))
+                if time.perf_counter() - last_write > CHECKPOINT_EVERY:
+                    _write_csv(out / "results.csv", sweep, rows)
+                    last_write = time.perf_counter()
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        if executor is not None and own_executor:
+            _shutdown(executor, futures, interrupted)
+        if close is not None:
+            close()
+    bar(len(rows), sum(r["success"] for r in rows), final=True)
+    wall = time.perf_counter() - t0
+    rows.sort(key=lambda r: r["index"])
+    files = [out / "results.csv", out / "summary.json"]
+    _write_csv(files[0], sweep, rows)
+    summary = _summary(sweep, rows, wall, n_workers, scheduler, interrupted, len(tasks))
+    if rows:
+        try:
+            write_success_plot(out / "success.png", sweep, rows)
+            files.append(out / "success.png")
+        except KeyboardInterrupt:
+            summary["interrupted"] = True
+    summary["files"] = [f.name for f in files]
+    write_json(files[1], summary)
+    return SweepResult(rows, summary, out, files)
+
+
+def _shutdown(executor: Executor, futures, interrupted: bool) -> None:
+    """Wait for the runs; after a Ctrl-C cancel the queued ones (the local workers' runs in progress got the
+    Ctrl-C too and end at once, _worker_sigint)."""
+    if interrupted:
+        for f in futures:
+            f.cancel()
+    executor.shutdown(wait=not interrupted)
+
+
+def _summary(sweep: Sweep, rows: list[dict], wall: float, workers: int, scheduler, interrupted: bool,
+             total: int) -> dict:
+    reasons: dict[str, int] = {}
+    for r in rows:
+        reasons[r["stop_reason"]] = reasons.get(r["stop_reason"], 0) + 1
+    ok = sum(bool(r["success"]) for r in rows)
+    sim_s = sum(r.get("sim_time") or 0.0 for r in rows)
+    cpu_s = sum(r.get("cpu_time") or 0.0 for r in rows)
+    return {"sweep": sweep.name, "source": sweep.source, "base": str(sweep.base_path), "sample": sweep.sample,
+            "seed": sweep.seed, "parameters": sweep.parameters, "duration": sweep.duration,
+            "success_criteria": sweep.success, "runs": total, "runs_done": len(rows), "successes": ok,
+            "failures": len(rows) - ok, "success_rate": ok / len(rows) if rows else None,
+            "stop_reasons": reasons, "interrupted": interrupted, "wall_time": wall,
+            "runs_per_minute": len(rows) / wall * 60 if wall > 0 else None,
+            "sim_seconds_per_wall_second": sim_s / wall if wall > 0 else None,
+            "sim_seconds": sim_s, "cpu_seconds": cpu_s,
+            "sim_seconds_per_cpu_second": sim_s / cpu_s if cpu_s > 0 else None,
+            "workers": workers, "scheduler": scheduler or "local processes"}
+
+
+def _csv_value(v):
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return repr(v) if math.isfinite(v) else ""
+    if isinstance(v, (list, dict)):
+        return json.dumps(v)
+    return v
+
+
+def _write_csv(path: Path, sweep: Sweep, rows: list[dict]) -> None:
+    cols = ["index", *sweep.parameters, *ROW_FIELDS]
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(cols)
+    for r in sorted(rows, key=lambda r: r["index"]):
+        w.writerow([_csv_value(r.get(c)) for c in cols])
+    atomic_write(path, buf.getvalue())
+
+
+def read_results(path: str | Path) -> list[dict]:
+    """results.csv back as dicts of strings."""
+    with open(path, newline="", encoding="utf-8") as f:
+        return list(csv.DictReader(f))
+
+
+# ---------------------------------------------------------------------- the success plot
+OUTCOME_STYLE = {"success": ("tab:green", "o"), "completed": ("gold", "s"), "fell": ("tab:red", "x"),
+                 "diverged": ("tab:purple", "^"), "singular_decoupling": ("tab:brown", "v"),
+                 "mujoco_warning": ("tab:pink", "D"), "config_error": ("0.5", "."), "interrupted": ("0.7", "+")}
+
+
+def _outcome(r: dict) -> str:
+    if r["success"]:
+        return "success"
+    return r["stop_reason"]  # "completed" here: it ran to the end but missed the error bounds
+
+
+def _axis(values: list):
+    """Numeric values as they are; anything else as categories (positions + labels)."""
+    if all(_is_number(v) for v in values):
+        return np.array(values, float), None
+    cats = sorted({json.dumps(v) if not isinstance(v, str) else v for v in values})
+    idx = {c: i for i, c in enumerate(cats)}
+    return np.array([idx[json.dumps(v) if not isinstance(v, str) else v] for v in values], float), cats
+
+
+def axis_label(path: str) -> str:
+    """A parameter's axis label: its key path and its unit (from the schema), e.g. ``disturbances.push.start (s)``."""
+    from contourwalk.config.schema import key_unit
+
+    unit = key_unit(path)
+    return f"{path} ({unit})" if unit else path
+
+
+def write_success_plot(path: Path, sweep: Sweep, rows: list[dict]) -> None:
+    import matplotlib.pyplot as plt
+
+    from contourwalk.analysis.figures import save_figure
+
+    fig, ax = plt.subplots(figsize=(8.5, 5))
+    xs = sweep.plot[0]
+    xv, xcats = _axis([r.get(xs) for r in rows])
+    if len(sweep.plot) > 1:
+        ys = sweep.plot[1]
+        yv, ycats = _axis([r.get(ys) for r in rows])
+        ylabel = axis_label(ys)
+    else:  # one parameter: the final contour error against it
+        yv = np.array([r.get("contour_error_max_window") or np.nan for r in rows], float) * 1e3
+        ycats, ylabel = None, f"max |y_h| over the last {sweep.success['window']:g} s (mm)"
+    outcomes = [_outcome(r) for r in rows]
+    for oc in sorted(set(outcomes), key=lambda o: (o != "success", o)):
+        sel = np.array([o == oc for o in outcomes])
+        color, marker = OUTCOME_STYLE.get(oc, ("tab:orange", "*"))
+        label = {"success": "success", "completed": "completed, errors above bounds"}.get(oc, oc)
+        ax.scatter(xv[sel], yv[sel], c=color, marker=marker, s=42, label=f"{label} ({int(sel.sum())})")
+    if xcats:
+        ax.set_xticks(range(len(xcats)), xcats)
+    if ycats:
+        ax.set_yticks(range(len(ycats)), ycats)
+    ax.set_xlabel(axis_label(xs))
+    ax.set_ylabel(ylabel)
+    ok = sum(o == "success" for o in outcomes)
+    ax.set_title(f"sweep {sweep.name}: {ok}/{len(rows)} runs succeed "
+                 f"(|y_h| <= {sweep.success['contour_error'] * 1e3:g} mm, "
+                 f"|x_h - s_d| <= {sweep.success['position_error'] * 1e3:g} mm)", fontsize=9)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), title="outcome", title_fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    save_figure(fig, path, dpi=110)

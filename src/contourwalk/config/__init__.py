@@ -1,0 +1,1 @@
+"""Configuration: the user files' schemas (pydantic), YAML reading, errors, paths, atomic writes."""

@@ -1,0 +1,1 @@
+"""Gait optimization: hybrid-invariant Bezier gaits (gait optimize, gait check)."""

@@ -1,0 +1,127 @@
+"""The fault monitor: when a run must stop (fall, divergence, MuJoCo warning, singular decoupling).
+
+One checker, :func:`fault`, compiled and run by the loop after every step (contourwalk.hybrid.flow), with
+its thresholds in :class:`FaultOptions`; :class:`FaultMonitor` names what it finds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from math import acos, isfinite
+
+import mujoco
+import numpy as np
+from numba import njit
+
+from contourwalk.config.errors import SimulationFault
+from contourwalk.control import kernel
+from contourwalk.control.kernel import HIP_LOW, LINK_DOWN, NOT_FINITE, OK, PELVIS_LOW, TILTED, TOO_FAST, WARNING
+from contourwalk.model.biped import Biped
+
+FAULT_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
+                  mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_CNSTRFULL,
+                  mujoco.mjtWarning.mjWARN_CONTACTFULL, mujoco.mjtWarning.mjWARN_BADCTRL)
+
+
+@dataclass
+class FaultOptions:
+    fall_height: float = 0.45  # m: pelvis below this is a fall
+    fall_tilt: float = 1.0  # rad: trunk tilt beyond this is a fall
+    hip_height: float = 0.3  # m: a hip joint below this is a fall
+    max_speed: float = 50.0  # rad/s or m/s: any |qvel| beyond this is divergence
+    condition_max: float = 1e3  # cond([J_st; J_y]) beyond this stops the run (walking: 33-49; ~24/knee angle)
+    condition_every: int = 50  # check the condition number every N control calls, every call above 10 % of max
+
+
+def checks(plant: Biped, o: FaultOptions) -> tuple:
+    """What :func:`fault` tests: (settings [fall_height, fall_tilt, hip_height, max_speed], ids
+    [pelvis body, trunk body, hip site L, hip site R], the warnings' ids, the robot's capsule geoms,
+    their half lengths)."""
+    m = plant.model
+    feet = set(plant.foot_geom.values()) | {plant.floor_geom}
+    caps = np.array([g for g in range(m.ngeom) if g not in feet and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE
+                     and m.geom_bodyid[g] != 0], dtype=np.int64)  # the robot's links
+    ids = np.array([plant.pelvis, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk"),
+                    plant.hip_site["L"], plant.hip_site["R"]], dtype=np.int64)
+    return (np.array([o.fall_height, o.fall_tilt, o.hip_height, o.max_speed]), ids,
+            np.array([int(w) for w in FAULT_WARNINGS], dtype=np.int64), caps, m.geom_size[caps, 1].copy())
+
+
+@njit(cache=True, inline="always")
+def fault(dat, checks):
+    """(code, index) of the first fault in the state of ``dat`` (kernel.OK: none): non-finite state,
+    a speed beyond max_speed, a MuJoCo warning, the pelvis below fall_height, the trunk tilted beyond
+    fall_tilt, a hip below hip_height, a link's lowest point below the floor (index: the lowest)."""
+    settings, ids, warnings, caps, half = checks
+    total = 0.0
+    for x in (dat.qpos, dat.qvel, dat.qacc):
+        for i in range(x.shape[0]):
+            total += x[i]
+    for k in range(caps.shape[0]):
+        total += dat.geom_xpos[caps[k], 2] + dat.geom_xmat[caps[k], 8]
+    if not isfinite(total):
+        return NOT_FINITE, 0
+    for i in range(dat.qvel.shape[0]):
+        if abs(dat.qvel[i]) > settings[3]:
+            return TOO_FAST, i
+    for w in warnings:
+        if dat.warnings[w] > 0:
+            return WARNING, w
+    if dat.xpos[ids[0], 2] < settings[0]:
+        return PELVIS_LOW, 0
+    if acos(min(1.0, max(-1.0, dat.xmat[ids[1], 8]))) > settings[1]:
+        return TILTED, 0
+    for k in (2, 3):
+        if dat.site_xpos[ids[k], 2] < settings[2]:
+            return HIP_LOW, k - 2
+    low, lowest = 0.0, -1
+    for k in range(caps.shape[0]):  # a capsule's axis ends: centre ± half-length along its z
+        z = dat.geom_xpos[caps[k], 2] - abs(dat.geom_xmat[caps[k], 8]) * half[k]
+        if z < low:
+            low, lowest = z, k
+    if lowest >= 0:
+        return LINK_DOWN, lowest
+    return OK, 0
+
+
+class FaultMonitor:
+    """Names the faults that :func:`fault` finds; ``check(d)`` raises :class:`SimulationFault`."""
+
+    def __init__(self, plant: Biped, opts: FaultOptions):
+        self.plant, self.opts, self.m = plant, opts, plant.model
+        self.checks = checks(plant, opts)
+        self._bound: tuple | None = None
+
+    def check(self, d: mujoco.MjData) -> None:
+        if self._bound is None or self._bound[0] is not d:
+            self._bound = (d, kernel.bind(self.m, d))
+        code, index = fault(self._bound[1], self.checks)
+        if code != OK:
+            raise self.fault(d, int(code), int(index))
+
+    def fault(self, d: mujoco.MjData, code: int, index: int) -> SimulationFault:
+        """The SimulationFault for a code and index of :func:`fault` at the state in ``d``."""
+        o = self.opts
+        if code == NOT_FINITE:
+            return SimulationFault("diverged", "state, acceleration or positions are not finite")
+        if code == TOO_FAST:
+            return SimulationFault("diverged", f"|q̇| reached {np.max(np.abs(d.qvel)):.1f} > {o.max_speed}")
+        if code == WARNING:
+            return SimulationFault("mujoco_warning", f"MuJoCo warning {mujoco.mjtWarning(index).name}")
+        if code == PELVIS_LOW:
+            return SimulationFault("fell", f"pelvis height {d.xpos[self.plant.pelvis][2]:.3f} m < {o.fall_height}")
+        if code == TILTED:
+            z = float(d.xmat[self.checks[1][1], 8])
+            return SimulationFault("fell", f"trunk tilt {np.degrees(acos(max(-1.0, min(1.0, z)))):.0f} deg")
+        if code == HIP_LOW:
+            return SimulationFault("fell", "a hip reached the ground")
+        body = mujoco.mj_id2name(self.m, mujoco.mjtObj.mjOBJ_BODY, int(self.m.geom_bodyid[self.checks[3][index]]))
+        return SimulationFault("fell", f"the {body} touched the ground (a contact other than the feet)")
+
+    def condition_interval(self, condition: float) -> int:
+        """Raise if cond([J_st; J_y]) is beyond its maximum, else how often the controller should check it."""
+        every = kernel.condition_interval(condition, self.opts.condition_max, self.opts.condition_every)
+        if every < 0:
+            raise SimulationFault("singular_decoupling",
+                                  f"cond([J_st; J_y]) = {condition:.3g} > {self.opts.condition_max:g}")
+        return int(every)

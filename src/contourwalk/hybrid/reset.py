@@ -1,0 +1,100 @@
+"""The reset of the hybrid loop (eq. 2, 4): the rigid impact map and the coordinate swap.
+
+MuJoCo's contacts produce the touchdown itself; :class:`ImpactReset` gives what the paper's reset
+map predicts at the same pre-impact state, for the comparison, and the swap (the landing leg
+becomes the stance leg).  :class:`LandingTransient` finds MuJoCo's post-impact state when the
+landing foot is not held at once (contacts alone): the foot's slowest moment after touchdown.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from contourwalk.model.biped import Biped, other
+from contourwalk.model.coords import paper_q, q11_dofs
+from contourwalk.model.impact import rigid_impact
+
+
+@dataclass
+class Impact:
+    """One touchdown: MuJoCo's impact against the analytic rigid map."""
+
+    t: float
+    landing: str
+    qvel_pre: np.ndarray
+    qvel_post_mujoco: np.ndarray | None = None
+    qvel_post_analytic: np.ndarray | None = None
+    impulse_analytic: np.ndarray | None = None
+    impulse_mujoco: np.ndarray | None = None
+    assumptions_hold: bool = False
+    violations: list = field(default_factory=list)
+    t_settled: float | None = None  # when MuJoCo's post-impact velocity was taken
+    surface_time: float | None = None  # when z_sw <= 0 with ż_sw < 0 first held in this step
+
+    @property
+    def velocity_rel_error(self) -> float | None:
+        if self.qvel_post_mujoco is None:
+            return None
+        den = np.linalg.norm(self.qvel_post_analytic - self.qvel_pre)
+        return float(np.linalg.norm(self.qvel_post_mujoco - self.qvel_post_analytic) / max(den, 1e-12))
+
+
+class ImpactReset:
+    """Δ of eq. (2) at a touchdown: the rigid map's prediction and the swapped stance leg."""
+
+    def __init__(self, plant: Biped):
+        self.plant = plant
+        self._scratch = mujoco.MjData(plant.model)
+
+    def __call__(self, t: float, qpos: np.ndarray, qvel_pre: np.ndarray, stance: str,
+                 surface_time: float | None = None) -> Impact:
+        """The touchdown of the swing leg at the pre-impact state (qpos, qvel_pre) of stance ``stance``:
+        an :class:`Impact` whose ``landing`` leg is the new stance leg."""
+        d = self._scratch
+        d.qpos[:], d.qvel[:] = qpos, qvel_pre
+        mujoco.mj_forward(self.plant.model, d)
+        new = other(stance)
+        res = rigid_impact(self.plant, d, landing=new)
+        return Impact(t=t, landing=new, qvel_pre=np.array(qvel_pre), qvel_post_analytic=res.qvel_post,
+                      impulse_analytic=res.impulse, assumptions_hold=res.assumptions_hold,
+                      violations=list(res.violations), surface_time=surface_time)
+
+
+def paper_reset_map(biped: Biped, data: mujoco.MjData, stance: str):
+    """Δ_L (or Δ_R) of eq. (2) in the paper's coordinates: (q⁻, q̇⁻) -> (q⁺, q̇⁺), all in R^11
+    (q11: the paper's 9 plus the swing ankle).  ``stance`` is the pre-impact stance leg.
+
+    The impact is computed in MuJoCo's coordinates and the swap is the relabelling
+    q⁺ = q11 of the new stance leg.  Returns (q_pre, qd_pre, q_post, qd_post, ImpactResult).
+    """
+    new = other(stance)
+    res = rigid_impact(biped, data, landing=new)
+    d_pre, d_post = q11_dofs(biped, stance), q11_dofs(biped, new)
+    q_pre = np.concatenate([paper_q(biped, data.qpos, stance),
+                            data.qpos[[biped.qadr[f"ankle_pitch_{new}"], biped.qadr[f"ankle_roll_{new}"]]]])
+    q_post = np.concatenate([paper_q(biped, data.qpos, new),
+                             data.qpos[[biped.qadr[f"ankle_pitch_{stance}"], biped.qadr[f"ankle_roll_{stance}"]]]])
+    return q_pre, res.qvel_pre[d_pre], q_post, res.qvel_post[d_post], res
+
+
+class LandingTransient:
+    """After a touchdown on contacts alone: MuJoCo's post-impact state is taken at the landing foot's
+    slowest moment (its sole speed |v| + (L/2)|ω|), at most ``settle_max`` s after touchdown."""
+
+    def __init__(self, impact: Impact, settle_max: float):
+        self.impact = impact
+        self.settle_max = settle_max
+        self.slowest = np.inf
+
+    def __call__(self, t: float, speed: float, qvel: np.ndarray, t_end: float) -> bool:
+        """One step that began at time t with the landing foot's speed (m/s) and velocity qvel, and
+        ended at t_end: whether the transient is over (the impact then holds MuJoCo's q̇⁺)."""
+        if speed < self.slowest:  # slower than ever since touchdown
+            self.slowest = speed
+            self.impact.qvel_post_mujoco = np.array(qvel)
+            self.impact.t_settled = t
+            return t_end - self.impact.t >= self.settle_max
+        return True

@@ -1,0 +1,236 @@
+"""The closed loop: MuJoCo's physics with a controller as its brain, as the hybrid system of eq. (4).
+
+Flow: MuJoCo integrates the robot with the controller's torques (``mj_step1``, the controller at
+the control rate with zero-order hold, ``mj_step2``), compiled (contourwalk.hybrid.flow).  Guard: :class:`~contourwalk.hybrid.guard.TouchdownGuard`
+on MuJoCo's contact force on the swing foot.  Reset: MuJoCo's contacts produce the impact; the
+stance legs swap, and :class:`~contourwalk.hybrid.reset.ImpactReset` gives the rigid map's prediction
+beside it.  :class:`~contourwalk.hybrid.faults.FaultMonitor` ends a run that fails; :class:`~contourwalk.hybrid.log.Log`
+keeps every step.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from contourwalk.config.errors import SimulationFault
+from contourwalk.control import kernel
+from contourwalk.hybrid import flow
+from contourwalk.hybrid.faults import FaultMonitor, FaultOptions
+from contourwalk.hybrid.guard import TouchdownGuard
+from contourwalk.hybrid.log import STANCE_CODE, Log
+from contourwalk.hybrid.reset import Impact, ImpactReset, LandingTransient
+from contourwalk.hybrid.support import Support
+from contourwalk.model.biped import Biped
+
+__all__ = ["Impact", "SimOptions", "Simulation", "SimulationFault"]
+
+
+@dataclass
+class SimOptions:
+    duration: float = 15.0  # s
+    support: str = "held"
+    control_dt: float | None = None  # s; None: every physics step
+    touchdown_force: float = 20.0  # N (≈ 5 % of the weight) of normal contact force on the swing foot that,
+    # with the sole moving down (ż_sw < 0, eq. 3), counts as touchdown; lighter touches are scuffs
+    contact_force_min: float = 1.0  # N: past theta* any contact this firm counts as touchdown
+    min_step_fraction: float = 0.5  # touchdown counts only past this fraction of the step's phase
+    lift_height: float = 0.002  # m: the swing sole this high without contact force has lifted off
+    settle_max: float = 0.03  # s: contacts alone: MuJoCo's q̇⁺ at the landing foot's slowest moment, at most this late
+    faults: FaultOptions = field(default_factory=FaultOptions)
+    push: dict | list | None = None  # {"force": [Fx, Fy, Fz] N, "start": s, "duration": s} on the trunk, or a list
+    noise_q: float = 0.0  # std of sensor noise on q (rad, m)
+    noise_qd: float = 0.0  # std of sensor noise on q̇
+    seed: int = 0
+
+
+class Simulation:
+    """Runs a controller against MuJoCo from an initial state.
+
+    ``plant`` is the biped that MuJoCo integrates; the controller may hold a different model.
+    """
+
+    CHUNK = 500  # compiled steps between returns to Python (progress, Ctrl-C)
+
+    def __init__(self, plant: Biped, controller, qpos0: np.ndarray, qvel0: np.ndarray,
+                 stance: str, s_d, opts: SimOptions, controller_model: mujoco.MjModel | None = None):
+        self.plant, self.m, self.ctrl, self.s_d, self.opts, self.stance = plant, plant.model, controller, s_d, opts, stance
+        self.d = d = mujoco.MjData(self.m)
+        d.qpos[:], d.qvel[:] = qpos0, qvel0
+        mujoco.mj_forward(self.m, d)
+        self.support = Support(plant, opts.support)
+        self.guard = TouchdownGuard(opts.touchdown_force, opts.contact_force_min, opts.min_step_fraction,
+                                    opts.lift_height)
+        self.reset = ImpactReset(plant)
+        self.faults = FaultMonitor(plant, opts.faults)
+        self.n_steps = round(opts.duration / self.m.opt.timestep) + 1
+        self.log = Log(plant, self.n_steps)
+        self.impacts: list[Impact] = []
+        self.stop_reason, self.stop_message, self.wall_time = "completed", "", 0.0
+        self.rng = np.random.default_rng(opts.seed)
+        self._landing: LandingTransient | None = None
+        # the controller sees the plant's data, or its own copy: with sensor noise, or when its model
+        # differs from the plant's (model mismatch: its inertia and bias forces come from its model)
+        own = controller_model is not None and controller_model is not self.m
+        ctrl_model = controller_model if own else self.m
+        self._sensor = mujoco.MjData(ctrl_model) if (own or opts.noise_q or opts.noise_qd) else None
+        self._dat = kernel.bind(self.m, d)
+        self._cdat = kernel.bind(ctrl_model, self._sensor) if self._sensor is not None else self._dat
+        self._robot = kernel.robot(plant)
+        self._work = kernel.work(self.m.nv)  # the diagnostics of a controller that runs in Python
+        self._loop = self._make_loop()
+        sole = d.site_xpos[plant.sole[stance]]
+        self.x_st, self.y_st = float(sole[0]), float(sole[1])
+        self.support.hold(d, stance)
+        controller.reset(d, stance, self.x_st, self.y_st, 0.0)
+        controller.set_condition_check(opts.faults.condition_every)
+        self._new_segment(0)
+
+    def _make_loop(self) -> flow.Loop:
+        o, m, log = self.opts, self.m, self.log
+        pushes = [o.push] if isinstance(o.push, dict) else list(o.push or [])
+        push = np.array([[float(p.get("start", 0.0)), float(p.get("start", 0.0)) + float(p.get("duration", 0.0)),
+                          *np.asarray(p.get("force", [0, 0, 0]), float)] for p in pushes]).reshape(-1, 5)
+        self.times = np.zeros(self.n_steps)  # each row's time, as MuJoCo advances it (time += timestep)
+        for i in range(1, self.n_steps):
+            self.times[i] = self.times[i - 1] + m.opt.timestep
+        width = (m.nq - 7) * (o.noise_q > 0) + (m.nv - 6) * (o.noise_qd > 0)  # one row per control update
+        noise = self.rng.standard_normal((self.n_steps + 2000, width)) if width else np.zeros((0, 0))
+        return flow.Loop(self.n_steps, 1 if not o.control_dt else max(1, round(o.control_dt / m.opt.timestep)),
+                         push, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk"), np.zeros((self.n_steps, 3)), noise,
+                         np.array([o.noise_q, o.noise_qd], float), self.guard.settings, self.guard.state,
+                         np.array([0, 1, 0], dtype=np.int64),
+                         np.array([np.nan, o.faults.condition_max, o.faults.condition_every]), np.zeros(1),
+                         log.state, log.y, log.ydot, log.v, log.qacc, log.wrench_needed, log.ydd, log.wrench,
+                         log.theta, log.swing_force, log.raw)
+
+    # ------------------------------------------------------------------ the hybrid loop, eq. (4)
+    def run(self, progress=None, probe=None) -> Simulation:
+        """Run to the end (or a fault).  ``probe(sim, row)``, if given, is called after each step's row
+        is written (tests compare the log with reference measures)."""
+        t0 = time.perf_counter()
+        # s_d at each row's time: the log's, and the controller's (the same, unless it has its own)
+        s_d = np.array([self.s_d(t) for t in self.times.tolist()])
+        compiled = self.ctrl.compiled()
+        if compiled is not None:
+            self._loop.s_d[:] = s_d if compiled.s_d is self.s_d else [compiled.s_d(t) for t in self.times.tolist()]
+        try:
+            while self.log.n < self.n_steps - 1:
+                if self._flow(progress, probe):  # the continuous phase, until x reaches the guard
+                    self._jump()  # x⁺ = Δ(x⁻)
+        except SimulationFault as f:
+            self.stop_reason, self.stop_message = f.reason, str(f)
+        except KeyboardInterrupt:
+            self.stop_reason, self.stop_message = "interrupted", "interrupted by the user"
+        except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
+            self.stop_reason, self.stop_message = "controller_error", f"{type(exc).__name__}: {exc}"
+        except Exception as exc:  # noqa: BLE001 - any other fault inside the loop: end the run, keep the log
+            self.stop_reason, self.stop_message = "error", f"{type(exc).__name__}: {exc}"
+        try:
+            self.log.derive(self.support, s_d)
+        except KeyboardInterrupt:  # (an interrupt in these few ms: finish them, the run ends as interrupted)
+            self.stop_reason, self.stop_message = "interrupted", "interrupted by the user"
+            self.log.derive(self.support, s_d)
+        self.wall_time = time.perf_counter() - t0  # (the derived columns included)
+        if progress is not None:
+            progress(self.d.time, self.opts.duration, len(self.impacts), done=True)
+        return self
+
+    def _flow(self, progress, probe) -> bool:
+        """Physics steps with the controller until the guard fires (True) or the run ends (False)."""
+        while True:
+            one = probe is not None or self._landing is not None  # Python looks at every step
+            before = self.log.n
+            event, code, index = self._steps(1 if one else self.CHUNK)
+            i = self.log.n = int(self._loop.counters[0])
+            if probe is not None and i > before:
+                probe(self, i - 1)
+            if event == kernel.FAULT:
+                raise self.faults.fault(self.d, code, index)
+            if event == kernel.SINGULAR:
+                raise SimulationFault("singular_decoupling", f"cond([J_st; J_y]) = {self.ctrl.diagnostics.condition:.3g}"
+                                                             f" > {self.opts.faults.condition_max:g}")
+            if event == flow.SINGULAR_MATRIX:
+                raise np.linalg.LinAlgError("singular decoupling matrix [J_st; J_y]")
+            if self._landing is not None and i > before:
+                self._settle(i - 1)
+            if event == kernel.TOUCHDOWN:
+                return True
+            if event == kernel.END:
+                return False
+            if progress is not None:
+                progress(self.d.time, self.opts.duration, len(self.impacts))
+
+    def _steps(self, n: int):
+        """Up to n physics steps (compiled, or one with a controller that runs in Python)."""
+        c = self.ctrl.compiled()
+        if c is not None:
+            return flow.advance(self._dat, self._cdat, self._sensor is not None, c.robot, c.pattern, c.command,
+                                c.work, self.faults.checks, self._loop, n)
+        lp, wk = self._loop, self._work
+        if lp.counters[0] >= lp.n_steps - 1:
+            return kernel.END, 0, 0
+        t = flow.step_begin(self._dat, lp)
+        if flow.control_due(lp):
+            lp.counters[1] = 0
+            if self._sensor is not None:
+                flow.sense(self._dat, self._cdat, lp)
+            self.d.ctrl[:] = self.ctrl.compute(t, self._sensor if self._sensor is not None else self.d)
+            dg = self.ctrl.diagnostics
+            wk.y[:], wk.ydot[:], wk.v[:], wk.drift[:], wk.wrench[:] = dg.y, dg.ydot, dg.v, dg.drift, dg.wrench
+            wk.A[6:] = dg.J if dg.J is not None else 0.0
+            wk.out[:] = dg.theta, dg.theta_dot, dg.condition
+            wk.step[3] = self.ctrl.check_condition_every
+            if flow.watch_condition(wk, lp) != kernel.OK:
+                return kernel.SINGULAR, 0, 0
+            self.ctrl.set_condition_check(int(wk.step[3]))
+        return flow.step_end(self._dat, self._robot, wk, self.faults.checks, lp, t, self.ctrl.phase_fraction(),
+                             STANCE_CODE[self.stance])
+
+    def _jump(self) -> None:
+        """The touchdown in the step just logged: the swap of eq. (2) (the landing leg becomes the
+        stance leg), the rigid map's prediction beside MuJoCo's impact, the weld moved."""
+        i, d, sup = self.log.n - 1, self.d, self.support
+        imp = self.reset(self.log.t[i], self.log.qpos[i], self.log.qvel[i], self.stance, self.guard.surface_time)
+        self.impacts.append(imp)
+        sup.release(d, self.stance)
+        self.stance = new = imp.landing
+        sole = d.site_xpos[self.plant.sole[new]]
+        self.x_st, self.y_st = float(sole[0]), float(sole[1])
+        sup.mark_landing(d, new)
+        self.ctrl.set_stance(new, self.x_st, self.y_st, d.time)
+        if self.opts.support == "held":  # MuJoCo's contact arrested the foot within the step: hold it now
+            imp.qvel_post_mujoco, imp.t_settled = d.qvel.copy(), d.time
+            sup.hold(d, new)
+        else:
+            self._landing = LandingTransient(imp, self.opts.settle_max)
+        self._loop.counters[1] = 1  # recompute the control now (event-triggered)
+        self.guard.new_step()
+        self._new_segment(i + 1)
+
+    def _settle(self, i: int) -> None:
+        """Contacts alone: the landing transient's step (row i)."""
+        vel = np.zeros(6)  # (mj_objectVelocity reads cvel of mj_step1: the speed at the step's start)
+        mujoco.mj_objectVelocity(self.m, self.d, mujoco.mjtObj.mjOBJ_BODY, self.plant.foot[self.stance], vel, 0)
+        speed = float(np.linalg.norm(vel[3:]) + 0.5 * self.plant.params.foot_length * np.linalg.norm(vel[:3]))
+        if self._landing(self.log.t[i], speed, self.log.qvel[i], self.d.time):
+            self.support.hold(self.d, self.stance)  # (contacts alone: the landing pose is noted)
+            self._landing = None
+            self._loop.counters[1] = 1
+            self._new_segment(i + 1)
+
+    # ------------------------------------------------------------------ helpers
+    def _new_segment(self, row: int) -> None:
+        sup, st = self.support, self.stance
+        self.log.segment(row, st, sup.landing_pos[st], sup.landing_quat[st], self.x_st, self.y_st)
+
+    def push_at(self, t: float) -> np.ndarray:
+        """The sum of the pushes active at time t (N, world axes)."""
+        f = np.zeros(3)
+        for t0, t1, *force in self._loop.pushes.tolist():
+            if t0 <= t < t1:
+                f += force
+        return f

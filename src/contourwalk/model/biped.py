@@ -1,0 +1,246 @@
+"""The biped plant: loading the MJCF with the project's parameters, and named indices.
+
+The robot is ``mjcf/biped.xml`` inside ``mjcf/scene.xml``, which alone is the default model.
+:class:`ModelParams` holds every parameter that a scenario may change (foot size and mass, timestep,
+contact parameters); its defaults are read from the MJCF, and :func:`build_spec` applies a
+scenario's values to it through :class:`mujoco.MjSpec`.
+
+Coordinates (see README.md, "Coordinates"): MuJoCo's ``qpos`` is the pelvis free joint (7) and
+the 11 hinges in the order of :data:`HINGES`; ``qvel`` has 6 base dofs and the 11 hinge dofs in
+the same order; ``ctrl`` drives the 11 hinges in that order (so ``B = [0_{6x11}; I_11]``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from contourwalk.config.errors import ConfigError
+
+MJCF_DIR = Path(__file__).resolve().parents[1] / "mjcf"
+if not MJCF_DIR.exists():  # editable install / source checkout: mjcf/ at the repository top
+    MJCF_DIR = Path(__file__).resolve().parents[3] / "mjcf"
+SCENE_XML = MJCF_DIR / "scene.xml"
+
+SIDES = ("L", "R")
+LEG_JOINTS = ("hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
+HINGES = ("trunk",) + tuple(f"{j}_{s}" for s in SIDES for j in LEG_JOINTS)
+
+
+def mjcf_paper_parameters(path: Path = SCENE_XML) -> dict[str, float]:
+    """The paper's parameters (Sec. VI) as the MJCF writes them: link masses m1 (lower limb), m2
+    (upper limb), mT (trunk) in kg; lengths l1 (lower limb), l2 (upper limb), l3 (trunk) and the hip
+    width w in m."""
+    spec = mujoco.MjSpec.from_file(str(path))
+    body = spec.body
+    return {"m1": float(body("shin_L").mass), "m2": float(body("thigh_L").mass),
+            "mT": float(body("trunk").mass), "l1": 0.0 - float(body("foot_L").pos[2]),
+            "l2": 0.0 - float(body("shin_L").pos[2]), "l3": float(spec.site("trunk_top").pos[2]),
+            "w": 2 * float(body("thigh_L").pos[1])}
+
+
+PAPER = mjcf_paper_parameters()  # m1 = 3, m2 = 6, mT = 20 kg; l1 = l2 = 0.4, l3 = 0.8, w = 0.3 m
+
+
+def other(side: str) -> str:
+    """The other leg: 'L' -> 'R', 'R' -> 'L'."""
+    return "R" if side == "L" else "L"
+
+
+def mjcf_defaults(path: Path = SCENE_XML) -> dict:
+    """The model parameters written in the MJCF (the left foot, its weld, the options): the defaults
+    of :class:`ModelParams`.  Lengths in m, masses in kg, times in s."""
+    spec = mujoco.MjSpec.from_file(str(path))
+    g, eq = spec.geom("foot_L"), spec.equality("hold_L")
+    return {
+        "foot_length": 2 * float(g.size[0]), "foot_width": 2 * float(g.size[1]),
+        "foot_thickness": 2 * float(g.size[2]),
+        "foot_inset": 0.0 - float(g.pos[1]),  # the left sole's centre sits at y = -inset
+        "foot_forward": float(g.pos[0]), "foot_mass": float(spec.body("foot_L").mass),
+        "timestep": float(spec.option.timestep),
+        "contact_solref": tuple(map(float, g.solref)), "contact_solimp": tuple(map(float, g.solimp)),
+        "friction": float(g.friction[0]),
+        "weld_solref": tuple(map(float, eq.solref)), "weld_solimp": tuple(map(float, eq.solimp)),
+        "gravity": 0.0 - float(spec.option.gravity[2]),
+    }
+
+
+_MJCF = mjcf_defaults()
+
+
+@dataclass(frozen=True)
+class ModelParams:
+    """Plant parameters a scenario may set.  Lengths in m, masses in kg, times in s.
+
+    The defaults are the MJCF's (:func:`mjcf_defaults`), so that ``Biped()`` is the raw ``scene.xml``;
+    mjcf/README.md says where each value comes from.
+    """
+
+    foot_length: float = _MJCF["foot_length"]  # sole length along the foot's x axis
+    foot_width: float = _MJCF["foot_width"]  # sole width along the foot's y axis
+    foot_thickness: float = _MJCF["foot_thickness"]  # ankle joint height above the sole
+    foot_inset: float = _MJCF["foot_inset"]  # lateral shift of the sole's centre towards the midline
+    foot_forward: float = _MJCF["foot_forward"]  # the sole's centre forward of the ankle along the foot's x axis
+    foot_mass: float = _MJCF["foot_mass"]  # each foot's mass (solid-box inertia)
+    timestep: float = _MJCF["timestep"]  # physics step (docs/impact.md)
+    contact_solref: tuple[float, float] = _MJCF["contact_solref"]  # (timeconst s, dampratio) or (-k, -b) of feet and floor
+    contact_solimp: tuple[float, ...] = _MJCF["contact_solimp"]  # (dmin, dmax, width[, midpoint, power]) of feet and floor
+    friction: float = _MJCF["friction"]  # sliding friction coefficient mu of feet and floor
+    weld_solref: tuple[float, float] = _MJCF["weld_solref"]  # the stance weld of support: held
+    weld_solimp: tuple[float, ...] = _MJCF["weld_solimp"]  # the stance weld of support: held
+    mass_scale: float = 1.0  # scales the paper's link masses (plant/model mismatch studies)
+    gravity: float = _MJCF["gravity"]  # magnitude, along -Z
+
+    def replace(self, **kw) -> ModelParams:
+        return dataclasses.replace(self, **kw)
+
+    def validate(self, source: str | None = None) -> None:
+        for name in ("foot_length", "foot_width", "foot_thickness", "foot_mass", "timestep",
+                     "friction", "mass_scale"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
+                raise ConfigError(source, f"model.{name}", f"expected a positive number, got {v!r}")
+        if self.timestep > 0.005:
+            raise ConfigError(source, "model.timestep", f"expected at most 0.005 s, got {self.timestep}")
+        if not (0 <= self.foot_inset < 0.5 * PAPER["w"] + 0.5 * self.foot_width):
+            raise ConfigError(source, "model.foot_inset", "expected 0 <= inset < w/2 + foot_width/2")
+        if not (isinstance(self.foot_forward, (int, float)) and 0 <= self.foot_forward <= 0.05):
+            raise ConfigError(source, "model.foot_forward", f"expected 0 <= foot_forward <= 0.05 m, "
+                              f"got {self.foot_forward!r}")
+        for name in ("contact_solref", "weld_solref"):
+            v = getattr(self, name)
+            if len(v) != 2 or not all(np.isfinite(v)):
+                raise ConfigError(source, f"model.{name}", "expected two finite numbers")
+            if v[0] > 0 and v[0] < 2 * self.timestep:
+                raise ConfigError(source, f"model.{name}",
+                                  f"timeconst {v[0]} must be at least twice the timestep {self.timestep}")
+            if v[0] < 0 and -v[1] * self.timestep >= 2.0:
+                # direct form: one step scales the constraint velocity by (1 - b dt); at b dt >= 2 the
+                # contact is elastic or unstable (docs/impact.md)
+                raise ConfigError(source, f"model.{name}",
+                                  f"damping {-v[1]} x timestep {self.timestep} must be below 2")
+        for name in ("contact_solimp", "weld_solimp"):
+            v = getattr(self, name)
+            if len(v) not in (3, 5) or not (0 < v[0] < 1 and 0 < v[1] < 1 and v[2] > 0):
+                raise ConfigError(source, f"model.{name}",
+                                  "expected (dmin, dmax, width[, midpoint, power]) with 0 < d < 1")
+
+    def as_dict(self) -> dict:
+        d = dataclasses.asdict(self)
+        return {k: (list(v) if isinstance(v, tuple) else v) for k, v in d.items()}
+
+
+def build_spec(params: ModelParams, support: str = "held") -> mujoco.MjSpec:
+    """The scene's MjSpec with ``params`` applied; with ``support="contact"`` (the ground alone) without
+    the stance welds and their mocap anchors, so that nothing but the contacts can hold a foot."""
+    spec = mujoco.MjSpec.from_file(str(SCENE_XML))
+    p = params
+    spec.option.timestep = p.timestep
+    spec.option.gravity = [0.0, 0.0, -p.gravity]
+    for side, sgn in (("L", 1.0), ("R", -1.0)):
+        g = spec.geom(f"foot_{side}")
+        g.size = [p.foot_length / 2, p.foot_width / 2, p.foot_thickness / 2]
+        g.pos = [p.foot_forward, -sgn * p.foot_inset, -p.foot_thickness / 2]
+        g.friction = [p.friction, float(g.friction[1]), float(g.friction[2])]  # torsional, rolling: the MJCF's
+        g.solref = list(p.contact_solref)
+        g.solimp = list(p.contact_solimp)
+        b = spec.body(f"foot_{side}")
+        b.mass = p.foot_mass
+        b.ipos = [p.foot_forward, -sgn * p.foot_inset, -p.foot_thickness / 2]
+        # solid-box inertia of the foot about its centre
+        a, bw, c = p.foot_length, p.foot_width, p.foot_thickness
+        b.inertia = [p.foot_mass / 12 * (bw**2 + c**2), p.foot_mass / 12 * (a**2 + c**2),
+                     p.foot_mass / 12 * (a**2 + bw**2)]
+        spec.site(f"sole_{side}").pos = [0.0, 0.0, -p.foot_thickness]
+        spec.body(f"anchor_{side}").pos = [0.0, sgn * PAPER["w"] / 2, p.foot_thickness]
+        eq = spec.equality(f"hold_{side}")
+        eq.solref = list(p.weld_solref)
+        eq.solimp = list(p.weld_solimp)
+        for link in ("thigh", "shin"):
+            bb = spec.body(f"{link}_{side}")
+            bb.mass = bb.mass * p.mass_scale
+    spec.body("trunk").mass = spec.body("trunk").mass * p.mass_scale
+    if support == "contact":
+        for side in SIDES:
+            spec.delete(spec.equality(f"hold_{side}"))
+            spec.delete(spec.body(f"anchor_{side}"))
+    floor = spec.geom("floor")
+    floor.friction = [p.friction, float(floor.friction[1]), float(floor.friction[2])]
+    floor.solref = list(p.contact_solref)
+    floor.solimp = list(p.contact_solimp)
+    return spec
+
+
+@dataclass
+class Biped:
+    """A compiled biped model with named indices.
+
+    Attributes are MuJoCo ids and addresses; ``dof[name]`` is the qvel index of hinge ``name``,
+    ``qadr[name]`` its qpos index.  ``sole[s]``/``foot[s]``/``hip_site[s]`` per side ``s``.
+    """
+
+    params: ModelParams = field(default_factory=ModelParams)
+    support: str = "held"  # "contact": no welds and no anchors in the model (build_spec)
+    model: mujoco.MjModel = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.params.validate()
+        try:
+            self.model = build_spec(self.params, self.support).compile()
+        except ValueError as exc:  # a malformed MJCF (MuJoCo's XML and compile errors)
+            raise ConfigError(str(SCENE_XML), None, f"MJCF does not compile: {exc}") from None
+        m = self.model
+        jid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)
+        self.dof = {n: int(m.jnt_dofadr[jid(n)]) for n in HINGES}
+        self.qadr = {n: int(m.jnt_qposadr[jid(n)]) for n in HINGES}
+        self.act = {n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in HINGES}
+        assert [self.dof[n] for n in HINGES] == list(range(6, 17)), "hinge dofs must follow the base"
+        assert [self.act[n] for n in HINGES] == list(range(11)), "actuators must follow HINGES"
+        site = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, n)
+        body = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n)
+        self.site_hip = site("hip")
+        self.site_trunk_top = site("trunk_top")
+        self.hip_site = {s: site(f"hip_{s}") for s in SIDES}
+        self.sole = {s: site(f"sole_{s}") for s in SIDES}
+        self.foot = {s: body(f"foot_{s}") for s in SIDES}
+        self.foot_geom = {s: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"foot_{s}") for s in SIDES}
+        self.floor_geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
+        self.pelvis = body("pelvis")
+        held = self.support != "contact"
+        self.anchor_mocap = {s: int(m.body_mocapid[body(f"anchor_{s}")]) for s in SIDES} if held else {}
+        self.weld = {s: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, f"hold_{s}") for s in SIDES} if held else {}
+        self.nv = m.nv
+        self.nu = m.nu
+
+    @property
+    def total_mass(self) -> float:
+        return float(self.model.body_subtreemass[self.pelvis])
+
+    def make_data(self) -> mujoco.MjData:
+        return mujoco.MjData(self.model)
+
+    def hash(self) -> str:
+        """A short hash of what the rigid-body dynamics depend on, read off the compiled model.
+
+        A gait records it; a gait made for another robot is refused on load.  It covers the
+        kinematic tree (body and joint frames, joint axes), masses and inertias, the feet's sizes
+        and the gravity; contact, weld and solver parameters and the timestep do not change the
+        rigid model (or the gait's hybrid invariance) and are left out.  Nor do the stance welds and
+        their mocap anchors: a ``support="contact"`` model has the hash of its held twin.
+        """
+        if self.support == "contact":
+            return Biped(self.params).hash()
+        m = self.model
+        feet = [self.foot_geom[s] for s in SIDES]
+        parts = [m.body_parentid, m.body_pos, m.body_quat, m.body_mass, m.body_inertia, m.body_ipos,
+                 m.body_iquat, m.jnt_type, m.jnt_bodyid, m.jnt_pos, m.jnt_axis, m.dof_armature,
+                 m.geom_size[feet], m.geom_pos[feet], m.site_pos, m.opt.gravity]
+        h = hashlib.sha256()
+        for a in parts:
+            h.update(np.round(np.asarray(a, dtype=float), 12).tobytes())
+        return h.hexdigest()[:16]

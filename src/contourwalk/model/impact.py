@@ -1,0 +1,101 @@
+"""The rigid impact map of eq. (2), checked against its own assumptions.
+
+At touchdown the swing foot lands flat and becomes fixed (a 6-D inelastic constraint on the
+landing foot's sole), the old stance foot leaves the ground (no impulse on it), then the
+coordinates swap (stance <- swing).  With J the landing foot's 6 x nv Jacobian at its sole:
+
+    Λ   = -(J M⁻¹ Jᵀ)⁻¹ J q̇⁻            impulse [force N·s (3); moment N·m·s about the sole point (3)]
+    q̇⁺  = q̇⁻ + M⁻¹ Jᵀ Λ = (I - M⁻¹Jᵀ(JM⁻¹Jᵀ)⁻¹J) q̇⁻
+
+in MuJoCo's floating-base coordinates (where the swap is only a relabelling, see
+:func:`contourwalk.hybrid.reset.paper_reset_map`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from contourwalk.model import foot
+from contourwalk.model.biped import Biped, other
+from contourwalk.model.kinematics import Kinematics
+
+
+@dataclass
+class ImpactResult:
+    """What the rigid impact map gives, and whether its assumptions hold."""
+
+    qvel_pre: np.ndarray
+    qvel_post: np.ndarray
+    impulse: np.ndarray  # [F (3) N·s, moment about the sole point (3) N·m·s], world frame
+    landing: str
+    normal_impulse: float = 0.0
+    friction_ratio: float = 0.0  # |Λ_xy| / Λ_z
+    cop: np.ndarray = field(default_factory=lambda: np.zeros(2))  # impulse centre of pressure, m (sole frame)
+    cop_margin: float = 0.0  # m, positive inside the sole rectangle
+    old_stance_vz_min: float = 0.0  # m/s, lowest vertical speed of the old stance sole's corners
+    assumptions_hold: bool = False
+    violations: list[str] = field(default_factory=list)
+
+
+def sole_corners(biped: Biped, side: str) -> np.ndarray:
+    """The four sole corners of foot ``side`` in its body frame (4, 3), m (:func:`foot.sole_corners`)."""
+    return foot.sole_corners(biped.params, side)
+
+
+def cop_margin(biped: Biped, side: str, cop: np.ndarray) -> float:
+    """Signed distance (m) of a centre of pressure (sole frame, relative to the sole site) to the
+    sole rectangle's boundary: positive inside, negative outside (:func:`foot.cop_margin`)."""
+    return foot.cop_margin(biped.params, side, cop)
+
+
+def rigid_impact(biped: Biped, data: mujoco.MjData, landing: str, mu: float | None = None,
+                 kin: Kinematics | None = None) -> ImpactResult:
+    """The rigid impact map at the state in ``data`` (kinematics must be current).
+
+    ``landing`` is the foot that touches down; mu defaults to the model's friction.
+    """
+    m = biped.model
+    mu = biped.params.friction if mu is None else mu
+    if kin is None:
+        mujoco.mj_forward(m, data)
+        kin = Kinematics(biped).update(data)
+    M = np.zeros((m.nv, m.nv))
+    mujoco.mj_fullM(m, data, M)
+    J, _ = kin.foot_jacobian(landing)
+    qv = data.qvel.copy()
+    MinvJT = np.linalg.solve(M, J.T)
+    A = J @ MinvJT
+    lam = -np.linalg.solve(A, J @ qv)
+    qpost = qv + MinvJT @ lam
+    res = ImpactResult(qvel_pre=qv, qvel_post=qpost, impulse=lam, landing=landing)
+    # assumptions of the map: positive normal impulse inside the friction cone, CoP in the sole,
+    # old stance foot not driven into the ground
+    R = kin.frames[f"foot_{landing}"].R
+    F = R.T @ lam[:3]
+    Tq = R.T @ lam[3:]
+    res.normal_impulse = float(F[2])
+    res.friction_ratio = float(np.hypot(F[0], F[1]) / F[2]) if F[2] > 0 else np.inf
+    if F[2] > 0:
+        res.cop = foot.cop_from_wrench(F, Tq)
+    res.cop_margin = cop_margin(biped, landing, res.cop) if F[2] > 0 else -np.inf
+    old = other(landing)
+    Jold = np.zeros((3, m.nv))
+    Jr = np.zeros((3, m.nv))
+    mujoco.mj_jacBody(m, data, Jold, Jr, biped.foot[old])
+    vb, wb = Jold @ qpost, Jr @ qpost
+    Rold = data.xmat[biped.foot[old]].reshape(3, 3)
+    vz = [float((vb + np.cross(wb, Rold @ c))[2]) for c in sole_corners(biped, old)]
+    res.old_stance_vz_min = min(vz)
+    if F[2] <= 0:
+        res.violations.append("normal impulse not positive")
+    elif res.friction_ratio > mu:
+        res.violations.append(f"friction ratio {res.friction_ratio:.3f} > mu {mu}")
+    if F[2] > 0 and res.cop_margin < 0:
+        res.violations.append(f"impulse centre of pressure {res.cop_margin * 1e3:.1f} mm outside the sole")
+    if res.old_stance_vz_min < -1e-6:
+        res.violations.append(f"old stance foot driven into the ground ({res.old_stance_vz_min:.3f} m/s)")
+    res.assumptions_hold = not res.violations
+    return res
