@@ -18,7 +18,9 @@ TARGET_SECONDS = 60.0
 
 
 def main(argv=None) -> int:
-    from contourwalk.gaitopt.optimize import DEFAULT_CONFIG, OptimizerConfig, check, optimize
+    from contourwalk.gaitopt.check import check
+    from contourwalk.gaitopt.settings import DEFAULT_CONFIG, OptimizerConfig
+    from contourwalk.gaitopt.solve import optimize
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3, help="optimizations to time (default: %(default)s)")

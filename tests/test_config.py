@@ -95,7 +95,7 @@ def test_keyword_overrides():
 
 
 def test_optimizer_defaults_are_the_schemas():
-    from contourwalk.gaitopt.optimize import OptimizerConfig
+    from contourwalk.gaitopt.settings import OptimizerConfig
 
     cfg, f = OptimizerConfig(), schema.OptimizerFile()
     assert cfg.clearance == f.constraints.clearance and cfg.theta_end == tuple(f.bounds.theta_end)

@@ -17,19 +17,18 @@ from contourwalk.config.errors import ConfigError
 from contourwalk.control.bezier import Bezier
 from contourwalk.control.gait import GAIT_DIR, MIRROR_ROW, Gait
 from contourwalk.control.manifold import ManifoldEvaluator
-from contourwalk.control.outputs import OutputFunction
-from contourwalk.gaitopt import optimize as gaitopt
-from contourwalk.gaitopt.optimize import (
+from contourwalk.control.outputs import OUTPUT_NAMES, OutputFunction
+from contourwalk.gaitopt.check import check
+from contourwalk.gaitopt.commands import check_main, optimize_main
+from contourwalk.gaitopt.constraints import Evaluator
+from contourwalk.gaitopt.parametrization import Parametrization
+from contourwalk.gaitopt.settings import (
     ABSORBED_ROWS,
     BOUNDED_ROWS,
     EXACT_ROWS,
     SAGITTAL_ROWS,
     TILT_ROWS,
-    Evaluator,
     OptimizerConfig,
-    Parametrization,
-    check,
-    check_main,
 )
 from contourwalk.model.biped import other
 from contourwalk.model.coords import MIRROR_SIGNS, q11_qadr
@@ -76,7 +75,7 @@ def test_shipped_gait_is_for_this_model(gait, biped):
 def test_shipped_gait_a1_a3_residuals(rows, cfg):
     """A1, A2 and every A3 row of the paper's 9 outputs <= 1e-6, except theta_rh, which the impact
     cannot zero with a downward touchdown velocity (bounded, docs/gait.md)."""
-    names = gaitopt.OUTPUT_NAMES
+    names = OUTPUT_NAMES
     for i, nm in enumerate(names):
         assert rows[f"A1[{nm}]"].value <= 1e-6, nm
     assert rows["A1[theta+ - theta0]"].value <= 1e-6
@@ -212,7 +211,7 @@ def test_short_optimization_run_shows_progress(tmp_path, capsys):
     yml = tmp_path / "opt.yaml"
     yml.write_text("name: quick\ngrid: 7\nsolver: {maxiter: 3}\n")
     out = tmp_path / "g.yaml"
-    rc = gaitopt.optimize_main(["--config", str(yml), "--out", str(out)])
+    rc = optimize_main(["--config", str(yml), "--out", str(out)])
     text = capsys.readouterr().out
     assert "iter" in text and "worst viol." in text and "   3 " in text
     g = Gait.load(out)  # written atomically, loads back
@@ -254,7 +253,7 @@ def test_bad_optimizer_config_raises_config_error(tmp_path, text, key):
     p = tmp_path / "opt.yaml"
     p.write_text(text)
     with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
-        gaitopt.optimize_main(["--config", str(p), "--out", str(tmp_path / "g.yaml")])
+        optimize_main(["--config", str(p), "--out", str(tmp_path / "g.yaml")])
     assert not (tmp_path / "g.yaml").exists()
 
 
@@ -267,7 +266,7 @@ def test_the_optimizer_model_is_the_library(name):
     cfg = OptimizerConfig.load(GAIT_DIR / ("optimize.yaml" if name == "default" else "optimize_ground.yaml"))
     b = cfg.biped()
     g = Gait.load(GAIT_DIR / ("default.yaml" if name == "default" else "ground_0.40.yaml"))
-    ev = gaitopt.Evaluator(cfg, b)
+    ev = Evaluator(cfg, b)
     man = ManifoldEvaluator(b, g)
     thd, thdd = 0.4, 0.03
     for s in (0.1, 0.5, 0.9):

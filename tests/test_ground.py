@@ -15,7 +15,9 @@ from contourwalk.control.contact_qp import WrenchConstraint
 from contourwalk.control.gait import GAIT_DIR, Gait, GaitFamily
 from contourwalk.control.manifold import ManifoldEvaluator
 from contourwalk.control.trajectory import ConstantSpeed
-from contourwalk.gaitopt.optimize import Evaluator, OptimizerConfig, check
+from contourwalk.gaitopt.check import check
+from contourwalk.gaitopt.constraints import Evaluator
+from contourwalk.gaitopt.settings import OptimizerConfig
 
 GROUND_OPT = GAIT_DIR / "optimize_ground.yaml"
 

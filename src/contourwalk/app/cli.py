@@ -169,13 +169,13 @@ def cmd_impact_check(a) -> int:
 
 
 def cmd_gait_optimize(a) -> int:
-    from contourwalk.gaitopt.optimize import optimize_command
+    from contourwalk.gaitopt.commands import optimize_command
 
     return optimize_command(a)
 
 
 def cmd_gait_check(a) -> int:
-    from contourwalk.gaitopt.optimize import check_command
+    from contourwalk.gaitopt.commands import check_command
 
     return check_command(a)
 

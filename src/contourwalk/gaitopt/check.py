@@ -1,0 +1,185 @@
+"""``gait check``'s residuals and margins of a gait, named, each with its bound (docs/gait.md), and the
+pattern's smoothness measures."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from contourwalk.control.gait import Gait
+from contourwalk.control.outputs import OUTPUT_NAMES
+from contourwalk.gaitopt.constraints import Evaluator, clearance_profile, speed_acceleration_corners
+from contourwalk.gaitopt.settings import (
+    ABSORBED_ROWS,
+    BOUNDED_ROWS,
+    EXACT_ROWS,
+    PAPER_ROWS,
+    SAGITTAL_ROWS,
+    SMOOTH_ROWS,
+    TILT_ROWS,
+    OptimizerConfig,
+)
+from contourwalk.model.biped import HINGES, PAPER, Biped
+from contourwalk.model.impact import cop_margin
+
+
+@dataclass
+class Residual:
+    """One named residual or margin of ``gait check``."""
+
+    name: str
+    value: float
+    bound: str  # e.g. "<= 1e-08", ">= 0.04", "report"
+    ok: bool
+    unit: str = ""
+    note: str = ""
+
+
+def smoothness(gait: Gait, weights=(1.0, 1.0, 1.0, 1.0)) -> float:
+    """S = sum over the rows x_h2sw, y_h2sw, z_sw, z_h of w_r ∫_0^1 (d²phi_r/ds²)² ds (m² w), exact by
+    Gauss-Legendre quadrature (the integrand is a polynomial of degree 2(M-2))."""
+    M = gait.order
+    if M < 2:
+        return 0.0
+    x, w = np.polynomial.legendre.leggauss(M)
+    s = 0.5 * (x + 1.0)
+    bz = gait.phi("L")
+    dd = np.array([bz.dda @ bz._basis(M - 2, si) for si in s])  # (n, 7): d²phi/ds²
+    return float(0.5 * np.sum(w[:, None] * dd[:, 3:7] ** 2 * np.asarray(weights)[None, :]))
+
+
+def sway_smoothness(gait: Gait) -> float:
+    """∫_0^1 (d²sigma/ds²)² ds (m²) of the sway, exact by Gauss-Legendre quadrature."""
+    M = gait.order
+    x, w = np.polynomial.legendre.leggauss(max(M, 1))
+    s = 0.5 * (x + 1.0)
+    bz = gait.sigma("L")
+    dd = np.array([float((bz.dda @ bz._basis(M - 2, si))[0]) for si in s])
+    return float(0.5 * np.sum(w * dd**2))
+
+
+def check(gait: Gait, cfg: OptimizerConfig, biped: Biped | None = None, fine: int = 41) -> list[Residual]:
+    """Every residual and margin of a gait, named, each with its bound and whether it holds."""
+    ev = Evaluator(cfg, biped)
+    b = ev.biped
+    tol = cfg.equality_tol
+    out: list[Residual] = []
+
+    def add(name, value, bound, ok, unit="", note=""):
+        out.append(Residual(name, float(value), bound, bool(ok), unit, note))
+
+    if gait.model_hash and gait.model_hash != b.hash():
+        add("model_hash", 0.0, f"== {b.hash()}", False, note=f"gait made for model {gait.model_hash}")
+    imp = ev.impact(gait)
+    for i, nm in enumerate(OUTPUT_NAMES):
+        unit = "rad" if nm in ("q9", "theta_rh", "theta_ph") else ("-" if i >= 9 else "m")
+        tag = " (tilt, MuJoCo's addition)" if i >= 9 else ""
+        add(f"A1[{nm}]", abs(imp["A1"][i]), f"<= {tol:g}", abs(imp["A1"][i]) <= tol, unit, tag.strip())
+    add("A1[theta+ - theta0]", abs(imp["theta_plus"] - gait.theta0), f"<= {tol:g}",
+        abs(imp["theta_plus"] - gait.theta0) <= tol, "m")
+    add("A2[thetadot+/thetadot- - 1]", abs(imp["A2"]), f"<= {tol:g}", abs(imp["A2"]) <= tol, "-")
+    # landing foot under its hip, no sway: q9, theta_ph exact
+    sagittal = abs(gait.y_std + PAPER["w"] / 2) < 1e-12 and not gait.has_sway
+    for i, nm in enumerate(OUTPUT_NAMES):
+        v = abs(imp["A3"][i])
+        unit = "rad/m" if nm in ("q9", "theta_rh", "theta_ph") else ("1/m" if i >= 9 else "m/m")
+        if i in BOUNDED_ROWS or (i in SAGITTAL_ROWS and not sagittal):
+            add(f"A3[{nm}]", v, f"<= {cfg.bounded_max:g}", v <= cfg.bounded_max, unit,
+                "bounded: not exactly reachable with v_z < 0 (docs/gait.md)")
+        elif i in TILT_ROWS:
+            add(f"A3[{nm}]", v, "report", True, unit, "tilt, MuJoCo's addition; not reachable")
+        else:
+            add(f"A3[{nm}]", v, f"<= {tol:g}", v <= tol, unit, "per unit thetadot-")
+    exact = EXACT_ROWS + ABSORBED_ROWS + (SAGITTAL_ROWS if sagittal else ())
+    p9 = float(np.max(np.abs(np.r_[imp["A1"][:9], imp["A3"][list(exact)], imp["A2"]])))
+    add("A1-A3 paper rows, exact (max)", p9, f"<= {tol:g}", p9 <= tol, "",
+        "A1 all 9, A2, A3 all but " + ", ".join(OUTPUT_NAMES[i] for i in PAPER_ROWS if i not in exact))
+    # eq. (16)
+    add("eq16.residual", float(np.max(imp["eq16"])), f"<= {tol:g}", float(np.max(imp["eq16"])) <= tol, "m, rad")
+    kmin = float(np.min(imp["knees"]))
+    add("eq16.knee_branch", kmin, f">= {cfg.knee_min:g}", kmin >= cfg.knee_min, "rad",
+        "knee flexion at q*: the positive IK branch is the unique solution in Q")
+    # touchdown (eq. 3)
+    add("touchdown.z_sw(theta*)", abs(imp["z_end"]), f"<= {tol:g}", abs(imp["z_end"]) <= tol, "m")
+    add("touchdown.dz_sw/dtheta(theta*)", imp["dz_end"], f"<= {cfg.touchdown_slope[1]:g}",
+        imp["dz_end"] <= cfg.touchdown_slope[1] + 1e-12, "m/m")
+    add("liftoff.dz_sw/dtheta(theta0)", imp["dz_start"], ">= 0", imp["dz_start"] >= -1e-12, "m/m")
+    res = imp["result"]
+    add("impact.normal_impulse", res.normal_impulse, "> 0", res.normal_impulse > 0, "N s per m/s")
+    add("impact.friction_ratio", res.friction_ratio, f"<= {b.params.friction - cfg.mu_margin:g}",
+        res.friction_ratio <= b.params.friction - cfg.mu_margin + 1e-9)
+    add("impact.cop_margin", res.cop_margin, ">= 0", res.cop_margin >= 0, "m")
+    add("impact.old_stance_vz_min", res.old_stance_vz_min, f">= {-cfg.lift_tol:g}",
+        res.old_stance_vz_min >= -cfg.lift_tol - 1e-9, "m/s per m/s")
+    # the map's own assumptions, with the old stance foot's corners allowed lift_tol of downward speed
+    viol = [v for v in res.violations if not (v.startswith("old stance") and res.old_stance_vz_min >= -cfg.lift_tol)]
+    add("impact.assumptions_hold", float(not viol), "== 1", not viol, "", "; ".join(viol))
+    # along the step, on a fine grid
+    st = ev.step(gait, grid=fine)
+    sm = ev.step_measures(gait, st)
+    z = sm["z_sw"]
+    add("clearance.mid_step", sm["mid"], f">= {cfg.clearance:g}", sm["mid"] >= cfg.clearance - 1e-9, "m")
+    zin = float(np.min(z[1:-1]))
+    add("clearance.z_sw_inside", zin, "> 0", zin > 0, "m")
+    prof = float(np.min(z[1:-1] - cfg.clearance * clearance_profile(sm["s_fine"][1:-1])))
+    add("clearance.profile", prof, ">= 0", prof >= -1e-9, "m", "z_sw - clearance (4 s (1-s))^2, min over the step")
+    knees = np.array([p["qpos"][ev.gm.knee_adr] for p in st["points"]])
+    add("knee.min_flexion", float(knees.min()), f">= {cfg.knee_min:g}", knees.min() >= cfg.knee_min - 1e-9, "rad")
+    q = np.array([p["qpos"][ev.gm._hinge_adr] for p in st["points"]])
+    lo = q - ev.gm.ranges[:, 0]
+    hi = ev.gm.ranges[:, 1] - q
+    marg = np.minimum(lo, hi).min(axis=0)
+    j = int(np.argmin(marg))
+    add("joint_limits.min_margin", float(marg[j]), f">= {cfg.joint_margin:g}", marg[j] >= cfg.joint_margin - 1e-9,
+        "rad", f"closest: {HINGES[j]}")
+    conds = []
+    for p in st["points"]:
+        A = p["A"].copy()
+        dphi = gait.phi("L").d(p["theta"])
+        A[6 + 2:6 + 9] -= np.outer(dphi, A[6])
+        conds.append(np.linalg.cond(A))
+    add("decoupling.cond_max", float(max(conds)), f"<= {cfg.condition_max:g}", max(conds) <= cfg.condition_max,
+        "", "cond([J_st; J_y]) over the step")
+    # contact at the corners of the speed x acceleration box
+    fmin = cfg.normal_force_min * ev.gm.weight
+    W = []
+    for p in st["points"]:
+        for v2c, acc in speed_acceleration_corners(cfg):
+            W.append(p["wrench"][0] + acc * p["wrench"][1] + v2c * p["wrench"][2])
+    W = np.array(W)
+    add("contact.normal_force_min", float(W[:, 2].min()), f">= {fmin:.1f}", W[:, 2].min() >= fmin - 1e-9, "N",
+        f"speeds {list(cfg.speeds)} m/s, accelerations {list(cfg.accelerations)} m/s^2")
+    frs = np.hypot(W[:, 0], W[:, 1]) / W[:, 2]
+    add("contact.friction_ratio_max", float(frs.max()), f"<= {b.params.friction - cfg.mu_margin:g}",
+        frs.max() <= b.params.friction - cfg.mu_margin + 1e-9)
+    cops = np.array([cop_margin(b, "L", np.array([-w[4] / w[2], w[3] / w[2]])) for w in W])
+    cop_ok = True if cfg.support == "held" else cops.min() >= cfg.cop_min - 1e-9
+    k = int(np.argmin(cops))
+    add("contact.cop_margin_min", float(cops.min()), "report (support: held)" if cfg.support == "held"
+        else f">= {cfg.cop_min:g}", cop_ok, "m",
+        f"CoP at ({-W[k, 4] / W[k, 2]:+.3f}, {W[k, 3] / W[k, 2]:+.3f}) m from the sole site")
+    # foot-to-foot lateral gap while the swing foot passes the stance foot
+    ygap = float(sm["gap"].min())
+    add("feet.lateral_gap_min", ygap, "report" if cfg.feet_gap_min <= -1 else f">= {cfg.feet_gap_min:g}",
+        ygap >= cfg.feet_gap_min - 1e-9, "m", "between the soles' edges while the swing foot passes")
+    add("cost", sm["cost"], "report", True, "N^2 m^2 s/m", f"integral of |u|^2 per metre at {cfg.nominal_speed} m/s")
+    for i, r in enumerate(SMOOTH_ROWS):
+        wt = np.zeros(4)
+        wt[i] = 1.0
+        add(f"smoothness.{r}", smoothness(gait, wt), "report", True, "m^2", "∫(d²phi/ds²)² ds")
+    add("torque.max_abs", float(np.abs(sm["U"]).max()), "report", True, "N m", f"at {cfg.nominal_speed} m/s")
+    L = gait.step_length
+    add("step_length", L, f"in [{cfg.step_length[0]:g}, {cfg.step_length[1]:g}]",
+        cfg.step_length[0] - 1e-9 <= L <= cfg.step_length[1] + 1e-9, "m")
+    return out
+
+
+def format_table(rows: list[Residual]) -> str:
+    w = max(len(r.name) for r in rows)
+    lines = [f"{'residual / margin':<{w}}  {'value':>12}  {'bound':<24} {'':4} note"]
+    for r in rows:
+        flag = "ok" if r.ok else "FAIL"
+        lines.append(f"{r.name:<{w}}  {r.value:>12.4g}  {r.bound + (' ' + r.unit if r.unit else ''):<24} "
+                     f"{flag:4} {r.note}")
+    return "\n".join(lines)

@@ -1,0 +1,234 @@
+"""Residuals, constraint margins and cost of a gait along its step and at its impact (Theorem 2,
+A1-A3; the contact constraints over the speed x acceleration box), for the optimizer and the check."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from contourwalk.control.gait import Gait
+from contourwalk.gaitopt.evaluation import GaitModel
+from contourwalk.gaitopt.settings import BOUNDED_ROWS, FINE_GRID, SAGITTAL_ROWS, OptimizerConfig
+from contourwalk.model import foot
+from contourwalk.model.biped import PAPER, Biped
+from contourwalk.model.impact import rigid_impact, sole_corners
+
+_FINE: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+
+def _fine_basis(M: int) -> tuple[np.ndarray, np.ndarray]:
+    """The fine phase grid s (FINE_GRID,) and its Bernstein basis matrix (FINE_GRID, M+1)."""
+    if M not in _FINE:
+        from contourwalk.control.bezier import bernstein
+
+        s = np.linspace(0.0, 1.0, FINE_GRID)
+        _FINE[M] = (s, np.array([bernstein(M, si) for si in s]))
+    return _FINE[M]
+
+
+def _leg_extensions(theta: np.ndarray, y_st: float, phi: np.ndarray, thk: float,
+                    sigma: np.ndarray | float = 0.0) -> np.ndarray:
+    """|hip joint - ankle| (m) of the stance and swing legs (left stance) along the phase, (n, 2):
+    smooth in phi, so the knee constraint is ``D_max(knee_min) - extension >= 0``."""
+    w = PAPER["w"]
+    d_st = np.stack([-theta, y_st - sigma - w / 2 + 0.0 * theta, thk - phi[:, 6]], axis=1)
+    d_sw = np.stack([phi[:, 3], phi[:, 4] + w / 2, phi[:, 5] + thk - phi[:, 6]], axis=1)
+    return np.stack([np.linalg.norm(d_st, axis=1), np.linalg.norm(d_sw, axis=1)], axis=1)
+
+
+def clearance_profile(s: np.ndarray) -> np.ndarray:
+    """The clearance profile z_sw(s) >= clearance (4 s (1 - s))² (1 at mid-step, 0.56 at s = 1/4)."""
+    return (4.0 * s * (1.0 - s)) ** 2
+
+
+def speed_acceleration_corners(cfg: OptimizerConfig) -> list[tuple[float, float]]:
+    """(θ̇², θ̈) at the corners of the speed x acceleration box: the contact constraints are affine
+    (normal force, centre of pressure) or convex (friction cone) in these, so corners suffice."""
+    return [(v * v, a) for v in cfg.speeds for a in cfg.accelerations]
+
+
+class Evaluator:
+    """Residuals, margins and cost of a gait (any gait, not only the optimizer's)."""
+
+    def __init__(self, cfg: OptimizerConfig, biped: Biped | None = None):
+        self.cfg = cfg
+        self.biped = biped if biped is not None else cfg.biped()
+        self.gm = GaitModel(self.biped)
+        self._core_cache: dict = {}
+
+    # -------------------------------------------------------------- along the step
+    def step(self, gait: Gait, grid: int | None = None) -> dict:
+        cfg, gm = self.cfg, self.gm
+        n = grid or cfg.grid
+        phi, sig = gait.phi("L"), gait.sigma("L")
+        y_st = -gait.y_land
+        s = np.linspace(0.0, 1.0, n)
+        thetas = gait.theta0 + s * gait.step_length
+        pts = []
+        for th in thetas:
+            p, dp, ddp = phi.all(th)
+            sg, dsg, ddsg = (float(v[0]) for v in sig.all(th))
+            qpos = gm.configuration(th, y_st, p, "L", sigma=sg)
+            pt = gm.step_point(qpos, dp, ddp, "L", dsig=dsg, ddsig=ddsg)
+            pt["theta"], pt["phi"], pt["sigma"] = th, p, sg
+            pts.append(pt)
+        return {"s": s, "theta": thetas, "points": pts}
+
+    def step_measures(self, gait: Gait, st: dict) -> dict:
+        """Vectors of constraint margins (>= 0 is satisfied) and the cost from step()."""
+        cfg, b, gm = self.cfg, self.biped, self.gm
+        pts = st["points"]
+        l1, l2 = PAPER["l1"], PAPER["l2"]
+        D_max = np.sqrt(l1**2 + l2**2 + 2 * l1 * l2 * np.cos(cfg.knee_min))
+        v2 = cfg.nominal_speed**2
+        U = np.array([p["u"][0] + v2 * p["u"][2] for p in pts])  # (n, 11) torques at the nominal speed
+        usq = np.sum(U * U, axis=1)
+        # ∫|u|² dt over a step / step length = mean over the phase of |u|² / θ̇ (trapezoid in theta)
+        cost = float(np.trapezoid(usq, st["theta"]) / gait.step_length / cfg.nominal_speed)
+        # clearance and leg extension are cheap (no dynamics): on a fine phase grid
+        sf, B = _fine_basis(gait.order)
+        phi = gait.phi("L")
+        pf = B @ gait.a.T  # (FINE_GRID, 7): phi on the fine grid
+        ext = _leg_extensions(gait.theta0 + sf * gait.step_length, -gait.y_land, pf, b.params.foot_thickness,
+                              sigma=B @ gait.sway)
+        knee_margin = (D_max - ext).ravel()  # leg extension below the knee_min extension
+        q = np.array([p["qpos"][gm._hinge_adr] for p in pts])
+        lim = np.concatenate([(q - gm.ranges[:, 0] - cfg.joint_margin).ravel(),
+                              (gm.ranges[:, 1] - cfg.joint_margin - q).ravel()])
+        mu = b.params.friction - cfg.mu_margin
+        fmin = cfg.normal_force_min * gm.weight
+        nf, fr, cop = [], [], []
+        for p in pts:
+            W = p["wrench"]
+            for v2c, acc in speed_acceleration_corners(cfg):
+                w = W[0] + acc * W[1] + v2c * W[2]
+                F, T = w[:3], w[3:]
+                nf.append(F[2] - fmin)
+                fr.append(mu * F[2] - np.hypot(F[0], F[1]))
+                cop += list(foot.edge_distances(b.params, "L", foot.cop_from_wrench(F, T)))
+        z = pf[:, 5]
+        mid = float(phi(gait.theta0 + 0.5 * gait.step_length)[5])
+        # lateral gap between the soles' edges (left stance at y_st = -y_land, the swing sole at sigma + phi_5)
+        gap = (-gait.y_land - (B @ gait.sway) - pf[:, 4] - 2 * b.params.foot_inset - b.params.foot_width)
+        return {"cost": cost, "U": U, "knee": knee_margin, "limits": lim, "normal": np.array(nf),
+                "friction": np.array(fr), "cop": np.array(cop), "z_sw": z, "s_fine": sf, "mid": mid, "gap": gap}
+
+    # -------------------------------------------------------------- impact
+    def impact(self, gait: Gait) -> dict:
+        """Theorem 2 at the gait's touchdown: q*, q̇⁻ (θ̇⁻ = 1), the rigid impact, and the new stance's
+        output values (A1) and rates (A2, A3) per unit θ̇⁻."""
+        M = gait.order
+        phiL, phiR = gait.phi("L"), gait.phi("R")
+        key = (gait.theta0, gait.theta_end, gait.a[:, M].tobytes(), gait.a[:, M - 1].tobytes(),
+               gait.sway[M - 1:].tobytes())
+        core = self._core_cache.get(key)
+        if core is None:
+            core = self._impact_core(gait)
+            self._core_cache = {key: core}  # the finite-difference sweeps reuse the last one
+        vals, rates = core["vals"], core["rates"]
+        pR, dpR, _ = phiR.all(core["theta_plus"])
+        y_val = np.zeros(11)
+        y_val[0] = 0.0  # x_h - s_d: neither x_h nor s_d jumps at an impact
+        sR, dsR = float(gait.sigma("R")(core["theta_plus"])[0]), float(gait.sigma("R").d(core["theta_plus"])[0])
+        y_val[1] = vals[1] - sR  # y_h - sigma_R(theta+)
+        y_val[2:9] = vals[2:9] - pR
+        y_val[9:] = vals[9:]
+        thd_pre = 1.0
+        thd_post = rates[0]
+        ydot = np.zeros(11)
+        ydot[0] = thd_post - thd_pre  # ẋ_h⁺ - ṡ_d (ṡ_d = θ̇⁻)
+        ydot[1] = rates[1] - dsR * thd_post
+        ydot[2:9] = rates[2:9] - dpR * thd_post
+        ydot[9:] = rates[9:]
+        out = dict(core)
+        out.update({"A1": y_val, "A3": ydot, "A2": thd_post / thd_pre - 1.0,
+                    "dz_start": float(phiL.d(gait.theta0)[5])})
+        return out
+
+    def _impact_core(self, gait: Gait) -> dict:
+        """The part of :meth:`impact` that depends only on phi(theta*) and phi'(theta*)."""
+        gm, b = self.gm, self.biped
+        th_end = gait.theta_end
+        p, dp, _ = gait.phi("L").all(th_end)
+        sg, dsg = float(gait.sway[-1]), float(gait.sigma("L").d(th_end)[0])
+        y_st = -gait.y_land
+        qstar = gm.configuration(th_end, y_st, p, "L", sigma=sg)
+        imp = gm.impact_map(qstar, "L")
+        dpe = np.r_[dp[3:7], dsg]
+        qd_pre = imp["v0"] + imp["V"] @ dpe
+        d = gm.data
+        d.qpos[:] = qstar
+        d.qvel[:] = qd_pre
+        mujoco.mj_forward(b.model, d)
+        kin = gm.kin.update(d)
+        # eq. (16): the left-stance quantities at q* against their targets
+        valsL, _, _ = gm.rows["L"].jac(kin)
+        target16 = np.r_[th_end, sg - y_st, p]
+        got16 = valsL[:9].copy()
+        got16[1] -= y_st  # ȳ_h = y_h - y_st
+        eq16 = np.abs(got16 - target16)
+        res = rigid_impact(b, d, "R", kin=kin)
+        # swap: right stance with (x_st, y_st) = the landing sole's position
+        sole = d.site_xpos[b.sole["R"]].copy()
+        knees = d.qpos[gm.knee_adr].copy()  # knee flexion at q*: the IK branch of D is unique in Q
+        d.qvel[:] = res.qvel_post
+        mujoco.mj_forward(b.model, d)
+        kin = gm.kin.update(d)
+        vals, J, _ = gm.rows["R"].jac(kin)
+        vals = vals.copy()
+        rates = J @ res.qvel_post
+        # the old stance foot's sole corners after the impact (lift-off: none driven into the ground)
+        Jp, Jr = np.zeros((3, b.nv)), np.zeros((3, b.nv))
+        mujoco.mj_jacBody(b.model, d, Jp, Jr, b.foot["L"])
+        vb, wb = Jp @ d.qvel, Jr @ d.qvel
+        R = d.xmat[b.foot["L"]].reshape(3, 3)
+        corner_vz = np.array([(vb + np.cross(wb, R @ c))[2] for c in sole_corners(b, "L")])
+        return {"qstar": qstar, "qvel_pre": qd_pre, "result": res, "theta_plus": vals[0] - sole[0],
+                "vals": vals, "rates": rates, "eq16": eq16, "knees": knees, "corner_vz": corner_vz,
+                "dz_end": float(dp[5]), "z_end": float(p[5]),
+                "foot_v": imp["foot_v"][:, 0] + imp["foot_v"][:, 1:] @ dpe}
+
+    def impact_margins(self, imp: dict) -> dict:
+        """Margins (>= 0 satisfied) of the impact map's own assumptions."""
+        cfg, b = self.cfg, self.biped
+        res = imp["result"]
+        lam = res.impulse
+        F, T = lam[:3], lam[3:]  # landing foot flat and facing +X: sole frame = world
+        mu = b.params.friction - cfg.mu_margin
+        Fz = np.r_[F[:2], F[2] if abs(F[2]) > 1e-12 else 1e-12]
+        return {"normal": np.array([F[2]]), "friction": np.array([mu * F[2] - np.hypot(F[0], F[1])]),
+                "cop": foot.edge_distances(b.params, "R", foot.cop_from_wrench(Fz, T)),
+                "lift": imp["corner_vz"]}
+
+    # -------------------------------------------------------------- the optimizer's vector
+    def constraint_vector(self, gait: Gait, imp_map: dict | None = None) -> tuple[float, np.ndarray, dict]:
+        """(cost, g >= 0, parts) for the optimizer: everything but the exact rows (eliminated)."""
+        cfg = self.cfg
+        st = self.step(gait)
+        sm = self.step_measures(gait, st)
+        imp = self.impact(gait)
+        im = self.impact_margins(imp)
+        A3 = imp["A3"]
+        parts = {
+            "step_length": np.array([gait.step_length - cfg.step_length[0], cfg.step_length[1] - gait.step_length]),
+            "clearance.mid": np.array([sm["mid"] - cfg.clearance]),
+            "clearance.profile": sm["z_sw"][1:-1] - cfg.clearance * clearance_profile(sm["s_fine"][1:-1]),
+            "clearance.coefficients": gait.a[5, 2:-2] - 1e-3,
+            "knee": sm["knee"],
+            "joint_limits": sm["limits"],
+            "contact.normal_force": sm["normal"] / self.gm.weight,  # (scaled by the weight: SLSQP
+            "contact.friction": sm["friction"] / self.gm.weight,  # needs constraints of one size)
+            "impact.normal_impulse": im["normal"] - 1e-3,
+            "impact.friction": im["friction"],
+            "impact.cop": im["cop"],
+            "impact.old_stance_lift": im["lift"] + cfg.lift_tol,
+            "liftoff.slope": np.array([imp["dz_start"]]),
+            "A3.bounded": np.r_[cfg.bounded_max - A3[list(BOUNDED_ROWS + SAGITTAL_ROWS)],
+                                cfg.bounded_max + A3[list(BOUNDED_ROWS + SAGITTAL_ROWS)]],
+        }
+        if cfg.support == "contact":
+            parts["contact.cop"] = sm["cop"] - cfg.cop_min
+        if cfg.feet_gap_min > -1:
+            parts["feet.lateral_gap"] = sm["gap"] - cfg.feet_gap_min
+        g = np.concatenate(list(parts.values()))
+        return sm["cost"], g, parts
