@@ -90,7 +90,7 @@ class ContouringController(Controller):
         self.robot = kernel.robot(biped)
         self.work = kernel.work(biped.nv)
         self.set_gait(gait)
-        self.terms = kernel.Command(*self.command_terms())  # eq. (13)'s gains and reference
+        self.terms = kernel.Command(*self.command_terms(), np.zeros(11))  # eq. (13)'s gains and reference
         self._own_command = type(self).command is not ContouringController.command  # (a subclass's law)
         self.reference = reference
         self._diagnostics = {False: WorkDiagnostics(self.work), True: Diagnostics()}
@@ -155,7 +155,7 @@ class ContouringController(Controller):
     def command(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:
         """v = -Kp (y - y_ref) - Kd ẏ: the commanded output accelerations."""
         c = self.terms
-        return -c.kp * (y - c.y_ref) - c.kd * yd
+        return -c.kp * (y - c.y_ref) - c.kd * yd + c.v_residual
 
     def compiled(self) -> kernel.Compiled | None:
         """The compiled parts, unless the reference classes or the contact QP (Python) compute."""

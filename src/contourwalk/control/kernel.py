@@ -122,11 +122,14 @@ def pattern(phi: dict, sway: dict | None = None) -> Pattern:
 
 
 class Command(NamedTuple):
-    """eq. (13): v = -Kp (y - y_ref) - Kd ẏ (y_ref = 0 for the paper's law)."""
+    """eq. (13): v = -Kp (y - y_ref) - Kd ẏ + v_residual (y_ref = 0 and v_residual = 0 for the paper's law;
+    v_residual: an addition of the caller's to the commanded output accelerations, e.g. a learned policy's,
+    contourwalk.envs)."""
 
     kp: np.ndarray
     kd: np.ndarray
     y_ref: np.ndarray
+    v_residual: np.ndarray
 
 
 class Work(NamedTuple):
@@ -373,9 +376,9 @@ def outputs(dat, rb, pat, s_d, wk):
 
 @njit(cache=True, inline="always")
 def pd(cmd, wk):
-    """eq. (13): v = -Kp (y - y_ref) - Kd ẏ."""
+    """eq. (13): v = -Kp (y - y_ref) - Kd ẏ, plus the caller's residual (zero for the paper's law)."""
     for i in range(NY):
-        wk.v[i] = -cmd.kp[i] * (wk.y[i] - cmd.y_ref[i]) - cmd.kd[i] * wk.ydot[i]
+        wk.v[i] = -cmd.kp[i] * (wk.y[i] - cmd.y_ref[i]) - cmd.kd[i] * wk.ydot[i] + cmd.v_residual[i]
 
 
 @njit(cache=True)

@@ -72,6 +72,8 @@ class Simulation:
         self.stop_reason, self.stop_message, self.wall_time = "completed", "", 0.0
         self.rng = np.random.default_rng(opts.seed)
         self._landing: LandingTransient | None = None
+        self._s_d: np.ndarray | None = None  # s_d at each row's time (advance() fills it)
+        self._ended = False
         # the controller sees the plant's data, or its own copy: with sensor noise, or when its model
         # differs from the plant's (model mismatch: its inertia and bias forces come from its model)
         own = controller_model is not None and controller_model is not self.m
@@ -111,40 +113,71 @@ class Simulation:
     def run(self, progress=None, probe=None) -> Simulation:
         """Run to the end (or a fault).  ``probe(sim, row)``, if given, is called after each step's row
         is written (tests compare the log with reference measures)."""
+        self.advance(self.n_steps, progress, probe)
+        self.finish(progress)
+        return self
+
+    @property
+    def running(self) -> bool:
+        """Whether the run goes on: not at its end, not stopped by a fault or an interrupt."""
+        return not self._ended
+
+    def advance(self, n: int, progress=None, probe=None) -> bool:
+        """Run the hybrid loop for up to ``n`` more physics steps (log rows), touchdowns included; stop
+        early at the run's end or a fault (``stop_reason``).  True while the run goes on.  A run stepped
+        this way and :meth:`finish`-ed gives the same log as :meth:`run` (the compiled steps are the same
+        whatever the chunks)."""
+        if self._ended:
+            return False
         t0 = time.perf_counter()
-        # s_d at each row's time: the log's, and the controller's (the same, unless it has its own)
-        s_d = np.array([self.s_d(t) for t in self.times.tolist()])
-        compiled = self.ctrl.compiled()
-        if compiled is not None:
-            self._loop.s_d[:] = s_d if compiled.s_d is self.s_d else [compiled.s_d(t) for t in self.times.tolist()]
+        if self._s_d is None:  # s_d at each row's time: the log's, and the controller's (the same, unless
+            self._s_d = np.array([self.s_d(t) for t in self.times.tolist()])  # it has its own)
+            compiled = self.ctrl.compiled()
+            if compiled is not None:
+                self._loop.s_d[:] = self._s_d if compiled.s_d is self.s_d else \
+                    [compiled.s_d(t) for t in self.times.tolist()]
+        until = min(self.log.n + int(n), self.n_steps - 1)
         try:
-            while self.log.n < self.n_steps - 1:
-                if self._flow(progress, probe):  # the continuous phase, until x reaches the guard
+            while self.log.n < until:
+                if self._flow(progress, probe, until):  # the continuous phase, until x reaches the guard
                     self._jump()  # x⁺ = Δ(x⁻)
+            if self.log.n >= self.n_steps - 1:
+                self._ended = True
         except SimulationFault as f:
-            self.stop_reason, self.stop_message = f.reason, str(f)
+            self._stop(f.reason, str(f))
         except KeyboardInterrupt:
-            self.stop_reason, self.stop_message = "interrupted", "interrupted by the user"
+            self._stop("interrupted", "interrupted by the user")
         except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
-            self.stop_reason, self.stop_message = "controller_error", f"{type(exc).__name__}: {exc}"
+            self._stop("controller_error", f"{type(exc).__name__}: {exc}")
         except Exception as exc:  # noqa: BLE001 - any other fault inside the loop: end the run, keep the log
-            self.stop_reason, self.stop_message = "error", f"{type(exc).__name__}: {exc}"
+            self._stop("error", f"{type(exc).__name__}: {exc}")
+        self.wall_time += time.perf_counter() - t0
+        return not self._ended
+
+    def _stop(self, reason: str, message: str) -> None:
+        self.stop_reason, self.stop_message, self._ended = reason, message, True
+
+    def finish(self, progress=None) -> Simulation:
+        """The log's derived columns (after the last :meth:`advance`); the wall time includes them."""
+        t0 = time.perf_counter()
+        s_d = self._s_d if self._s_d is not None else self.s_d
         try:
             self.log.derive(self.support, s_d)
         except KeyboardInterrupt:  # (an interrupt in these few ms: finish them, the run ends as interrupted)
-            self.stop_reason, self.stop_message = "interrupted", "interrupted by the user"
+            self._stop("interrupted", "interrupted by the user")
             self.log.derive(self.support, s_d)
-        self.wall_time = time.perf_counter() - t0  # (the derived columns included)
+        self.wall_time += time.perf_counter() - t0  # (the derived columns included)
         if progress is not None:
             progress(self.d.time, self.opts.duration, len(self.impacts), done=True)
         return self
 
-    def _flow(self, progress, probe) -> bool:
-        """Physics steps with the controller until the guard fires (True) or the run ends (False)."""
+    def _flow(self, progress, probe, until: int) -> bool:
+        """Physics steps with the controller until the guard fires (True), or the run ends or the log
+        has ``until`` rows (False)."""
         while True:
             one = probe is not None or self._landing is not None  # Python looks at every step
             before = self.log.n
-            event, code, index = self._steps(1 if one else self.CHUNK)
+            event, code, index = self._steps(1 if one else min(self.CHUNK, until - before))
             i = self.log.n = int(self._loop.counters[0])
             if probe is not None and i > before:
                 probe(self, i - 1)
@@ -160,6 +193,8 @@ class Simulation:
             if event == kernel.TOUCHDOWN:
                 return True
             if event == kernel.END:
+                return False
+            if i >= until:
                 return False
             if progress is not None:
                 progress(self.d.time, self.opts.duration, len(self.impacts))
