@@ -13,13 +13,13 @@ import mujoco
 import numpy as np
 import pytest
 
+from contourwalk.app import cli
 from contourwalk.config.errors import ConfigError
 from contourwalk.control.bezier import Bezier
 from contourwalk.control.gait import GAIT_DIR, MIRROR_ROW, Gait
 from contourwalk.control.manifold import ManifoldEvaluator
 from contourwalk.control.outputs import OUTPUT_NAMES, OutputFunction
 from contourwalk.gaitopt.check import check
-from contourwalk.gaitopt.commands import check_main, optimize_main
 from contourwalk.gaitopt.constraints import Evaluator
 from contourwalk.gaitopt.parametrization import Parametrization
 from contourwalk.gaitopt.settings import (
@@ -37,6 +37,16 @@ from contourwalk.model.kinematics import Kinematics
 
 DEFAULT = GAIT_DIR / "default.yaml"
 CONFIG = GAIT_DIR / "optimize.yaml"
+
+
+def optimize_main(argv) -> int:
+    """``contourwalk gait optimize ARGV`` (a ConfigError propagates)."""
+    return cli.cmd_gait_optimize(cli.parse_args(["gait", "optimize", *argv]))
+
+
+def check_main(argv) -> int:
+    """``contourwalk gait check ARGV`` (a ConfigError propagates)."""
+    return cli.cmd_gait_check(cli.parse_args(["gait", "check", *argv]))
 
 
 @pytest.fixture(scope="module")

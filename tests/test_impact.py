@@ -11,6 +11,7 @@ import pytest
 import scipy.linalg as sla
 
 from contourwalk.analysis import impactcheck
+from contourwalk.app import cli
 from contourwalk.analysis.impactcheck import ContactSet, make_cases, run_row
 from contourwalk.model import coords
 from contourwalk.model.biped import Biped, ModelParams, other
@@ -169,10 +170,10 @@ def test_the_drop_experiment_tells_soft_contacts_apart(drop_cases):
 
 
 def test_impact_check_command_prints_the_table(capsys):
-    assert impactcheck.main(["--quick", "--timesteps", "0.001", "--cases", "4"]) == 0
+    assert cli.main(["impact-check", "--quick", "--timesteps", "0.001", "--cases", "4"]) == 0
     out = capsys.readouterr().out
     assert "qvel med" in out and "tc=0.02 z=1" in out and "4 touchdown cases" in out
-    assert impactcheck.main(["--cases", "0"]) == 2  # one line, exit 2, like every command
+    assert cli.main(["impact-check", "--cases", "0"]) == 2  # one line, exit 2, like every command
     assert capsys.readouterr().err == "contourwalk: --cases: expected a positive number of cases, got 0\n"
 
 

@@ -9,14 +9,12 @@ docs/impact.md.
 
 from __future__ import annotations
 
-import sys
 import time
 from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
 
-from contourwalk.config.errors import ConfigError
 from contourwalk.model import coords
 from contourwalk.model.biped import Biped, ModelParams, other
 from contourwalk.model.foot import cop_from_wrench
@@ -368,51 +366,36 @@ def format_table(rows: list[Row]) -> str:
     return "\n".join(lines)
 
 
-def main(argv: list[str] | None = None) -> int:
-    """``contourwalk impact-check [options]`` (the options: ``contourwalk impact-check --help``)."""
-    from contourwalk.app.cli import main as cli_main
+@dataclass
+class ImpactTable:
+    """What ``contourwalk impact-check`` prints: the rows, the cases' count and the states rejected by the
+    map's assumptions (by kind), the project's default parameters, and the time it took (s)."""
 
-    return cli_main(["impact-check", *(argv or [])])
+    rows: list[Row]
+    cases: int
+    rejected: dict[str, int]
+    base: ModelParams
+    default_set: ContactSet
+    seconds: float
 
 
-def impact_check(args) -> int:
-    """The command, on parsed options (contourwalk.app.cli); ConfigError for a bad option."""
-    timesteps = list(args.timesteps or DEFAULT_TIMESTEPS)
-    if args.cases < 1:
-        raise ConfigError(None, "--cases", f"expected a positive number of cases, got {args.cases}")
-    if any(not (0 < t <= 0.005) for t in timesteps):
-        raise ConfigError(None, "--timesteps", f"expected timesteps in (0, 0.005] s, got {timesteps}")
+def impact_table(timesteps: list[float], cases: int, seed: int = 0, quick: bool = False,
+                 defaults_only: bool = False) -> ImpactTable:
+    """Every timestep x contact-parameter row (DEFAULT_SETS and the project's defaults) on ``cases`` seeded
+    touchdowns; ``quick``: at most 8 cases, only MuJoCo's and the project's defaults; ``defaults_only``: only
+    the project's default parameters and timestep."""
     base = ModelParams()
     default_set = ContactSet(tuple(base.contact_solref), tuple(base.contact_solimp))
     sets = list(DEFAULT_SETS)
     if default_set not in sets:
         sets.append(default_set)
-    n = args.cases
-    if args.quick:
+    n = cases
+    if quick:
         n = min(n, 8)
         sets = [DEFAULT_SETS[0], default_set]
-    if args.defaults_only:
+    if defaults_only:
         sets, timesteps = [default_set], [base.timestep]
     t0 = time.perf_counter()
-    cases, rejected = make_cases(n, args.seed)
-    n_rej = sum(rejected.values())
-    print(f"{n} touchdown cases (seed {args.seed}); {n_rej} sampled states rejected by the rigid map's "
-          f"assumptions" + (": " + ", ".join(f"{v} {k}" for k, v in sorted(rejected.items())) if rejected else ""))
-    print(f"project defaults: timestep {base.timestep * 1e3:g} ms, {default_set.label}\n")
-    rows = []
-    for dt in timesteps:
-        for cs in sets:
-            rows.append(run_row(dt, cs, cases))
-    print(format_table(rows))
-    print("\nqvel: ||qvel_MuJoCo - qvel+_analytic|| / ||qvel+_analytic - qvel-|| at the landing foot's "
-          "slowest moment; energy: the same in the M-norm;\nimp: force impulse relative error; CoP: "
-          "distance of the impulse centres of pressure; steps: onset to slowest moment.")
-    dropped = sum(r.dropped for r in rows if r.valid)
-    if dropped:
-        print(f"{dropped} case runs dropped (no contact, or the assumptions fail at the contact's onset)")
-    print(f"({time.perf_counter() - t0:.1f} s)")
-    return 0
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    drop_cases, rejected = make_cases(n, seed)
+    rows = [run_row(dt, cs, drop_cases) for dt in timesteps for cs in sets]
+    return ImpactTable(rows, n, rejected, base, default_set, time.perf_counter() - t0)

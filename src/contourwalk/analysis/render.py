@@ -237,7 +237,7 @@ def _open_renderer(model: mujoco.MjModel, width: int, height: int):
 
 def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | os.PathLike, *,
                  s_d_values: np.ndarray | None = None, fps: float = 30, width: int = 640,
-                 height: int = 480, camera: str = "follow", progress: bool = False) -> dict:
+                 height: int = 480, camera: str = "follow", progress=None) -> dict:
     """Render a recorded run to an mp4 at ``path`` and return what was done.
 
     ``model``: a ``mujoco.MjModel`` (or anything with a ``.model``, e.g. a ``Biped``).
@@ -249,7 +249,8 @@ def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | 
     height and distance from the contour; any other name is a camera of the model, e.g. the
     scene's "track" (mode trackcom).  Shadows and floor reflections are off (Mesa's software
     shadow maps are speckled and reflections cost a second pass).  The file appears only when
-    complete (written to a temporary file first, then renamed).
+    complete (written to a temporary file first, then renamed).  ``progress``: None, or a callable that
+    takes the number of frames and returns a bar with ``update(n)`` and ``close()`` (e.g. tqdm's).
 
     Returns ``{"path", "frames", "backend", "seconds", "fps", "render_fps", "width", "height"}``:
     ``seconds`` is the wall time taken, ``render_fps`` frames rendered and encoded per second.
@@ -287,11 +288,7 @@ def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | 
 
     _ensure_ffmpeg()
     start = time.perf_counter()
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=int(idx.size), desc="  video", unit="frame", file=sys.stderr, mininterval=0.3)
+    bar = progress(int(idx.size)) if progress is not None else None
     with _sigint_noted() as interrupted:
         try:
             with atomic_path(path) as tmp:

@@ -163,21 +163,82 @@ def _mm(x) -> str:
 
 
 def cmd_impact_check(a) -> int:
-    from contourwalk.analysis.impactcheck import impact_check
+    """``contourwalk impact-check``: the table of MuJoCo's touchdowns against the rigid impact map."""
+    from contourwalk.analysis import impactcheck
+    from contourwalk.config.errors import ConfigError
 
-    return impact_check(a)
+    timesteps = list(a.timesteps or impactcheck.DEFAULT_TIMESTEPS)
+    if a.cases < 1:
+        raise ConfigError(None, "--cases", f"expected a positive number of cases, got {a.cases}")
+    if any(not (0 < t <= 0.005) for t in timesteps):
+        raise ConfigError(None, "--timesteps", f"expected timesteps in (0, 0.005] s, got {timesteps}")
+    rep = impactcheck.impact_table(timesteps, a.cases, a.seed, quick=a.quick, defaults_only=a.defaults_only)
+    n_rej = sum(rep.rejected.values())
+    print(f"{rep.cases} touchdown cases (seed {a.seed}); {n_rej} sampled states rejected by the rigid map's "
+          f"assumptions" + (": " + ", ".join(f"{v} {k}" for k, v in sorted(rep.rejected.items()))
+                            if rep.rejected else ""))
+    print(f"project defaults: timestep {rep.base.timestep * 1e3:g} ms, {rep.default_set.label}\n")
+    print(impactcheck.format_table(rep.rows))
+    print("\nqvel: ||qvel_MuJoCo - qvel+_analytic|| / ||qvel+_analytic - qvel-|| at the landing foot's "
+          "slowest moment; energy: the same in the M-norm;\nimp: force impulse relative error; CoP: "
+          "distance of the impulse centres of pressure; steps: onset to slowest moment.")
+    dropped = sum(r.dropped for r in rep.rows if r.valid)
+    if dropped:
+        print(f"{dropped} case runs dropped (no contact, or the assumptions fail at the contact's onset)")
+    print(f"({rep.seconds:.1f} s)")
+    return 0
 
 
 def cmd_gait_optimize(a) -> int:
-    from contourwalk.gaitopt.commands import optimize_command
+    """``contourwalk gait optimize``: 0 when the result passes the check, 1 naming what it violates."""
+    from pathlib import Path
 
-    return optimize_command(a)
+    from contourwalk.gaitopt.check import format_table
+    from contourwalk.gaitopt.family import optimize_family, write_family
+    from contourwalk.gaitopt.settings import DEFAULT_OUT, OptimizerConfig
+    from contourwalk.gaitopt.solve import optimize
+
+    cfg = OptimizerConfig.load(a.config)
+    out = Path(a.out) if a.out else DEFAULT_OUT
+    if cfg.family:  # members <out stem>_<speed>.yaml beside the family file ``out``
+        results = optimize_family(cfg, progress=None if a.quiet else print)
+        names = write_family(results, out, cfg.name)
+        bad = [(r.gait.speed, x.name) for r in results for x in r.residuals if not x.ok]
+        for r in results:
+            print(f"member {r.gait.speed:.2f} m/s: {r.message}; worst violation {r.max_violation:.3g}")
+        print(f"wrote {out} and {len(names)} members")
+    else:
+        res = optimize(cfg, progress=None if a.quiet else print)
+        res.gait.save(out)
+        bad = [(None, r.name) for r in res.residuals if not r.ok]
+        print(format_table(res.residuals))
+        print(f"wrote {out}")
+    if bad:
+        print("gait optimize: violated: " + ", ".join(n if v is None else f"{n} ({v:.2f} m/s)" for v, n in bad),
+              file=sys.stderr)
+        return 1
+    return 0
 
 
 def cmd_gait_check(a) -> int:
-    from contourwalk.gaitopt.commands import check_command
+    """``contourwalk gait check GAIT``: 0 when every residual and margin holds, 1 naming a violated one;
+    ``a.file`` a gait file or a shipped gait's name."""
+    from contourwalk.gaitopt.check import check_gait_file, format_table
 
-    return check_command(a)
+    bad = []
+    for report in check_gait_file(a.file, a.config):
+        gait = report.gait
+        speed = f", made for {gait.speed:g} m/s" if gait.speed is not None else ""
+        print(f"gait {gait.name} ({report.path}{speed}): order {gait.order}, theta0 {gait.theta0:.4f} m, "
+              f"theta* {gait.theta_end:.4f} m, y_std {gait.y_std:.4f} m")
+        print(format_table(report.rows))
+        tag = f" ({gait.speed:g} m/s)" if report.of_family else ""
+        bad += [r.name + tag for r in report.rows if not r.ok]
+    if bad:
+        print(f"gait check: violated: {', '.join(bad)}", file=sys.stderr)
+        return 1
+    print("gait check: all residuals and margins hold")
+    return 0
 
 
 # ---------------------------------------------------------------------- the parser

@@ -101,6 +101,7 @@ def compare_video(runs: dict, path: Path, camera: str, progress: bool = True) ->
     import sys
 
     from contourwalk.analysis import render
+    from contourwalk.app.runner import video_progress_bar
 
     parts = []
     try:
@@ -109,7 +110,8 @@ def compare_video(runs: dict, path: Path, camera: str, progress: bool = True) ->
             scn = res.scenario
             render.render_video(res.sim.plant.model, res.log["q"], res.log["time"], part,
                                 s_d_values=res.log["s_d"][:, 0], fps=scn.video["fps"], width=scn.video["width"],
-                                height=scn.video["height"], camera=camera, progress=progress)
+                                height=scn.video["height"], camera=camera,
+                                progress=video_progress_bar if progress else None)
             parts.append(part)
         render.concatenate_videos(parts, path)
         return str(path)

@@ -203,6 +203,13 @@ class Progress:
             self.bar = None
 
 
+def video_progress_bar(frames: int):
+    """The video's progress bar (tqdm, on stderr) over ``frames`` frames (render.render_video's progress)."""
+    from tqdm import tqdm
+
+    return tqdm(total=frames, desc="  video", unit="frame", file=sys.stderr, mininterval=0.3)
+
+
 def status(msg: str, enabled: bool = True) -> None:
     """A progress line on stderr (figures, video)."""
     if enabled:
@@ -338,7 +345,7 @@ def _render(plant: Biped, log: dict, scn: Scenario, path: Path, camera: str = "f
     try:
         info = render.render_video(plant.model, log["q"], log["time"], path, s_d_values=log["s_d"][:, 0],
                                    fps=scn.video["fps"], width=scn.video["width"], height=scn.video["height"],
-                                   camera=camera, progress=progress)
+                                   camera=camera, progress=video_progress_bar if progress else None)
         return {"path": str(path), **{k: v for k, v in info.items() if isinstance(v, (int, float, str))}}
     except render.RenderingUnavailable as exc:
         print(f"contourwalk: video skipped: {exc}", file=sys.stderr)

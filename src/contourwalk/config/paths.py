@@ -1,4 +1,4 @@
-"""Where the shipped scenario files are, and finding a scenario by name (no MuJoCo import here)."""
+"""Where the shipped scenario and gait files are, and finding a scenario by name (no MuJoCo import here)."""
 
 from __future__ import annotations
 
@@ -9,6 +9,10 @@ from contourwalk.config.errors import ConfigError
 SCENARIO_DIR = Path(__file__).resolve().parents[1] / "scenarios"
 if not SCENARIO_DIR.exists():  # editable install / source checkout: scenarios/ at the repository top
     SCENARIO_DIR = Path(__file__).resolve().parents[3] / "scenarios"
+# controllers/gaits: installed as contourwalk.controllers.gaits (pyproject's package-dir), or the source tree's
+GAIT_DIR = Path(__file__).resolve().parents[1] / "controllers" / "gaits"
+if not GAIT_DIR.exists():  # editable install / source checkout: controllers/ at the repository top
+    GAIT_DIR = Path(__file__).resolve().parents[3] / "controllers" / "gaits"
 
 
 def shipped_scenarios() -> list[str]:

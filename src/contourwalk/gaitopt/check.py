@@ -3,11 +3,14 @@ pattern's smoothness measures."""
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
-from contourwalk.control.gait import Gait
+from contourwalk.config.errors import ConfigError
+from contourwalk.control.gait import Gait, GaitFamily, load_gait_or_family, resolve_gait_path
 from contourwalk.control.outputs import OUTPUT_NAMES
 from contourwalk.gaitopt.constraints import Evaluator, clearance_profile, speed_acceleration_corners
 from contourwalk.gaitopt.settings import (
@@ -19,6 +22,7 @@ from contourwalk.gaitopt.settings import (
     SMOOTH_ROWS,
     TILT_ROWS,
     OptimizerConfig,
+    member_config,
 )
 from contourwalk.model.biped import HINGES, PAPER, Biped
 from contourwalk.model.impact import cop_margin
@@ -183,3 +187,34 @@ def format_table(rows: list[Residual]) -> str:
         lines.append(f"{r.name:<{w}}  {r.value:>12.4g}  {r.bound + (' ' + r.unit if r.unit else ''):<24} "
                      f"{flag:4} {r.note}")
     return "\n".join(lines)
+
+
+@dataclass
+class GaitReport:
+    """``gait check`` of one gait: its residuals and margins (``of_family``: a member of a family file)."""
+
+    gait: Gait
+    path: Path
+    rows: list[Residual]
+    of_family: bool
+
+
+def check_gait_file(file: str | Path, config: str | Path | None = None) -> Iterator[GaitReport]:
+    """``gait check`` of a gait file, a gait family file or a shipped gait's name against the optimizer
+    settings ``config`` (default controllers/gaits/optimize.yaml): one report per gait, in the file's order,
+    each as it is checked; a family's members each against its own settings (:func:`member_config`: its
+    speed window, step, bounds).  ConfigError for a gait that cannot be evaluated on the model."""
+    cfg = OptimizerConfig.load(config)
+    path = resolve_gait_path(file)
+    loaded = load_gait_or_family(path)  # (the schema holds the order to >= 2)
+    b = cfg.biped()
+    members = loaded.members if isinstance(loaded, GaitFamily) else [loaded]
+    for gait in members:
+        mc = cfg if len(members) == 1 or gait.speed == cfg.nominal_speed else \
+            member_config(cfg, gait.speed, cfg.step_length[0])
+        try:
+            with np.errstate(all="ignore"):
+                rows = check(gait, mc, b)
+        except (np.linalg.LinAlgError, ValueError) as exc:
+            raise ConfigError(str(path), None, f"the gait cannot be evaluated on this model ({exc})") from None
+        yield GaitReport(gait, path, rows, len(members) > 1)

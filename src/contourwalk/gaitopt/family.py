@@ -4,29 +4,13 @@ made so far nearest in speed, stretched to its step length."""
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 
-from contourwalk.gaitopt.settings import OptimizerConfig
+from contourwalk.config.atomic import atomic_write
+from contourwalk.gaitopt.settings import OptimizerConfig, member_config
 from contourwalk.gaitopt.solve import OptimizationResult, optimize
-
-
-def member_config(cfg: OptimizerConfig, speed: float, length_ref: float) -> OptimizerConfig:
-    """A gait family member's settings: at ``speed`` (m/s) with the step length L = max(step_time speed,
-    step_min), theta* in [0.2, 0.9] L and theta_0 in [-0.8, -0.1] L (started at 0.583 L, -0.417 L), the
-    touchdown slope's bounds scaled by length_ref / L (the same downward speed of the sole), the rows
-    bounded per m of phase (A3, the old stance foot's lift) allowed max(1, length_ref / L) times more,
-    the contact constraints over 0.75 .. 1.25 of its speed.  With the step time kept, the sway's lateral
-    acceleration sigma'' θ̇² keeps its size at every speed: that is what lets it start from rest."""
-    L = max(cfg.step_time * speed, cfg.step_min)
-    k = length_ref / L
-    return dataclasses.replace(
-        cfg, family=(), continuation=(), name=f"{cfg.name}_{speed:.2f}", nominal_speed=speed,
-        speeds=(0.75 * speed, 1.25 * speed), step_length=(0.97 * L, 1.03 * L),
-        theta_end=(0.2 * L, 0.9 * L), theta0=(-0.8 * L, -0.1 * L), init_theta_end=0.583 * L, init_theta0=-0.417 * L,
-        touchdown_slope=(cfg.touchdown_slope[0] * k, cfg.touchdown_slope[1] * k),
-        init_touchdown_slope=cfg.init_touchdown_slope * k,
-        bounded_max=cfg.bounded_max * max(1.0, k), lift_tol=cfg.lift_tol * max(1.0, k))
 
 
 def scaled_start(x: np.ndarray, cfg: OptimizerConfig, f: float) -> np.ndarray:
@@ -42,7 +26,7 @@ def scaled_start(x: np.ndarray, cfg: OptimizerConfig, f: float) -> np.ndarray:
     return x
 
 
-def optimize_family(cfg: OptimizerConfig, progress=print) -> list[OptimizationResult]:
+def optimize_family(cfg: OptimizerConfig, progress=None) -> list[OptimizationResult]:
     """A gait family: the gait at ``nominal_speed`` (after the continuation), then one member per speed of
     ``cfg.family`` in that order, each started from the member made so far nearest in speed, stretched
     to its step length (:func:`member_config`)."""
@@ -60,3 +44,16 @@ def optimize_family(cfg: OptimizerConfig, progress=print) -> list[OptimizationRe
         res.gait.speed = v
         results.append(res)
     return results
+
+
+def write_family(results: list[OptimizationResult], out: Path, name: str) -> list[str]:
+    """Each member to ``<out stem>_<speed>.yaml`` beside the family file ``out``, then ``out`` listing them
+    (every file atomically); the members' file names."""
+    names = []
+    for r in results:
+        path = out.with_name(f"{out.stem}_{r.gait.speed:.2f}{out.suffix}")
+        r.gait.save(path)
+        names.append(path.name)
+    atomic_write(out, "# contourwalk gait family (docs/ground.md): members made by `contourwalk gait optimize`\n"
+                      f"name: {name}\nmembers: [{', '.join(sorted(names))}]\n")
+    return names

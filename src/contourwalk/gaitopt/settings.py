@@ -3,6 +3,7 @@ each part of Theorem 2 concerns (docs/gait.md)."""
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -116,3 +117,21 @@ class OptimizerConfig:
             if not Path(path).exists():
                 return cls()
         return cls.from_file(validate(OptimizerFile, load_yaml(path), str(path)), str(path))
+
+
+def member_config(cfg: OptimizerConfig, speed: float, length_ref: float) -> OptimizerConfig:
+    """A gait family member's settings: at ``speed`` (m/s) with the step length L = max(step_time speed,
+    step_min), theta* in [0.2, 0.9] L and theta_0 in [-0.8, -0.1] L (started at 0.583 L, -0.417 L), the
+    touchdown slope's bounds scaled by length_ref / L (the same downward speed of the sole), the rows
+    bounded per m of phase (A3, the old stance foot's lift) allowed max(1, length_ref / L) times more,
+    the contact constraints over 0.75 .. 1.25 of its speed.  With the step time kept, the sway's lateral
+    acceleration sigma'' θ̇² keeps its size at every speed: that is what lets it start from rest."""
+    L = max(cfg.step_time * speed, cfg.step_min)
+    k = length_ref / L
+    return dataclasses.replace(
+        cfg, family=(), continuation=(), name=f"{cfg.name}_{speed:.2f}", nominal_speed=speed,
+        speeds=(0.75 * speed, 1.25 * speed), step_length=(0.97 * L, 1.03 * L),
+        theta_end=(0.2 * L, 0.9 * L), theta0=(-0.8 * L, -0.1 * L), init_theta_end=0.583 * L, init_theta0=-0.417 * L,
+        touchdown_slope=(cfg.touchdown_slope[0] * k, cfg.touchdown_slope[1] * k),
+        init_touchdown_slope=cfg.init_touchdown_slope * k,
+        bounded_max=cfg.bounded_max * max(1.0, k), lift_tol=cfg.lift_tol * max(1.0, k))

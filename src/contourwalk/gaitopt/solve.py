@@ -101,7 +101,7 @@ class _Problem:
         return self._grad(x)[1]
 
 
-def optimize(cfg: OptimizerConfig, progress=print, x0: np.ndarray | None = None) -> OptimizationResult:
+def optimize(cfg: OptimizerConfig, progress=None, x0: np.ndarray | None = None) -> OptimizationResult:
     """SLSQP from the documented initial guess (or ``x0``); ``progress`` gets one line per iteration.
     With ``cfg.continuation`` the speeds listed there come first, each started from the last result
     (the contact constraints' speed window keeps its width)."""
