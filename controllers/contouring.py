@@ -15,12 +15,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from contourwalk.analysis.metrics import hurwitz_margin
-from contourwalk.config.errors import ConfigError
+from contourwalk.config.names import OUTPUT_NAMES
+from contourwalk.config.scenario_schema import ControllerSection
+from contourwalk.config.validation import validate
 from contourwalk.control import kernel
 from contourwalk.control.dynamics import StanceSolver
 from contourwalk.control.gait import Gait, GaitFamily
-from contourwalk.control.outputs import OUTPUT_NAMES, OutputFunction
+from contourwalk.control.outputs import OutputFunction
 from contourwalk.control.trajectory import Trajectory
 from contourwalk.model.biped import SIDES, Biped
 from contourwalk.model.kinematics import Kinematics
@@ -32,13 +33,9 @@ KD_PAPER = 58.0  # 1/s: double pole at -29 rad/s
 
 
 def check_gains(kp: np.ndarray, kd: np.ndarray, source: str | None = None) -> None:
-    """Gains must be positive and A = [[0, I], [-Kp, -Kd]] of eq. (13) Hurwitz."""
-    if np.any(~np.isfinite(kp)) or np.any(kp <= 0):
-        raise ConfigError(source, "controller.kp", "expected positive gains")
-    if np.any(~np.isfinite(kd)) or np.any(kd <= 0):
-        raise ConfigError(source, "controller.kd", "expected positive gains")
-    if hurwitz_margin(kp, kd) >= 0:
-        raise ConfigError(source, "controller", "A of eq. (13) is not Hurwitz")
+    """The scenario's rules for the gains (contourwalk.config.scenario_schema.ControllerSection): finite, Kp
+    positive and A = [[0, I], [-Kp, -Kd]] of eq. (13) Hurwitz; ConfigError ``controller.kp|kd: ...``."""
+    validate(ControllerSection, {"kp": [float(x) for x in kp], "kd": [float(x) for x in kd]}, source, "controller.")
 
 
 class WorkDiagnostics(Diagnostics):

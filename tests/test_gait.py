@@ -15,10 +15,11 @@ import pytest
 
 from contourwalk.app import cli
 from contourwalk.config.errors import ConfigError
+from contourwalk.config.names import OUTPUT_NAMES
 from contourwalk.control.bezier import Bezier
 from contourwalk.control.gait import GAIT_DIR, MIRROR_ROW, Gait
 from contourwalk.control.manifold import ManifoldEvaluator
-from contourwalk.control.outputs import OUTPUT_NAMES, OutputFunction
+from contourwalk.control.outputs import OutputFunction
 from contourwalk.gaitopt.check import check
 from contourwalk.gaitopt.constraints import Evaluator
 from contourwalk.gaitopt.parametrization import Parametrization

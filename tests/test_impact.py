@@ -11,8 +11,8 @@ import pytest
 import scipy.linalg as sla
 
 from contourwalk.analysis import impactcheck
-from contourwalk.app import cli
 from contourwalk.analysis.impactcheck import ContactSet, make_cases, run_row
+from contourwalk.app import cli
 from contourwalk.model import coords
 from contourwalk.model.biped import Biped, ModelParams, other
 from contourwalk.model.impact import cop_margin, rigid_impact, sole_corners

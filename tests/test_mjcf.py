@@ -11,7 +11,8 @@ import numpy as np
 
 from contourwalk.app.runner import build_simulation
 from contourwalk.app.scenario import default_scenario_path, load_scenario
-from contourwalk.model.biped import MJCF_DIR, SCENE_XML, Biped, ModelParams, mjcf_defaults, mjcf_paper_parameters
+from contourwalk.config.mjcf import MJCF_DIR, SCENE_XML, mjcf_defaults, mjcf_paper_parameters
+from contourwalk.model.biped import Biped, ModelParams
 
 
 def numeric_arrays(m: mujoco.MjModel) -> dict[str, np.ndarray]:

@@ -15,8 +15,8 @@ _EXPORTS = {
     "load": "app.api", "run": "app.api", "simulation": "app.api", "Stepper": "app.api",
     "Scenario": "app.scenario", "RunResult": "app.runner", "ConfigError": "config.errors",
     "SimulationFault": "config.errors", "Controller": "controllers.base", "Diagnostics": "controllers.base",
-    "ContouringController": "controllers.contouring", "OUTPUT_NAMES": "control.outputs",
-    "ERROR_KEYS": "config.schema", "HINGES": "model.biped",
+    "ContouringController": "controllers.contouring", "OUTPUT_NAMES": "config.names",
+    "ERROR_KEYS": "config.names", "HINGES": "model.biped",
 }
 __all__ = ["ERROR_KEYS", "HINGES", "OUTPUT_NAMES", "ConfigError", "ContouringController", "Controller",
            "Diagnostics", "RunResult", "Scenario", "SimulationFault", "Stepper", "__version__", "load", "run",

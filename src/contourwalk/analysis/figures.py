@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from contourwalk.config.atomic import atomic_write
-from contourwalk.control.outputs import PATTERN_NAMES
+from contourwalk.config.names import PATTERN_NAMES
 
 PATTERN_LABELS = {"q9": r"$q_9$ (rad)", "theta_rh": r"$\theta_{r,h}$ (rad)", "theta_ph": r"$\theta_{p,h}$ (rad)",
                   "x_h2sw": r"$x_{h2sw}$ (m)", "y_h2sw": r"$y_{h2sw}$ (m)", "z_sw": r"$z_{sw}$ (m)",

@@ -6,16 +6,7 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.optimize import least_squares
 
-
-def output_dynamics(kp: np.ndarray, kd: np.ndarray) -> np.ndarray:
-    """A = [[0, I], [-Kp, -Kd]] of eq. (13): ẋ = A x for x = [y; ẏ] under v = -Kp y - Kd ẏ."""
-    n = len(kp)
-    return np.block([[np.zeros((n, n)), np.eye(n)], [-np.diag(kp), -np.diag(kd)]])
-
-
-def hurwitz_margin(kp: np.ndarray, kd: np.ndarray) -> float:
-    """max Re(eig(A)) of eq. (13) (1/s): negative when A is Hurwitz."""
-    return float(np.max(np.linalg.eigvals(output_dynamics(kp, kd)).real))
+from contourwalk.config.gains import output_dynamics
 
 
 def lyapunov_W(kp: np.ndarray, kd: np.ndarray) -> np.ndarray:

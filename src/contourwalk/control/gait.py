@@ -19,10 +19,10 @@ from pathlib import Path
 import numpy as np
 
 from contourwalk.config.errors import ConfigError
+from contourwalk.config.names import PATTERN_NAMES
 from contourwalk.config.paths import GAIT_DIR
 from contourwalk.config.yamlio import atomic_write_yaml, load_yaml
 from contourwalk.control.bezier import Bezier
-from contourwalk.control.outputs import PATTERN_NAMES
 
 ROW_KEYS = ("q9", "theta_rh", "theta_ph", "x_h2sw", "y_h2sw", "z_sw", "z_h")
 ZERO_ROWS = (0, 1, 2)  # phi_1 = phi_2 = phi_3 = 0

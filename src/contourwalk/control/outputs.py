@@ -145,9 +145,6 @@ def pattern_quantities(biped: Biped, stance: str) -> list[Quantity]:
     ]
 
 
-OUTPUT_NAMES = ("x_h - s_d", "y_h", "q9", "theta_rh", "theta_ph", "x_h2sw", "y_h2sw", "z_sw", "z_h",
-                "swing_nx", "swing_ny")
-PATTERN_NAMES = OUTPUT_NAMES[2:9]
 
 
 class OutputFunction:

@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 
 from contourwalk.config.errors import ConfigError
+from contourwalk.config.names import OUTPUT_NAMES
 from contourwalk.control.gait import Gait, GaitFamily, load_gait_or_family, resolve_gait_path
-from contourwalk.control.outputs import OUTPUT_NAMES
 from contourwalk.gaitopt.constraints import Evaluator, clearance_profile, speed_acceleration_corners
 from contourwalk.gaitopt.settings import (
     ABSORBED_ROWS,

@@ -1,0 +1,292 @@
+"""Scenario files: what ``contourwalk run`` simulates (docs/scenario.md).
+
+A new key is one field in the section that holds it, e.g. in :class:`ControllerSection`::
+
+    my_gain: float = Field(1.0, gt=0, description="what it does (unit)")
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+from typing import Annotated, Literal
+
+import numpy as np
+from pydantic import BaseModel, Discriminator, Field, Tag, create_model, field_validator, model_validator
+
+from contourwalk.config.gains import gain_vectors, hurwitz_margin, parse_gains
+from contourwalk.config.model_params import ModelSection
+from contourwalk.config.names import ERROR_KEYS, OUTPUT_NAMES, OUTPUT_UNITS
+from contourwalk.config.validation import PlainName, Section, _field_at, fail
+
+MAX_DURATION = 3600.0  # s
+MAX_PUSH = 1e4  # N: a push beyond this is a typo, not an experiment
+CONTROLLER_TYPES = ("contouring", "baseline")
+
+
+class WrenchConstraintSection(Section):
+    """Bounds on the stance foot's ground wrench that the contact QP keeps (docs/ground.md)."""
+
+    cop_margin: float = Field(0.01, ge=0, le=0.05, description="m: the CoP stays this far inside the sole")
+    mu_margin: float = Field(0.2, ge=0, description="friction ratio <= mu - mu_margin (8-face pyramid)")
+    normal_min: float = Field(0.2, ge=0, le=1.0, description="the smallest normal force, fraction of the weight")
+    torsion: float = Field(0.05, ge=0, description="m: |T_z| <= torsion F_z")
+
+
+class ControllerSection(Section):
+    """The controller: the paper's contouring controller, the baseline, or your own class."""
+
+    type: str = Field("contouring", description="contouring | baseline | module:Class (a class implementing "
+                                                "contourwalk.controllers.base.Controller, see the README)")
+    kp: float | list[float] = Field(841.0, description="Kp of eq. (13) (1/s²): one number, or 11, one per output "
+                                                      "in the order of the outputs y (README)")
+    kd: float | list[float] = Field(58.0, description="Kd of eq. (13) (1/s): one number or 11; "
+                                                     "A = [[0, I], [-Kp, -Kd]] must be Hurwitz")
+    control_dt: float | None = Field(None, gt=0, description="control period (s; zero-order hold); "
+                                                             "null: every physics step")
+    model_mass_scale: float = Field(1.0, gt=0, le=10.0, description="the controller's link masses / the plant's "
+                                                                    "(model mismatch)")
+    wrench_constraint: bool | WrenchConstraintSection | None = Field(
+        None, description="the contact-respecting QP (contourwalk.control.contact_qp): true, false or its settings; "
+                          "default: on with support: contact, off with support: held (the paper's law)")
+
+    @field_validator("type", mode="after")
+    @classmethod
+    def _type(cls, v):
+        if v not in CONTROLLER_TYPES and not re.fullmatch(r"[A-Za-z_][\w.]*:[A-Za-z_]\w*", v):
+            fail(f"expected one of {', '.join(CONTROLLER_TYPES)} or module:Class, got {v!r}")
+        return v
+
+    @field_validator("kp", mode="before")
+    @classmethod
+    def _kp(cls, v):
+        return parse_gains(v, positive=True)
+
+    @field_validator("kd", mode="before")
+    @classmethod
+    def _kd(cls, v):
+        return parse_gains(v, positive=False)
+
+    def gains(self) -> tuple[np.ndarray, np.ndarray]:
+        """(Kp, Kd) as 11-vectors."""
+        return gain_vectors(self.kp, self.kd)
+
+    @model_validator(mode="after")
+    def _hurwitz(self):
+        kp, kd = self.gains()
+        # eq. (13): A = [[0, I], [-Kp, -Kd]] must be Hurwitz (with Kp > 0: every Kd entry > 0)
+        re_max = hurwitz_margin(kp, kd)
+        if re_max >= -1e-9 or np.any(kd <= 0):
+            i = int(np.argmin(kd))
+            fail(f"A of eq. (13) is not Hurwitz (max Re(eig) = {max(re_max, 0.0):.3g} >= 0): expected positive "
+                 f"gains, got kd = {kd[i]:g} on output {ERROR_KEYS[i]}", "kd")
+        return self
+
+
+# ---------------------------------------------------------------------- s_d(t)
+class PaperSd(Section):
+    """s_d(t) = A e^(-b (t + c)) + v t + d (Sec. VI.B)."""
+
+    type: Literal["paper"] = "paper"
+    A: float = Field(2.3, description="m")
+    b: float = Field(0.3, ge=0, description="1/s")
+    c: float = Field(0.5, description="s")
+    v: float = Field(0.6, description="final speed (m/s)")
+    d: float = Field(-2.2, description="m")
+
+
+class ConstantSd(Section):
+    """s_d(t) = s0 + v t."""
+
+    type: Literal["constant"] = "constant"
+    v: float = Field(0.4, description="m/s")
+    s0: float = Field(0.0, description="m")
+
+
+class PeriodicSd(Section):
+    """ṡ_d(t) = v + amplitude sin(2π t / period), s_d(0) = s0."""
+
+    type: Literal["periodic"] = "periodic"
+    v: float = Field(0.4, description="mean speed (m/s)")
+    amplitude: float = Field(0.1, description="m/s")
+    period: float = Field(4.0, gt=0, description="s")
+    s0: float = Field(0.0, description="m")
+
+
+class PiecewiseSd(Section):
+    """ṡ_d = v_i from t_i on, each change a linear ramp of ``blend`` s; s_d(0) = s0."""
+
+    type: Literal["piecewise"] = "piecewise"
+    speeds: list[Annotated[list[float], Field(min_length=2, max_length=2)]] = Field(
+        ..., min_length=1, description="[[t_0, v_0], [t_1, v_1], ...] (s, m/s); t_0 = 0, increasing")
+    blend: float = Field(0.5, ge=0, description="ramp length (s); at most the shortest segment")
+    s0: float = Field(0.0, description="m")
+
+    @field_validator("speeds", mode="before")
+    @classmethod
+    def _table(cls, v):
+        ok = isinstance(v, list) and v and all(isinstance(p, list) and len(p) == 2 and all(
+            isinstance(x, (int, float)) and not isinstance(x, bool) and np.isfinite(x) for x in p) for p in v)
+        if not ok:
+            fail(f"expected a list of [t, v] pairs (s, m/s), got {v!r}")
+        ts = [p[0] for p in v]
+        if ts[0] != 0:
+            fail(f"expected the first pair to start at t = 0, got {ts[0]!r}")
+        if any(b <= a for a, b in itertools.pairwise(ts)):
+            fail(f"expected increasing times, got {ts}")
+        return [[float(x) for x in p] for p in v]
+
+    @model_validator(mode="after")
+    def _blend(self):
+        gaps = [b[0] - a[0] for a, b in itertools.pairwise(self.speeds)]
+        if gaps and self.blend > min(gaps):
+            fail(f"expected at most the shortest segment ({min(gaps):g} s), got {self.blend:g}", "blend")
+        return self
+
+
+SD_FORMS = {"paper": PaperSd, "constant": ConstantSd, "periodic": PeriodicSd, "piecewise": PiecewiseSd}
+
+
+def _sd_tag(v):
+    if isinstance(v, dict):
+        t = v.get("type", "paper")
+        return t if isinstance(t, str) else repr(t)
+    return getattr(v, "type", None)
+
+
+SdSection = Annotated[Annotated[PaperSd, Tag("paper")] | Annotated[ConstantSd, Tag("constant")]
+                      | Annotated[PeriodicSd, Tag("periodic")] | Annotated[PiecewiseSd, Tag("piecewise")],
+                      Discriminator(_sd_tag)]
+
+
+# ---------------------------------------------------------------------- initial state
+ErrorsSection = create_model(
+    "ErrorsSection", __base__=Section, __doc__="y(0): the outputs' initial errors (m, rad, -); ẏ(0) = 0.",
+    **{k: (float, Field(0.0, ge=-0.2, le=0.2, description=f"output {i}, {OUTPUT_NAMES[i]} ({OUTPUT_UNITS[i]})"))
+       for i, k in enumerate(ERROR_KEYS)})
+
+
+class InitialSection(Section):
+    """Where and how the run starts: left stance, on the walking pattern up to ``errors``."""
+
+    phase: float = Field(0.1, ge=0.0, le=0.95, description="where in the first step the run starts "
+                                                           "(fraction of theta0 -> theta*)")
+    errors: ErrorsSection = Field(default_factory=ErrorsSection)
+
+
+# ---------------------------------------------------------------------- disturbances
+class PushSection(Section):
+    """A push on the trunk: ``force`` or ``magnitude`` with ``direction_deg``."""
+
+    force: Annotated[list[float], Field(min_length=3, max_length=3)] | None = Field(
+        None, description="[Fx, Fy, Fz] (N, world axes); or give magnitude")
+    magnitude: float | None = Field(None, ge=0, le=MAX_PUSH, description="N; with direction_deg, elevation_deg")
+    direction_deg: float = Field(0.0, ge=-360.0, le=360.0, description="deg: in the ground plane from +X_w towards "
+                                                                       "+Y_w (0 forward, 90 to the left)")
+    elevation_deg: float = Field(0.0, ge=-90.0, le=90.0, description="deg: upwards")
+    start: float = Field(..., ge=0, description="s")
+    duration: float = Field(..., ge=0, le=MAX_DURATION, description="s")
+
+    @model_validator(mode="after")
+    def _form(self):
+        if self.force is not None and self.magnitude is not None:
+            fail("expected either force or magnitude (+ direction_deg), not both", "force")
+        if self.force is None and self.magnitude is None:
+            fail("expected force: [Fx, Fy, Fz] or magnitude: N with direction_deg")
+        if self.force is not None and max(abs(f) for f in self.force) > MAX_PUSH:
+            fail(f"expected components of at most {MAX_PUSH:g} N, got {self.force}", "force")
+        return self
+
+    def vector(self) -> list[float]:
+        """The force (N, world axes)."""
+        if self.force is not None:
+            return list(self.force)
+        az, el = np.radians(self.direction_deg), np.radians(self.elevation_deg)
+        m = self.magnitude
+        return [float(m * np.cos(el) * np.cos(az)), float(m * np.cos(el) * np.sin(az)), float(m * np.sin(el))]
+
+
+def _as_list(v):
+    return [v] if isinstance(v, dict) else v
+
+
+class NoiseSection(Section):
+    """Sensor noise on what the controller sees."""
+
+    q: float = Field(0.0, ge=0, le=1.0, description="std on q (rad, m)")
+    qd: float = Field(0.0, ge=0, le=100.0, description="std on q̇ (rad/s, m/s)")
+    seed: int | None = Field(None, ge=0, description="null: the scenario's seed")
+
+
+class DisturbancesSection(Section):
+    """Pushes and noise."""
+
+    push: Annotated[list[PushSection], Field(json_schema_extra={"doc_type": "mapping or list of mappings"})] = Field(
+        default_factory=list, description="one push or a list of pushes")
+    noise: NoiseSection = Field(default_factory=NoiseSection)
+
+    @field_validator("push", mode="before")
+    @classmethod
+    def _one_or_many(cls, v):
+        return _as_list(v)
+
+
+class VideoSection(Section):
+    """The video of a run."""
+
+    fps: int = Field(30, ge=1, le=120)
+    width: int = Field(640, ge=64, le=1920, description="pixels, even")
+    height: int = Field(480, ge=64, le=1080, description="pixels, even")
+    camera: Literal["follow", "side"] = Field("follow", description="follow: three-quarter view from the robot's "
+                                                                    "right; side: from the side, the legs apart")
+
+    @model_validator(mode="after")
+    def _even(self):
+        for k in ("width", "height"):
+            if getattr(self, k) % 2:
+                fail(f"expected an even number (H.264), got {getattr(self, k)}", k)
+        return self
+
+
+class ScenarioFile(Section):
+    """A scenario: what ``contourwalk run`` simulates.  Every key is optional."""
+
+    name: PlainName = Field(None, description="runs/<name>/, videos/<name>.mp4 (default: the file's name)")
+    description: str = ""
+    duration: float = Field(15.0, gt=0, le=MAX_DURATION, description="simulated time (s)")
+    support: Literal["held", "contact"] = Field("held", description="held: the stance foot welded at touchdown; "
+                                                                    "contact: contacts alone")
+    seed: int = Field(0, ge=0, description="seed of the noise (-)")
+    gait: str = Field("default", description="a gait in controllers/gaits by name, or a gait file "
+                                             "(relative to the scenario)")
+    gait_model_check: Literal["strict", "warn"] = Field("strict", description="strict: refuse a gait made for "
+                                                                              "another model; warn: run it anyway")
+    model: ModelSection = Field(default_factory=ModelSection)
+    controller: ControllerSection = Field(default_factory=ControllerSection)
+    s_d: SdSection = Field(default_factory=PaperSd, description="the desired position along the contour s_d(t)")
+    initial: InitialSection = Field(default_factory=InitialSection)
+    disturbances: DisturbancesSection = Field(default_factory=DisturbancesSection)
+    video: VideoSection = Field(default_factory=VideoSection)
+
+    @model_validator(mode="after")
+    def _control_dt(self):
+        dt = self.controller.control_dt
+        if dt is not None and dt < self.model.timestep * 0.999:
+            fail(f"expected at least the timestep {self.model.timestep} s, got {dt}", "controller.control_dt")
+        return self
+
+
+# ---------------------------------------------------------------------- units
+_UNIT = re.compile(r"^(m/s²|m/s|1/s²|1/s|rad/m|N·m|N|kg|rad|deg|s|m|-)(?:$|[:;, ])|\((m/s²|m/s|1/s²|1/s|N|kg|rad|deg|s|m|-)"
+                   r"(?:[;,)][^)]*)?\)")
+
+
+def key_unit(path: str, schema: type[BaseModel] | None = None) -> str | None:
+    """The unit of a dotted scenario key (``disturbances.push.magnitude`` -> ``N``), from its description;
+    None when it has none (or the key is not in the schema)."""
+    field = _field_at(path.split("."), schema or ScenarioFile)
+    m = _UNIT.search(field.description or "") if field is not None else None
+    if m is None:
+        return None
+    unit = m.group(1) or m.group(2)
+    return None if unit == "-" else unit
