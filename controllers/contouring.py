@@ -77,7 +77,8 @@ class ContouringController(Controller):
         self.s_d = s_d
         # contourwalk.control.contact_qp.WrenchConstraint or None (the paper's unconstrained law)
         self.wrench_constraint = wrench_constraint
-        self.v_pd = np.zeros(11)  # the PD law's v of the last call (v differs where the QP was active)
+        # the PD law's v of the last call (v differs where the QP was active); the compiled QP's array
+        self.v_pd = wrench_constraint.compiled.v_pd if wrench_constraint is not None else np.zeros(11)
         self.kp = np.broadcast_to(np.asarray(kp, dtype=float), (11,)).copy()
         self.kd = np.broadcast_to(np.asarray(kd, dtype=float), (11,)).copy()
         check_gains(self.kp, self.kd)
@@ -155,10 +156,13 @@ class ContouringController(Controller):
         return -c.kp * (y - c.y_ref) - c.kd * yd + c.v_residual
 
     def compiled(self) -> kernel.Compiled | None:
-        """The compiled parts, unless the reference classes or the contact QP (Python) compute."""
-        if self.reference or self.wrench_constraint is not None or self._own_command:
+        """The compiled parts (the contact QP's with them), unless the reference classes or a subclass's
+        own command() compute."""
+        if self.reference or self._own_command:
             return None
-        return kernel.Compiled(self.robot, self.pattern, self.terms, self.work, self.s_d)
+        wc = self.wrench_constraint
+        return kernel.Compiled(self.robot, self.pattern, self.terms, self.work, self.s_d,
+                               wc.compiled if wc is not None else None)
 
     def compute(self, t: float, data) -> np.ndarray:
         if self.reference:

@@ -13,7 +13,9 @@ hold and otherwise solves the QP
     min_v  sum_i w_i (v_i - v_PD,i)^2 + rho |s|^2   s.t.  G (lambda_0 + Lambda v) <= h + s,  s >= 0
 
 (task-space inverse dynamics with the contact wrench constrained; the slack s keeps it solvable when
-no v can satisfy the contact, rho large).  Solver: DAQP.
+no v can satisfy the contact, rho large).  Solver: DAQP.  This class is the specification: the
+compiled loop runs the same QP built and solved in compiled code (contourwalk.control.wrench_qp,
+``WrenchConstraint.compiled``); both keep their diagnostics in one array.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ import mujoco
 import numpy as np
 import scipy.linalg as sla
 
+from contourwalk.control import wrench_qp
 from contourwalk.model import foot
 from contourwalk.model.biped import Biped
 
@@ -49,13 +52,6 @@ class WrenchConstraint:
     normal_min: float = 20.0
     weights: tuple[float, ...] = DEFAULT_WEIGHTS
     slack_weight: float = 1e8
-    # per-call diagnostics
-    active: bool = False  # the last call solved the QP (the PD law's v violated a bound)
-    violation: float = 0.0  # the largest bound violation of the last v_PD (N or N m)
-    slack: float = 0.0  # the largest slack of the last QP (N or N m): > 0 where no v satisfies the contact
-    slack_max: float = 0.0  # the largest slack over all calls
-    calls: int = 0
-    active_calls: int = 0
     _G: dict = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
@@ -73,6 +69,20 @@ class WrenchConstraint:
         self.W = np.asarray(self.weights, dtype=float)
         nv = self.biped.nv
         self._M = np.zeros((nv, nv))
+        # the same QP compiled (the compiled loop runs it); its stats are this object's diagnostics
+        self.compiled = wrench_qp.make(np.stack([self._G["L"][0], self._G["R"][0]]), h, self.W, self.slack_weight, nv)
+        self._stats = self.compiled.stats
+
+    # ------------------------------------------------------------------ per-call diagnostics (both versions)
+    active = property(lambda self: bool(self._stats[wrench_qp.ACTIVE]),
+                      doc="the last call solved the QP (the PD law's v violated a bound)")
+    violation = property(lambda self: float(self._stats[wrench_qp.VIOLATION]),
+                         doc="the largest bound violation of the last v_PD (N or N m)")
+    slack = property(lambda self: float(self._stats[wrench_qp.SLACK]),
+                     doc="the largest slack of the last QP (N or N m): > 0 where no v satisfies the contact")
+    slack_max = property(lambda self: float(self._stats[wrench_qp.SLACK_MAX]), doc="the largest slack over all calls")
+    calls = property(lambda self: int(self._stats[wrench_qp.CALLS]))
+    active_calls = property(lambda self: int(self._stats[wrench_qp.ACTIVE_CALLS]))
 
     # ------------------------------------------------------------------ bounds
     def rows(self, data: mujoco.MjData, stance: str) -> tuple[np.ndarray, np.ndarray]:
@@ -107,15 +117,16 @@ class WrenchConstraint:
     def project(self, data: mujoco.MjData, stance: str, v_pd: np.ndarray, wrench: np.ndarray,
                 A: np.ndarray, Jst: np.ndarray) -> np.ndarray | None:
         """The feasible v closest to ``v_pd`` (weighted), or None when ``v_pd`` itself is feasible."""
-        self.calls += 1
+        st = self._stats
+        st[wrench_qp.CALLS] += 1
         G, h = self.rows(data, stance)
         viol = G @ wrench - h
-        self.violation = float(max(0.0, viol.max()))
-        if self.violation <= 0.0:
-            self.active, self.slack = False, 0.0
+        st[wrench_qp.VIOLATION] = max(0.0, viol.max())
+        if st[wrench_qp.VIOLATION] <= 0.0:
+            st[wrench_qp.ACTIVE], st[wrench_qp.SLACK] = 0.0, 0.0
             return None
-        self.active = True
-        self.active_calls += 1
+        st[wrench_qp.ACTIVE] = 1.0
+        st[wrench_qp.ACTIVE_CALLS] += 1
         lam0, Lam = self.wrench_map(data, A, Jst, wrench, v_pd)
         ny, nc = len(v_pd), len(h)
         # variables x = [v; s]
@@ -131,8 +142,9 @@ class WrenchConstraint:
         bu = np.r_[h - G @ lam0, np.full(nc, 1e30)]
         bl = np.r_[np.full(nc, -1e30), np.zeros(nc)]
         x, _, flag, _ = daqp.solve(H, f, Ac, bu, bl, np.zeros(2 * nc, dtype=np.int32))
+        st[wrench_qp.EXIT_FLAG] = flag
         if flag < 1:
             raise np.linalg.LinAlgError(f"contact QP failed (DAQP exit flag {flag})")
-        self.slack = float(np.max(x[ny:]))
-        self.slack_max = max(self.slack_max, self.slack)
+        st[wrench_qp.SLACK] = np.max(x[ny:])
+        st[wrench_qp.SLACK_MAX] = max(st[wrench_qp.SLACK_MAX], st[wrench_qp.SLACK])
         return x[:ny]

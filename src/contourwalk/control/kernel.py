@@ -168,6 +168,7 @@ class Compiled(NamedTuple):
     command: Command
     work: Work
     s_d: object  # the Trajectory: s_d(t) -> (s_d, ṡ_d, s̈_d)
+    contact: object = None  # a contourwalk.control.wrench_qp.WrenchQP (the contact QP), or None
 
 
 def work(nv: int) -> Work:

@@ -15,7 +15,7 @@ import mujoco
 import numpy as np
 from numba import njit
 
-from contourwalk.control import kernel
+from contourwalk.control import kernel, wrench_qp
 from contourwalk.control.kernel import END, FAULT, LOG_STATE, OK, RUNNING, SINGULAR, SOLE, TOUCHDOWN
 from contourwalk.hybrid.faults import fault
 from contourwalk.hybrid.guard import sole_zdot, touchdown
@@ -33,6 +33,7 @@ from contourwalk.model.mjapi import (
 )
 
 SINGULAR_MATRIX = 5  # advance(): [J_st; J_y] is singular (the stance solve failed)
+CONTACT_QP_FAILED = 6  # advance(): the contact QP failed (DAQP's exit flag in its stats)
 STATE_TIME = int(mujoco.mjtState.mjSTATE_TIME)
 # per foot, the log's raw columns (log.FOOT_FIELDS, in this order): sole point (3), position (3),
 # quaternion (4), rotation (9), cfrc_ext (6), its root's subtree com (3), cvel (6)
@@ -158,14 +159,22 @@ def sense(dat, cdat, lp):
 
 
 @njit(cache=True, inline="always")
-def step_control(dat, cdat, sensor, rb, pat, cmd, wk, lp):
+def step_control(dat, cdat, sensor, rb, pat, cmd, wk, wq, lp):
     """The controller's update at this step; OK, or SINGULAR_MATRIX, or SINGULAR (cond([J_st; J_y])
-    beyond its maximum)."""
+    beyond its maximum), or CONTACT_QP_FAILED.  With the contact QP on (wq.enabled), v is the feasible
+    command nearest the PD law's (contourwalk.control.wrench_qp) and the torques are solved for it."""
     lp.counters[1] = 0
     if sensor:
         sense(dat, cdat, lp)
     if not kernel.control(cdat, rb, pat, cmd, lp.s_d[lp.counters[0]], wk):
         return SINGULAR_MATRIX
+    if wq.enabled[0] != 0.0:
+        st = int(wk.step[0])
+        status = wrench_qp.project(cdat.m, cdat.d, st, cdat.xmat[rb.feet[st]], wk.wrench, wk.v, wk.A, wq)
+        if status == wrench_qp.FAILED:
+            return CONTACT_QP_FAILED
+        if status == wrench_qp.REPLACED and not kernel.stance_solve(cdat, rb, wk):  # (A and its condition: unchanged)
+            return SINGULAR_MATRIX
     kernel.copy(dat.ctrl, wk.u)
     return watch_condition(wk, lp)
 
@@ -226,14 +235,14 @@ def step_end(dat, rb, wk, checks, lp, t, fraction, stance):
 
 
 @njit(cache=True)
-def advance(dat, cdat, sensor, rb, pat, cmd, wk, checks, lp, n):
+def advance(dat, cdat, sensor, rb, pat, cmd, wk, wq, checks, lp, n):
     """Up to n steps with the compiled controller; (event, fault code, index) of the last."""
     for _ in range(n):
         if lp.counters[0] >= lp.n_steps - 1:
             return END, 0, 0
         t = step_begin(dat, lp)
         if control_due(lp):
-            status = step_control(dat, cdat, sensor, rb, pat, cmd, wk, lp)
+            status = step_control(dat, cdat, sensor, rb, pat, cmd, wk, wq, lp)
             if status != OK:
                 return status, 0, 0
         fraction = (wk.out[0] - pat.theta0) / (pat.theta_end - pat.theta0)

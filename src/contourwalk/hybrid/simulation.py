@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 
 from contourwalk.config.errors import SimulationFault
-from contourwalk.control import kernel
+from contourwalk.control import kernel, wrench_qp
 from contourwalk.hybrid import flow
 from contourwalk.hybrid.faults import FaultMonitor, FaultOptions
 from contourwalk.hybrid.guard import TouchdownGuard
@@ -83,6 +83,7 @@ class Simulation:
         self._cdat = kernel.bind(ctrl_model, self._sensor) if self._sensor is not None else self._dat
         self._robot = kernel.robot(plant)
         self._work = kernel.work(self.m.nv)  # the diagnostics of a controller that runs in Python
+        self._no_contact_qp = wrench_qp.disabled(self.m.nv)  # (the compiled loop's argument without one)
         self._loop = self._make_loop()
         sole = d.site_xpos[plant.sole[stance]]
         self.x_st, self.y_st = float(sole[0]), float(sole[1])
@@ -188,6 +189,9 @@ class Simulation:
                                                              f" > {self.opts.faults.condition_max:g}")
             if event == flow.SINGULAR_MATRIX:
                 raise np.linalg.LinAlgError("singular decoupling matrix [J_st; J_y]")
+            if event == flow.CONTACT_QP_FAILED:  # (as WrenchConstraint.project)
+                flag = int(self.ctrl.compiled().contact.stats[wrench_qp.EXIT_FLAG])
+                raise np.linalg.LinAlgError(f"contact QP failed (DAQP exit flag {flag})")
             if self._landing is not None and i > before:
                 self._settle(i - 1)
             if event == kernel.TOUCHDOWN:
@@ -204,7 +208,8 @@ class Simulation:
         c = self.ctrl.compiled()
         if c is not None:
             return flow.advance(self._dat, self._cdat, self._sensor is not None, c.robot, c.pattern, c.command,
-                                c.work, self.faults.checks, self._loop, n)
+                                c.work, c.contact if c.contact is not None else self._no_contact_qp,
+                                self.faults.checks, self._loop, n)
         lp, wk = self._loop, self._work
         if lp.counters[0] >= lp.n_steps - 1:
             return kernel.END, 0, 0
