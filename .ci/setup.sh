@@ -12,8 +12,10 @@ if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
     # EGL and OSMesa (software OpenGL through Mesa) for offscreen MuJoCo rendering; ffmpeg for mp4.
     "${APT[@]}" install -y -qq --no-install-recommends \
         libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libosmesa6 ffmpeg >/dev/null
+    # a virtual X server for the test of `contourwalk view` (mujoco.viewer needs a display)
+    "${APT[@]}" install -y -qq --no-install-recommends xvfb xauth >/dev/null
 fi
 
 [ -x .venv/bin/python ] || python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q -e '.[dev,dask]'
+.venv/bin/python -m pip install -q -e '.[dev,dask,gym]'

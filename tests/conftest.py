@@ -56,3 +56,13 @@ def random_states(biped):
         return out
 
     return make
+
+
+def need(module: str):
+    """Import an optional test dependency (the `gym` extra, ...): skip without it, but fail in CI, where
+    .ci/setup.sh must have installed it (a skip there would hide a missing install step)."""
+    if os.environ.get("CI"):
+        import importlib
+
+        return importlib.import_module(module)
+    return pytest.importorskip(module)

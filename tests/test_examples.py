@@ -21,7 +21,8 @@ def run_example(name, tmp_path):
 
 
 def test_every_example_is_tested():
-    assert sorted(p.name for p in EXAMPLES.glob("*.py")) == ["gain_study.py", "own_controller.py", "own_s_d.py"]
+    assert sorted(p.name for p in EXAMPLES.glob("*.py")) == ["gain_study.py", "gym_residual.py", "own_controller.py",
+                                                             "own_s_d.py"]
 
 
 def test_gain_study(tmp_path):
@@ -45,3 +46,13 @@ def test_own_controller(tmp_path):
     by_class, by_name, by_hand = run_example("own_controller.py", tmp_path)
     assert by_class.startswith("class:    clipped, completed") and by_name.startswith("by name:  clipped, completed")
     assert by_hand.startswith("by hand:  t = 0.200 s")
+
+
+def test_gym_residual(tmp_path):
+    from conftest import need
+
+    need("gymnasium")  # the gym extra: .ci/setup.sh installs it (skipped without it, but not in CI)
+    *_, last = run_example("gym_residual.py", tmp_path)
+    assert last.startswith("1000 steps, 10.00 s simulated, ") and "touchdowns" in last
+    ret = float(last.split("return ")[1])
+    assert -2000.0 < ret < 0.0  # minus the errors and the torque cost: negative, and no fall (it would end early)
