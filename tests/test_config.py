@@ -4,6 +4,7 @@ the YAML reader refuses what it used to accept silently."""
 from __future__ import annotations
 
 import pytest
+from pydantic import ValidationError
 from scenario_files import scenario, write
 
 from contourwalk.app import cli
@@ -102,17 +103,25 @@ def test_optimizer_defaults_are_the_schemas():
     assert cfg.init_z_h == f.initial.z_h and cfg.maxiter == f.solver.maxiter
 
 
-def test_a_new_model_parameter_is_a_scenario_key():
-    """The model section is made from ModelParams: every field is a key with ModelParams' default."""
-    import dataclasses
+def test_the_model_section_is_the_model_parameters():
+    """A scenario's ``model`` section is the ModelParams the plant is built from: its keys, defaults (the MJCF's)
+    and values; a value outside its limits is refused by the same class, in a file or in Python."""
+    from contourwalk.config.mjcf import mjcf_defaults
+    from contourwalk.model.biped import Biped, ModelParams
 
-    from contourwalk.model.biped import ModelParams
-
-    names = [f.name for f in dataclasses.fields(ModelParams)]
-    assert list(schema.ModelSection.model_fields) == names
-    for n in names:
-        d = schema.ModelSection.model_fields[n].default
-        assert d == (list(getattr(ModelParams(), n)) if isinstance(d, list) else getattr(ModelParams(), n))
+    f = schema.ScenarioFile()
+    assert type(f.model) is ModelParams and f.model == ModelParams()
+    for key, value in mjcf_defaults().items():
+        assert getattr(ModelParams(), key) == value, key
+    s = scenario_from_dict({"model": {"foot_mass": 0.4, "contact_solref": [0.004, 1.0]}})
+    assert s.model == ModelParams(foot_mass=0.4, contact_solref=(0.004, 1.0)) and s.model.contact_solref == (0.004, 1.0)
+    assert Biped(s.model).model.body("foot_L").mass[0] == 0.4
+    with pytest.raises(ConfigError, match="model.foot_mass: expected a positive number, got -1"):
+        scenario_from_dict({"model": {"foot_mass": -1}})
+    with pytest.raises(ValidationError, match="foot_mass"):
+        ModelParams(foot_mass=-1)
+    with pytest.raises(ValidationError, match="expected at most 0.005 s"):
+        ModelParams().replace(timestep=0.01)
 
 
 def test_errors_in_a_union_name_the_member_or_the_types():

@@ -5,8 +5,8 @@ says the sole is."""
 import mujoco
 import numpy as np
 import pytest
+from pydantic import ValidationError
 
-from contourwalk.config.errors import ConfigError
 from contourwalk.model import foot
 from contourwalk.model.biped import Biped, ModelParams
 
@@ -67,8 +67,8 @@ def test_forward_offset_compiles_where_foot_says(biped):
 
 @pytest.mark.parametrize("value", [-0.01, 0.06, float("nan")])
 def test_foot_forward_validated(value):
-    with pytest.raises(ConfigError, match="foot_forward"):
-        ModelParams(foot_forward=value).validate()
+    with pytest.raises(ValidationError, match="foot_forward"):
+        ModelParams(foot_forward=value)
 
 
 @pytest.mark.parametrize("side", ["L", "R"])

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
+from contourwalk.config.model_params import solref_rule
 from contourwalk.model import coords
 from contourwalk.model.biped import Biped, ModelParams, other
 from contourwalk.model.foot import cop_from_wrench
@@ -40,13 +41,9 @@ class ContactSet:
         return f"{ref:<17s} imp={self.solimp[0]:g}/{self.solimp[1]:g}/{self.solimp[2]:g}"
 
     def invalid_for(self, timestep: float) -> str:
-        """Why the set cannot be used with this timestep ('' if it can), as ModelParams.validate:
-        timeconst >= 2 timestep (MuJoCo's rule), and damping x timestep < 2 in the direct form."""
-        if self.solref[0] > 0 and self.solref[0] < 2 * timestep:
-            return "timeconst < 2 timestep"
-        if self.solref[0] < 0 and -self.solref[1] * timestep >= 2.0:
-            return "damping x timestep >= 2"
-        return ""
+        """Why the set cannot be used with this timestep ('' if it can): the rule of ModelParams'
+        solref it breaks (contourwalk.config.model_params.solref_rule)."""
+        return solref_rule(self.solref, timestep)
 
 
 DEFAULT_TIMESTEPS = (0.001, 0.0005, 0.00025)
@@ -97,8 +94,9 @@ class DropOutcome:
 
 
 def experiment_biped(params: ModelParams | None = None) -> Biped:
-    """The biped for touchdown experiments: ``params`` with gravity off."""
-    return Biped((params or ModelParams()).replace(gravity=0.0))
+    """The biped for touchdown experiments: ``params`` with gravity off (outside a scenario's limits,
+    gravity > 0: set here without them)."""
+    return Biped((params or ModelParams()).model_copy(update={"gravity": 0.0}))
 
 
 def sample_case(biped: Biped, rng: np.random.Generator, landing: str) -> DropCase:

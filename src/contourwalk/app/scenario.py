@@ -77,15 +77,6 @@ def set_path(data: dict, path: str, value, source: str | None = None, key: str |
             node = node[p]
 
 
-def model_params(section, source: str | None, base: ModelParams | None = None) -> ModelParams:
-    """ModelParams from a validated ``model`` section (only the keys the file gives replace ``base``)."""
-    given = section.model_dump(exclude_unset=True)
-    kw = {k: (tuple(v) if isinstance(v, list) else v) for k, v in given.items()}
-    params = (base or ModelParams()).replace(**kw)
-    params.validate(source)
-    return params
-
-
 def scenario_from_dict(data: dict, source: str | None = None, **overrides) -> Scenario:
     """A Scenario from a mapping (as read from a file); ``overrides`` by dotted key path with ``__`` or
     ``.``: ``scenario_from_dict(d, duration=2, controller__kp=400)``."""
@@ -95,7 +86,6 @@ def scenario_from_dict(data: dict, source: str | None = None, **overrides) -> Sc
             set_path(data, k.replace("__", "."), v, source)
     f: ScenarioFile = validate(ScenarioFile, data, source)
     name = f.name or (Path(source).stem if source else "scenario")
-    model = model_params(f.model, source)
     kp, kd = f.controller.gains()
     controller = {"type": f.controller.type, "kp": kp, "kd": kd, "control_dt": f.controller.control_dt,
                   "model_mass_scale": f.controller.model_mass_scale}
@@ -110,7 +100,7 @@ def scenario_from_dict(data: dict, source: str | None = None, **overrides) -> Sc
     pushes = [{"force": p.vector(), "start": p.start, "duration": p.duration} for p in f.disturbances.push]
     noise = f.disturbances.noise
     return Scenario(name=name, source=source, duration=f.duration, support=f.support, seed=f.seed, gait=f.gait,
-                    gait_model_check=f.gait_model_check, model=model, controller=controller, s_d=s_d,
+                    gait_model_check=f.gait_model_check, model=f.model, controller=controller, s_d=s_d,
                     phase=f.initial.phase, errors=errors, pushes=pushes, noise_q=noise.q, noise_qd=noise.qd,
                     noise_seed=f.seed if noise.seed is None else noise.seed, video=f.video.model_dump(),
                     description=f.description, raw=data, file=f)

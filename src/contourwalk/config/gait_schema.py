@@ -7,7 +7,7 @@ from typing import Annotated, Any, Literal
 from pydantic import AfterValidator, Field, create_model, field_validator, model_validator
 
 from contourwalk.config.mjcf import PAPER
-from contourwalk.config.model_params import ModelSection
+from contourwalk.config.model_params import ModelParams
 from contourwalk.config.names import OUTPUT_NAMES
 from contourwalk.config.validation import Section, fail
 
@@ -120,7 +120,7 @@ class OptimizerFile(Section):
     smoothness: SmoothnessSection = Field(default_factory=SmoothnessSection)
     initial: GuessSection = Field(default_factory=GuessSection)
     solver: SolverSection = Field(default_factory=SolverSection)
-    model: ModelSection | None = Field(None, description="ModelParams overrides (the scenario's `model` keys)")
+    model: ModelParams | None = Field(None, description="ModelParams overrides (the scenario's `model` keys)")
 
     @field_validator("speeds", mode="after")
     @classmethod

@@ -36,7 +36,7 @@ def _default(field) -> str:
         return "none"
     if isinstance(v, float):
         return f"{v:g}"
-    return f"{v}"
+    return f"{list(v) if isinstance(v, tuple) else v}"
 
 
 def _sections(schema: type[BaseModel], prefix: str = "") -> list[tuple[str, type[BaseModel]]]:

@@ -15,7 +15,7 @@ import numpy as np
 from pydantic import BaseModel, Discriminator, Field, Tag, create_model, field_validator, model_validator
 
 from contourwalk.config.gains import gain_vectors, hurwitz_margin, parse_gains
-from contourwalk.config.model_params import ModelSection
+from contourwalk.config.model_params import ModelParams
 from contourwalk.config.names import ERROR_KEYS, OUTPUT_NAMES, OUTPUT_UNITS
 from contourwalk.config.validation import PlainName, Section, _field_at, fail
 
@@ -261,7 +261,7 @@ class ScenarioFile(Section):
                                              "(relative to the scenario)")
     gait_model_check: Literal["strict", "warn"] = Field("strict", description="strict: refuse a gait made for "
                                                                               "another model; warn: run it anyway")
-    model: ModelSection = Field(default_factory=ModelSection)
+    model: ModelParams = Field(default_factory=ModelParams)
     controller: ControllerSection = Field(default_factory=ControllerSection)
     s_d: SdSection = Field(default_factory=PaperSd, description="the desired position along the contour s_d(t)")
     initial: InitialSection = Field(default_factory=InitialSection)

@@ -24,7 +24,7 @@ from contourwalk.config.gait_schema import (  # noqa: F401
     SmoothnessSection,
     SolverSection,
 )
-from contourwalk.config.model_params import MIN_TIMESTEP, ModelSection  # noqa: F401
+from contourwalk.config.model_params import MIN_TIMESTEP, ModelParams  # noqa: F401
 from contourwalk.config.names import ERROR_KEYS, OUTPUT_UNITS  # noqa: F401
 from contourwalk.config.reference import FILES, reference, reference_table  # noqa: F401
 from contourwalk.config.scenario_schema import (  # noqa: F401

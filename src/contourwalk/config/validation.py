@@ -77,7 +77,7 @@ def type_name(ann) -> str:
         return f"{s} or null" if type(None) in args else s
     if origin is Literal:
         return " \\| ".join(str(a) for a in args)
-    if origin is list:
+    if origin in (list, tuple):  # (tuple[float, ...]: the model parameters)
         inner = type_name(args[0]) if args else "any"
         return f"list of [{inner}]" if inner.endswith("s") else f"list of {inner}s"
     if origin is dict:

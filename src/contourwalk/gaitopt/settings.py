@@ -106,7 +106,6 @@ class OptimizerConfig:
         kw["smoothness"] = tuple(getattr(f.smoothness, r) for r in SMOOTH_ROWS)
         model = {} if f.model is None else f.model.model_dump(exclude_unset=True)
         model = {k: tuple(v) if isinstance(v, list) else v for k, v in model.items()}
-        ModelParams(**model).validate(source)
         kw["model"] = model
         return cls(**kw)
 

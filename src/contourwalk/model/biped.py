@@ -1,7 +1,7 @@
 """The biped plant: loading the MJCF with the project's parameters, and named indices.
 
 The robot is ``mjcf/biped.xml`` inside ``mjcf/scene.xml``, which alone is the default model.
-:class:`ModelParams` holds every parameter that a scenario may change (foot size and mass, timestep,
+:class:`~contourwalk.config.model_params.ModelParams` holds every parameter that a scenario may change (foot size and mass, timestep,
 contact parameters); its defaults are read from the MJCF, and :func:`build_spec` applies a
 scenario's values to it through :class:`mujoco.MjSpec`.
 
@@ -12,7 +12,6 @@ the same order; ``ctrl`` drives the 11 hinges in that order (so ``B = [0_{6x11};
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 from dataclasses import dataclass, field
 
@@ -20,7 +19,8 @@ import mujoco
 import numpy as np
 
 from contourwalk.config.errors import ConfigError
-from contourwalk.config.mjcf import PAPER, SCENE_XML, mjcf_defaults
+from contourwalk.config.mjcf import PAPER, SCENE_XML
+from contourwalk.config.model_params import ModelParams
 
 SIDES = ("L", "R")
 LEG_JOINTS = ("hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
@@ -31,71 +31,6 @@ HINGES = ("trunk",) + tuple(f"{j}_{s}" for s in SIDES for j in LEG_JOINTS)
 def other(side: str) -> str:
     """The other leg: 'L' -> 'R', 'R' -> 'L'."""
     return "R" if side == "L" else "L"
-
-
-_MJCF = mjcf_defaults()
-
-
-@dataclass(frozen=True)
-class ModelParams:
-    """Plant parameters a scenario may set.  Lengths in m, masses in kg, times in s.
-
-    The defaults are the MJCF's (:func:`mjcf_defaults`), so that ``Biped()`` is the raw ``scene.xml``;
-    mjcf/README.md says where each value comes from.
-    """
-
-    foot_length: float = _MJCF["foot_length"]  # sole length along the foot's x axis
-    foot_width: float = _MJCF["foot_width"]  # sole width along the foot's y axis
-    foot_thickness: float = _MJCF["foot_thickness"]  # ankle joint height above the sole
-    foot_inset: float = _MJCF["foot_inset"]  # lateral shift of the sole's centre towards the midline
-    foot_forward: float = _MJCF["foot_forward"]  # the sole's centre forward of the ankle along the foot's x axis
-    foot_mass: float = _MJCF["foot_mass"]  # each foot's mass (solid-box inertia)
-    timestep: float = _MJCF["timestep"]  # physics step (docs/impact.md)
-    contact_solref: tuple[float, float] = _MJCF["contact_solref"]  # (timeconst s, dampratio) or (-k, -b) of feet and floor
-    contact_solimp: tuple[float, ...] = _MJCF["contact_solimp"]  # (dmin, dmax, width[, midpoint, power]) of feet and floor
-    friction: float = _MJCF["friction"]  # sliding friction coefficient mu of feet and floor
-    weld_solref: tuple[float, float] = _MJCF["weld_solref"]  # the stance weld of support: held
-    weld_solimp: tuple[float, ...] = _MJCF["weld_solimp"]  # the stance weld of support: held
-    mass_scale: float = 1.0  # scales the paper's link masses (plant/model mismatch studies)
-    gravity: float = _MJCF["gravity"]  # magnitude, along -Z
-
-    def replace(self, **kw) -> ModelParams:
-        return dataclasses.replace(self, **kw)
-
-    def validate(self, source: str | None = None) -> None:
-        for name in ("foot_length", "foot_width", "foot_thickness", "foot_mass", "timestep",
-                     "friction", "mass_scale"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
-                raise ConfigError(source, f"model.{name}", f"expected a positive number, got {v!r}")
-        if self.timestep > 0.005:
-            raise ConfigError(source, "model.timestep", f"expected at most 0.005 s, got {self.timestep}")
-        if not (0 <= self.foot_inset < 0.5 * PAPER["w"] + 0.5 * self.foot_width):
-            raise ConfigError(source, "model.foot_inset", "expected 0 <= inset < w/2 + foot_width/2")
-        if not (isinstance(self.foot_forward, (int, float)) and 0 <= self.foot_forward <= 0.05):
-            raise ConfigError(source, "model.foot_forward", f"expected 0 <= foot_forward <= 0.05 m, "
-                              f"got {self.foot_forward!r}")
-        for name in ("contact_solref", "weld_solref"):
-            v = getattr(self, name)
-            if len(v) != 2 or not all(np.isfinite(v)):
-                raise ConfigError(source, f"model.{name}", "expected two finite numbers")
-            if v[0] > 0 and v[0] < 2 * self.timestep:
-                raise ConfigError(source, f"model.{name}",
-                                  f"timeconst {v[0]} must be at least twice the timestep {self.timestep}")
-            if v[0] < 0 and -v[1] * self.timestep >= 2.0:
-                # direct form: one step scales the constraint velocity by (1 - b dt); at b dt >= 2 the
-                # contact is elastic or unstable (docs/impact.md)
-                raise ConfigError(source, f"model.{name}",
-                                  f"damping {-v[1]} x timestep {self.timestep} must be below 2")
-        for name in ("contact_solimp", "weld_solimp"):
-            v = getattr(self, name)
-            if len(v) not in (3, 5) or not (0 < v[0] < 1 and 0 < v[1] < 1 and v[2] > 0):
-                raise ConfigError(source, f"model.{name}",
-                                  "expected (dmin, dmax, width[, midpoint, power]) with 0 < d < 1")
-
-    def as_dict(self) -> dict:
-        d = dataclasses.asdict(self)
-        return {k: (list(v) if isinstance(v, tuple) else v) for k, v in d.items()}
 
 
 def build_spec(params: ModelParams, support: str = "held") -> mujoco.MjSpec:
@@ -152,7 +87,6 @@ class Biped:
     model: mujoco.MjModel = field(init=False)
 
     def __post_init__(self) -> None:
-        self.params.validate()
         try:
             self.model = build_spec(self.params, self.support).compile()
         except ValueError as exc:  # a malformed MJCF (MuJoCo's XML and compile errors)
