@@ -13,6 +13,7 @@ SOURCES = {"contourwalk": ROOT / "src" / "contourwalk", "contourwalk.controllers
 LAYERS = {"config": 0, "model": 1, "control": 2, "hybrid": 3, "gaitopt": 4, "analysis": 4, "controllers": 4,
           "app": 5, "envs": 6}
 TOP = 7  # contourwalk/__init__.py: the public API (lazy names), above everything
+MAX_LINES = 500  # a module longer than this does more than one job (issue 17)
 
 
 def modules() -> dict[str, Path]:
@@ -130,3 +131,8 @@ def test_the_library_below_the_app_never_prints_or_exits():
                     "sys.stdout", "sys.stderr"):
                 found.append(f"{name}:{node.value.lineno}: file={ast.unparse(node.value)}")
     assert not found, "the library prints or exits:\n" + "\n".join(found)
+
+
+def test_no_module_over_500_lines():
+    long = {name: n for name, path in modules().items() if (n := len(path.read_text().splitlines())) > MAX_LINES}
+    assert not long, f"modules over {MAX_LINES} lines: {long}"
