@@ -54,7 +54,7 @@ def test_defaults_come_from_the_mjcf(tmp_path):
     defaults = mjcf_defaults()
     p = ModelParams()
     assert all(getattr(p, k) == v for k, v in defaults.items())
-    assert set(defaults) == set(type(p).model_fields) - {"mass_scale"}
+    assert set(defaults) == set(type(p).model_fields) - {"mass_scale", "robot"}
     # an edit of the MJCF is an edit of the defaults
     for f in MJCF_DIR.glob("*.xml"):
         shutil.copy(f, tmp_path / f.name)

@@ -52,6 +52,30 @@ def _error_panels(ax_lin, ax_log, t, err_m, impacts_t, label: str, color: str) -
     ax_log.grid(alpha=0.3, which="both")
 
 
+def curved_contour_figure(log: dict, impacts_t, path: Path, desired: np.ndarray, title: str = "") -> None:
+    """A curved contour (docs/contours.md): the hip's path in the plane against the desired one, x-y to
+    scale, and the contour error r_c(t)."""
+    t, y = log["time"], log["y"]
+    hip = log["q"][:, :2]
+    fig = plt.figure(figsize=(8, 10))
+    gs = fig.add_gridspec(4, 1)
+    ax0 = fig.add_subplot(gs[:2])
+    ax0.plot(desired[:, 0], desired[:, 1], color="k", lw=1.2, label=r"desired contour $\Gamma_d$")
+    ax0.plot(hip[:, 0], hip[:, 1], color="C0", lw=1.2, label=r"hip path $(x_h, y_h)$")
+    ax0.plot(hip[0, 0], hip[0, 1], "o", color="C0", ms=4, label="start")
+    ax0.set_aspect("equal", adjustable="datalim")
+    ax0.set_xlabel(r"$x$ (m)")
+    ax0.set_ylabel(r"$y$ (m)")
+    ax0.legend(loc="best", fontsize=9)
+    ax0.grid(alpha=0.3)
+    ax0.set_title(title or "Contour tracking along a curved contour")
+    ax1 = fig.add_subplot(gs[2])
+    ax2 = fig.add_subplot(gs[3], sharex=ax1)
+    _error_panels(ax1, ax2, t, y[:, 1], impacts_t, r"contour error $r_c$", "C0")
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
 def contour_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
     """Fig. 2: the hip path (x_h, y_h) against the desired contour (X_w axis), and y_h(t)."""
     t, y = log["time"], log["y"]
@@ -113,10 +137,14 @@ def pattern_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
     save_figure(fig, path)
 
 
-def write_figures(log: dict, impacts_t, out_dir: Path, name: str) -> list[Path]:
+def write_figures(log: dict, impacts_t, out_dir: Path, name: str, desired: np.ndarray | None = None) -> list[Path]:
+    """contour.png, position.png, pattern.png; ``desired``: a curved contour's points (n, 2), m."""
     out_dir = Path(out_dir)
     paths = [out_dir / "contour.png", out_dir / "position.png", out_dir / "pattern.png"]
-    contour_figure(log, impacts_t, paths[0], f"{name}: contour tracking (cf. paper Fig. 2)")
+    if desired is None:
+        contour_figure(log, impacts_t, paths[0], f"{name}: contour tracking (cf. paper Fig. 2)")
+    else:
+        curved_contour_figure(log, impacts_t, paths[0], desired, f"{name}: the hip's path against the contour")
     position_figure(log, impacts_t, paths[1], f"{name}: position tracking along the contour (cf. Fig. 3)")
     pattern_figure(log, impacts_t, paths[2])
     return paths

@@ -68,8 +68,9 @@ def settled_motion(plant: Biped, log: dict, settle: float = 0.02) -> dict:
     return {"stance_rotation_max_settled": rot, "stance_slip_max_settled": slip}
 
 
-def plot_footprints(plant: Biped, log: dict, path: Path, title: str = "") -> Path:
-    """footprints.png: the whole walk (top) and its last four steps to scale (bottom)."""
+def plot_footprints(plant: Biped, log: dict, path: Path, title: str = "", desired: np.ndarray | None = None) -> Path:
+    """footprints.png: the whole walk (top) and its last four steps to scale (bottom); ``desired``: a curved
+    contour's points (n, 2), m (default: the X_w axis)."""
     import matplotlib.pyplot as plt
     from matplotlib.patches import Polygon
 
@@ -88,7 +89,11 @@ def plot_footprints(plant: Biped, log: dict, path: Path, title: str = "") -> Pat
         hip = g["hip"][rows]
         ax.plot(hip[:, 0], hip[:, 1], "-", lw=1.2, color="tab:blue", label="hip path (x_h, y_h)")
         lo, hi = hip[:, 0].min() - 0.2, hip[:, 0].max() + 0.2
-        ax.plot([lo, hi], [0, 0], "-", color="tab:red", lw=0.8, label="desired contour (X_w axis)")
+        if desired is None:
+            ax.plot([lo, hi], [0, 0], "-", color="tab:red", lw=0.8, label="desired contour (X_w axis)")
+        else:
+            ax.plot(desired[:, 0], desired[:, 1], "-", color="tab:red", lw=0.8, label="desired contour")
+            ax.set_ylim(hip[:, 1].min() - 0.3, hip[:, 1].max() + 0.3)
         ax.set_xlim(lo, hi)
         ax.set_xlabel("X_w (m)")
         ax.set_ylabel("Y_w (m)")

@@ -14,6 +14,7 @@ logged sample nearest to it (see :func:`frame_indices`).  The video plays in rea
 from __future__ import annotations
 
 import math
+import itertools
 import os
 import shutil
 import signal
@@ -201,6 +202,29 @@ def _add_decorations(scene: mujoco.MjvScene, x_range: tuple[float, float], s_d: 
                   [s_d, 0.0, MARKER_POLE_HEIGHT], MARKER_RGBA)
 
 
+def _add_path_decorations(scene: mujoco.MjvScene, path_xy: np.ndarray, marker) -> None:
+    """A curved contour (a thin red strip on the floor through ``path_xy``, (n, 2) m) and the s_d marker
+    at ``marker`` = (x, y, heading) or None."""
+    import mujoco
+
+    box, cyl = mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_CYLINDER
+    for a, b in itertools.pairwise(path_xy):
+        d = b - a
+        half = 0.5 * float(np.hypot(*d))
+        c, s = d / (2 * half) if half > 0 else (1.0, 0.0)
+        mat = [c, -s, 0, s, c, 0, 0, 0, 1]
+        _add_geom(scene, box, [half + 0.002, CONTOUR_HALF_WIDTH, 0.002], [*(0.5 * (a + b)), 0.002], CONTOUR_RGBA, mat)
+    if marker is not None and np.all(np.isfinite(marker)):
+        x, y, psi = marker
+        c, s = np.cos(psi), np.sin(psi)
+        _add_geom(scene, box, [MARKER_TICK_HALF_WIDTH, MARKER_TICK_HALF_LENGTH, 0.003], [x, y, 0.003], MARKER_RGBA,
+                  [c, -s, 0, s, c, 0, 0, 0, 1])
+        _add_geom(scene, cyl, [MARKER_POLE_RADIUS, 0.5 * MARKER_POLE_HEIGHT, 0.0], [x, y, 0.5 * MARKER_POLE_HEIGHT],
+                  MARKER_RGBA)
+        _add_geom(scene, mujoco.mjtGeom.mjGEOM_SPHERE, [MARKER_BALL_RADIUS] * 3, [x, y, MARKER_POLE_HEIGHT],
+                  MARKER_RGBA)
+
+
 def make_camera(m, camera: str):
     """``camera``'s MjvCamera ("follow", "side": free cameras, see :func:`aim`), or a model camera's name."""
     import mujoco
@@ -237,7 +261,7 @@ def _open_renderer(model: mujoco.MjModel, width: int, height: int):
 
 def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | os.PathLike, *,
                  s_d_values: np.ndarray | None = None, fps: float = 30, width: int = 640,
-                 height: int = 480, camera: str = "follow", progress=None) -> dict:
+                 height: int = 480, camera: str = "follow", progress=None, contour=None) -> dict:
     """Render a recorded run to an mp4 at ``path`` and return what was done.
 
     ``model``: a ``mujoco.MjModel`` (or anything with a ``.model``, e.g. a ``Biped``).
@@ -251,6 +275,10 @@ def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | 
     shadow maps are speckled and reflections cost a second pass).  The file appears only when
     complete (written to a temporary file first, then renamed).  ``progress``: None, or a callable that
     takes the number of frames and returns a bar with ``update(n)`` and ``close()`` (e.g. tqdm's).
+
+    ``contour``: a curved contour (contourwalk.control.contour.Contour): the strip follows it, the marker
+    stands on it at arc length s_d, and "follow" turns with the path's tangent at the hip's closest point
+    (its view of the robot stays the line's).
 
     Returns ``{"path", "frames", "backend", "seconds", "fps", "render_fps", "width", "height"}``:
     ``seconds`` is the wall time taken, ``render_fps`` frames rendered and encoded per second.
@@ -281,6 +309,15 @@ def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | 
         xs += [float(np.nanmin(s_d[idx])), float(np.nanmax(s_d[idx]))]
     x_range = (min(xs) - LINE_MARGIN, max(xs) + LINE_MARGIN)
 
+    curved = contour is not None and not contour.straight
+    if curved:  # the path over the run's span, the marker's pose per frame, the camera's heading per frame
+        from contourwalk.control.contour import pose
+
+        s_all = s_d[idx] if s_d is not None else np.zeros(idx.size)
+        path_xy = pose(contour, np.arange(min(float(np.nanmin(s_all)), 0.0) - 1.0, float(np.nanmax(s_all)) + 3.0,
+                                          0.05))[0]
+        marker_xy, marker_psi = pose(contour, np.nan_to_num(s_all))
+        hip_psi = _hip_headings(contour, qpos[idx, :2])
     cam = make_camera(m, camera)
     follow = not isinstance(cam, str)
     opt = mujoco.MjvOption()
@@ -296,15 +333,22 @@ def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | 
                 with _open_renderer(m, width, height) as renderer:
                     backend = backend_in_use()
                     with mediapy.VideoWriter(tmp, shape=(height, width), fps=fps) as writer:
-                        for i in idx:
+                        for f, i in enumerate(idx):
                             d.qpos[:] = qpos[i]
                             mujoco.mj_forward(m, d)
-                            if follow:
+                            if follow and curved:  # beside the path, turning with its tangent at the hip
+                                cam.lookat[:] = (d.subtree_com[0][0], d.subtree_com[0][1], FOLLOW_LOOKAT_Z)
+                                cam.azimuth = FREE_CAMERAS[camera]["azimuth"] + np.degrees(hip_psi[f])
+                            elif follow:
                                 aim(cam, d)
                             renderer.update_scene(d, camera=cam, scene_option=opt)
                             renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
                             renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
-                            _add_decorations(renderer.scene, x_range, None if s_d is None else float(s_d[i]))
+                            if curved:
+                                mk = None if s_d is None else (*marker_xy[f], marker_psi[f])
+                                _add_path_decorations(renderer.scene, path_xy, mk)
+                            else:
+                                _add_decorations(renderer.scene, x_range, None if s_d is None else float(s_d[i]))
                             writer.add_image(renderer.render())
                             if bar is not None:
                                 bar.update(1)
@@ -320,6 +364,17 @@ def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | 
     return {"path": str(out), "frames": int(idx.size), "backend": backend, "seconds": seconds,
             "fps": fps, "render_fps": idx.size / seconds if seconds > 0 else float("inf"),
             "width": width, "height": height}
+
+
+def _hip_headings(contour, hip_xy: np.ndarray) -> np.ndarray:
+    """The path's tangent heading (rad) at each hip position's closest point, unwrapped."""
+    from contourwalk.control.contour import LOCATE, PSI, S, locate
+
+    out, hint, psi = np.zeros(LOCATE), 0.0, np.zeros(len(hip_xy))
+    for k, (x, y) in enumerate(hip_xy):
+        locate(contour.segments, float(x), float(y), hint, out)
+        hint, psi[k] = out[S], out[PSI]
+    return psi
 
 
 def _ffmpeg_exe() -> str:

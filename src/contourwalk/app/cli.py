@@ -234,6 +234,13 @@ def cmd_gait_check(a) -> int:
         print(format_table(report.rows))
         tag = f" ({gait.speed:g} m/s)" if report.of_family else ""
         bad += [r.name + tag for r in report.rows if not r.ok]
+        if a.curvature:  # the same gait walked along circles by the hip-yaw biped (docs/contours.md)
+            from contourwalk.gaitopt.curvature import curvature_table
+
+            text, failing = curvature_table(gait, a.curvature)
+            print("along circles (hip-yaw biped, the gait in the path's frame, left stance landing the right foot):")
+            print(text)
+            bad += [f"curvature {k}{tag}" for k in failing]
     if bad:
         print(f"gait check: violated: {', '.join(bad)}", file=sys.stderr)
         return 1
@@ -325,6 +332,9 @@ def build_parser() -> argparse.ArgumentParser:
     gc.add_argument("file", metavar="GAIT", help="gait file, or a shipped gait by name (default, handmade, ...)")
     gc.add_argument("--config", metavar="FILE", help="bounds to check against (default: "
                                                      "controllers/gaits/optimize.yaml)")
+    gc.add_argument("--curvature", metavar="K", type=float, nargs="+",
+                    help="also Theorem 2's A1-A3 along circles of these curvatures (1/m, > 0 turning left) by the "
+                         "hip-yaw biped (docs/contours.md)")
     gc.set_defaults(func=cmd_gait_check)
     return p
 

@@ -20,7 +20,7 @@ from contourwalk.config.errors import ConfigError
 from contourwalk.control.gait import Gait, load_gait_or_family, resolve_gait_path
 from contourwalk.control.manifold import ManifoldEvaluator
 from contourwalk.hybrid.simulation import SimOptions, Simulation
-from contourwalk.model.biped import Biped
+from contourwalk.model.biped import Biped, yaw_state
 
 
 def controller_class(type_: str, source: str | None = None):
@@ -75,6 +75,10 @@ def make_controller(scn: Scenario, plant: Biped, gait: Gait, cls: type | None = 
         kw["wrench_constraint"] = WrenchConstraint(
             cbiped, cop_margin=wc["cop_margin"], mu=cbiped.params.friction - wc["mu_margin"],
             torsion=wc["torsion"], normal_min=wc["normal_min"] * weight)
+    if plant.robot == "yaw" and scn.controller["type"] == "contouring":  # the curved contour's 13 outputs
+        from contourwalk.controllers.curved import CurvedContouringController
+
+        cls, kw["contour"] = CurvedContouringController, scn.contour
     ctrl = cls(cbiped, gait, scn.s_d, kp=scn.controller["kp"], kd=scn.controller["kd"], **kw)
     return ctrl, cbiped
 
@@ -84,10 +88,10 @@ def load_gait_for(scn: Scenario, plant: Biped) -> Gait:
     if not path.exists():
         raise ConfigError(scn.source, "gait", f"gait file not found: {path}")
     if scn.gait_model_check == "strict":
-        return load_gait_or_family(path, expect_hash=plant.hash())
+        return load_gait_or_family(path, expect_hash=plant.gait_hash())
     gait = load_gait_or_family(path)
-    if gait.model_hash and gait.model_hash != plant.hash():
-        print(f"contourwalk: warning: {path} was made for model {gait.model_hash}, this one is {plant.hash()}; "
+    if gait.model_hash and gait.model_hash != plant.gait_hash():
+        print(f"contourwalk: warning: {path} was made for model {gait.model_hash}, this one is {plant.gait_hash()}; "
               "its hybrid invariance does not carry over", file=sys.stderr)
     return gait
 
@@ -100,6 +104,10 @@ def initial_state(scn: Scenario, plant: Biped, gait: Gait):
 
     The hip starts at x_h(0) = s_d(0) + position error; the stance foot is placed accordingly.
     """
+    if plant.robot == "yaw":  # the 9-joint twin's state with both yaw hinges at zero (mjcf/README.md)
+        twin = Biped(plant.params.replace(robot="paper"), support=plant.support)
+        qpos, qvel = initial_state(scn, twin, gait)
+        return yaw_state(twin, plant, qpos, qvel)
     ev = ManifoldEvaluator(plant, gait)
     theta = gait.theta0 + scn.phase * gait.step_length
     s0, v0, a0 = scn.s_d(0.0)
@@ -170,9 +178,11 @@ def report_lines(s: dict, out_dir, files, video) -> list[str]:
         rate = s.get("output_decay_rate")
         pole = s.get("designed_pole")
         designed = f" (designed {-pole:.3g})" if pole is not None else " (designed: n/a, gains not one double pole)"
-        contour = "|y_h - sigma|" if s.get("gait_sway") else "|y_h|"  # (a swaying gait's contour error)
+        curved = s.get("contour", "line") != "line"  # a curved contour's errors: r_c, r_m - s_d (docs/contours.md)
+        contour = ("|r_c" if curved else "|y_h") + (" - sigma|" if s.get("gait_sway") else "|")
+        position = "|r_m - s_d|" if curved else "|x_h - s_d|"
         lines.append(f"  last {w:g} s: {contour} <= {_fmt(s['contour_error_max_last_5s'], 1e3, ' mm')}, "
-                     f"|x_h - s_d| <= {_fmt(s['position_error_max_last_5s'], 1e3, ' mm')}; "
+                     f"{position} <= {_fmt(s['position_error_max_last_5s'], 1e3, ' mm')}; "
                      f"decay rate {_fmt(rate, 1.0, ' 1/s', '.1f')}{designed}")
     names = ", ".join(Path(f).name for f in files)
     lines.append(f"  wrote {out_dir}/: {names}" + (f"; video {video}" if video else ""))
@@ -289,6 +299,8 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     summary["source"] = str(Path(scn.source).resolve()) if scn.source else None  # the scenario file
     summary["gait"] = getattr(gait, "name", None)
     summary["gait_sway"] = bool(getattr(gait, "has_sway", False))  # contour_error_* is of y_h - sigma(theta)
+    summary["contour"] = scn.file.contour.type if scn.file is not None else "line"  # curved: of r_c, r_m - s_d
+    summary["robot"] = plant.robot
     if scn.support == "contact" and len(arrays["time"]) > 1:  # the stance foot once it lies flat
         from contourwalk.analysis.footprints import settled_motion
 
@@ -317,12 +329,18 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     if figures:
         status("figures: contour.png, position.png, pattern.png" + (", footprints.png" if scn.support == "contact"
                                                                    else "") + " ...", progress)
-        files += write_figures_for(arrays, sim, out_dir, scn.name)
+        files += write_figures_for(arrays, sim, out_dir, scn.name, scn)
         if scn.support == "contact":  # walking on the ground: where the feet stood and the CoP in them
             from contourwalk.analysis.footprints import plot_footprints
 
+            desired = None
+            if not scn.contour.straight:
+                from contourwalk.control.contour import points
+
+                desired = points(scn.contour, min(float(arrays["s_d"][:, 0].min()), 0.0) - 0.3,
+                                 float(arrays["s_d"][:, 0].max()) + 0.3)
             files.append(plot_footprints(plant, arrays, out_dir / "footprints.png",
-                                         f"{scn.name}: stance footprints and centre of pressure"))
+                                         f"{scn.name}: stance footprints and centre of pressure", desired))
     if video is not False:
         video_path = Path(video) if video else Path("videos") / f"{scn.name}.mp4"
         summary["video"] = _render(plant, arrays, scn, video_path, camera or scn.video.get("camera", "follow"),
@@ -333,10 +351,16 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     return res
 
 
-def write_figures_for(arrays: dict, sim: Simulation, out_dir: Path, name: str) -> list[Path]:
+def write_figures_for(arrays: dict, sim: Simulation, out_dir: Path, name: str, scn: Scenario | None = None) -> list[Path]:
     from contourwalk.analysis.figures import write_figures
 
-    return write_figures(arrays, [i.t for i in sim.impacts], out_dir, name)
+    desired = None
+    if scn is not None and not scn.contour.straight:  # the desired path over the run's span of s_d
+        from contourwalk.control.contour import points
+
+        s = arrays["s_d"][:, 0]
+        desired = points(scn.contour, min(float(s.min()), 0.0) - 0.3, float(s.max()) + 0.3)
+    return write_figures(arrays, [i.t for i in sim.impacts], out_dir, name, desired)
 
 
 def _render(plant: Biped, log: dict, scn: Scenario, path: Path, camera: str = "follow", progress: bool = True) -> dict:
@@ -345,7 +369,8 @@ def _render(plant: Biped, log: dict, scn: Scenario, path: Path, camera: str = "f
     try:
         info = render.render_video(plant.model, log["q"], log["time"], path, s_d_values=log["s_d"][:, 0],
                                    fps=scn.video["fps"], width=scn.video["width"], height=scn.video["height"],
-                                   camera=camera, progress=video_progress_bar if progress else None)
+                                   camera=camera, progress=video_progress_bar if progress else None,
+                                   contour=scn.contour)
         return {"path": str(path), **{k: v for k, v in info.items() if isinstance(v, (int, float, str))}}
     except render.RenderingUnavailable as exc:
         print(f"contourwalk: video skipped: {exc}", file=sys.stderr)

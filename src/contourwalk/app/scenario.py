@@ -17,6 +17,7 @@ from contourwalk.config.errors import ConfigError
 from contourwalk.config.paths import SCENARIO_DIR, resolve_scenario_path, shipped_scenarios
 from contourwalk.config.schema import ERROR_KEYS, MIN_TIMESTEP, ScenarioFile, WrenchConstraintSection, validate
 from contourwalk.config.yamlio import load_yaml
+from contourwalk.control.contour import Contour, from_spec, line
 from contourwalk.control.trajectory import Trajectory, trajectory_from_section
 from contourwalk.model.biped import ModelParams
 
@@ -46,6 +47,7 @@ class Scenario:
     noise_seed: int
     video: dict  # fps, width, height, camera
     description: str = ""
+    contour: Contour = field(default_factory=line)  # the desired contour Γ_d (contourwalk.control.contour)
     raw: dict = field(default_factory=dict)
     file: ScenarioFile | None = None  # the validated file
 
@@ -86,6 +88,14 @@ def scenario_from_dict(data: dict, source: str | None = None, **overrides) -> Sc
             set_path(data, k.replace("__", "."), v, source)
     f: ScenarioFile = validate(ScenarioFile, data, source)
     name = f.name or (Path(source).stem if source else "scenario")
+    model = f.model
+    spec = f.contour.model_dump()
+    if "robot" not in model.model_fields_set:  # none named: a curved contour needs the hip-yaw biped (mjcf/README.md)
+        model = model.replace(robot="paper" if spec["type"] == "line" else "yaw")
+    try:
+        contour = from_spec(spec)
+    except ValueError as exc:  # fillets that overlap, a path that turns back
+        raise ConfigError(source, "contour.fillet" if spec["type"] == "waypoints" else "contour", str(exc)) from None
     kp, kd = f.controller.gains()
     controller = {"type": f.controller.type, "kp": kp, "kd": kd, "control_dt": f.controller.control_dt,
                   "model_mass_scale": f.controller.model_mass_scale}
@@ -100,10 +110,10 @@ def scenario_from_dict(data: dict, source: str | None = None, **overrides) -> Sc
     pushes = [{"force": p.vector(), "start": p.start, "duration": p.duration} for p in f.disturbances.push]
     noise = f.disturbances.noise
     return Scenario(name=name, source=source, duration=f.duration, support=f.support, seed=f.seed, gait=f.gait,
-                    gait_model_check=f.gait_model_check, model=f.model, controller=controller, s_d=s_d,
+                    gait_model_check=f.gait_model_check, model=model, controller=controller, s_d=s_d,
                     phase=f.initial.phase, errors=errors, pushes=pushes, noise_q=noise.q, noise_qd=noise.qd,
                     noise_seed=f.seed if noise.seed is None else noise.seed, video=f.video.model_dump(),
-                    description=f.description, raw=data, file=f)
+                    description=f.description, raw=data, file=f, contour=contour)
 
 
 def load_scenario(path: str | Path, **overrides) -> Scenario:

@@ -8,7 +8,7 @@ scenario key (typed, with its default, limits and description in docs/scenario.m
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Literal
 
 from pydantic import BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
@@ -71,6 +71,9 @@ class ModelParams(Section):
                                  description="the stance weld of support: held")
     mass_scale: float = Field(1.0, gt=0, description="scales the paper's link masses (plant/model mismatch studies)")
     gravity: float = Field(_MJCF["gravity"], gt=0, description="magnitude, along -Z (m/s²)")
+    robot: Literal["paper", "yaw"] = Field("paper", description="paper: the 9-joint biped (mjcf/biped.xml); yaw: with "
+                                           "a hip-yaw hinge per leg (biped_yaw.xml); none named in a scenario: yaw for "
+                                           "a curved contour, else paper")
 
     @field_validator("timestep", mode="after")
     @classmethod
@@ -104,5 +107,6 @@ class ModelParams(Section):
         return type(self)(**{**self.model_dump(), **values})
 
     def as_dict(self) -> dict:
-        """The parameters as YAML/JSON values (lists for the tuples)."""
-        return self.model_dump(mode="json")
+        """The parameters as YAML/JSON values (lists for the tuples); ``robot`` only when it is not the paper's
+        (a gait file's ``robot``, as before the hip-yaw biped)."""
+        return self.model_dump(mode="json", exclude={"robot"} if self.robot == "paper" else None)

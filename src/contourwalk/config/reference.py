@@ -9,7 +9,7 @@ import typing
 from pydantic import BaseModel
 
 from contourwalk.config.gait_schema import GaitFamilyFile, GaitFile, OptimizerFile
-from contourwalk.config.scenario_schema import SD_FORMS, ScenarioFile
+from contourwalk.config.scenario_schema import CONTOUR_FORMS, SD_FORMS, ScenarioFile
 from contourwalk.config.sweep_schema import SweepFile
 from contourwalk.config.validation import field_type, submodels
 
@@ -44,7 +44,7 @@ def _sections(schema: type[BaseModel], prefix: str = "") -> list[tuple[str, type
     out = [(prefix, schema)]
     for name, f in schema.model_fields.items():
         for sub in submodels(f.annotation):
-            label = f"{prefix}{name}" + (".<path>" if typing.get_origin(f.annotation) is dict else "") + (f" (type: {sub.model_fields['type'].default})" if sub in SD_FORMS.values()
+            label = f"{prefix}{name}" + (".<path>" if typing.get_origin(f.annotation) is dict else "") + (f" (type: {sub.model_fields['type'].default})" if sub in SD_FORMS.values() or sub in CONTOUR_FORMS.values()
                                          else "")
             out += _sections(sub, f"{label}.")
     return out

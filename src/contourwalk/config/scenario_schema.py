@@ -159,6 +159,85 @@ SdSection = Annotated[Annotated[PaperSd, Tag("paper")] | Annotated[ConstantSd, T
                       Discriminator(_sd_tag)]
 
 
+# ---------------------------------------------------------------------- the contour (issue 18)
+MIN_RADIUS = 0.5  # m: the tightest curvature accepted (docs/contours.md, "How tight a turn")
+Radius = Annotated[float, Field(description="m; at least MIN_RADIUS")]
+
+
+def _radius(v, key: str = "radius"):
+    if not v >= MIN_RADIUS:
+        fail(f"expected a radius of at least {MIN_RADIUS} m (the robot cannot follow a tighter turn with its "
+             f"0.25 m step, docs/contours.md), got {v!r}", key)
+    return v
+
+
+class LineContour(Section):
+    """The X_w axis: the paper's contour (eq. 5), r_c = y_h, r_m = x_h."""
+
+    type: Literal["line"] = "line"
+
+
+class CircleContour(Section):
+    """A circle from the origin tangent to +X_w, centre (0, +R) turning left, (0, -R) right."""
+
+    type: Literal["circle"] = "circle"
+    radius: float = Field(..., gt=0, description=f"R (m), at least {MIN_RADIUS}")
+    turn: Literal["left", "right"] = "left"
+
+    @model_validator(mode="after")
+    def _tight(self):
+        _radius(self.radius)
+        return self
+
+
+class ArcContour(Section):
+    """An arc from the origin tangent to +X_w, then the straight line on along its end tangent."""
+
+    type: Literal["arc"] = "arc"
+    radius: float = Field(..., gt=0, description=f"m, at least {MIN_RADIUS}")
+    angle: float = Field(..., gt=0, le=2 * np.pi, description="the arc's angle (rad)")
+    turn: Literal["left", "right"] = "left"
+
+    @model_validator(mode="after")
+    def _tight(self):
+        _radius(self.radius)
+        return self
+
+
+class WaypointsContour(Section):
+    """Straight segments through ``points`` joined by arcs of radius ``fillet``; the last segment goes on.
+    The path starts where the robot does: points[0] = [0, 0], points[1] on the +X_w axis."""
+
+    type: Literal["waypoints"] = "waypoints"
+    points: list[Annotated[list[float], Field(min_length=2, max_length=2)]] = Field(
+        ..., min_length=2, description="[[x, y], ...] (m)")
+    fillet: float = Field(..., gt=0, description=f"the joining arcs' radius (m), at least {MIN_RADIUS}")
+
+    @model_validator(mode="after")
+    def _shape(self):
+        p = self.points
+        if p[0] != [0.0, 0.0] or not (p[1][0] > 0 and p[1][1] == 0):
+            fail("expected the path to start where the robot does: points[0] = [0, 0] and points[1] = [x > 0, 0]",
+                 "points")
+        _radius(self.fillet, "fillet")
+        return self
+
+
+CONTOUR_FORMS = {"line": LineContour, "circle": CircleContour, "arc": ArcContour, "waypoints": WaypointsContour}
+
+
+def _contour_tag(v):
+    if isinstance(v, dict):
+        t = v.get("type", "line")
+        return t if isinstance(t, str) else repr(t)
+    return getattr(v, "type", None)
+
+
+ContourSection = Annotated[Annotated[LineContour, Tag("line")] | Annotated[CircleContour, Tag("circle")]
+                           | Annotated[ArcContour, Tag("arc")] | Annotated[WaypointsContour, Tag("waypoints")],
+                           Discriminator(_contour_tag)]
+
+
 # ---------------------------------------------------------------------- initial state
 ErrorsSection = create_model(
     "ErrorsSection", __base__=Section, __doc__="y(0): the outputs' initial errors (m, rad, -); ẏ(0) = 0.",
@@ -264,9 +343,18 @@ class ScenarioFile(Section):
     model: ModelParams = Field(default_factory=ModelParams)
     controller: ControllerSection = Field(default_factory=ControllerSection)
     s_d: SdSection = Field(default_factory=PaperSd, description="the desired position along the contour s_d(t)")
+    contour: ContourSection = Field(default_factory=LineContour, description="the desired contour Γ_d "
+                                    "(docs/contours.md); line: the paper's X_w axis")
     initial: InitialSection = Field(default_factory=InitialSection)
     disturbances: DisturbancesSection = Field(default_factory=DisturbancesSection)
     video: VideoSection = Field(default_factory=VideoSection)
+
+    @model_validator(mode="after")
+    def _robot(self):
+        if self.contour.type != "line" and self.model.robot == "paper" and "robot" in self.model.model_fields_set:
+            fail("expected yaw (or no robot named) for a curved contour: the paper's biped has no yaw joint and "
+                 "cannot turn", "model.robot")
+        return self
 
     @model_validator(mode="after")
     def _control_dt(self):

@@ -8,23 +8,36 @@ scenario's values to it through :class:`mujoco.MjSpec`.
 Coordinates (see README.md, "Coordinates"): MuJoCo's ``qpos`` is the pelvis free joint (7) and
 the 11 hinges in the order of :data:`HINGES`; ``qvel`` has 6 base dofs and the 11 hinge dofs in
 the same order; ``ctrl`` drives the 11 hinges in that order (so ``B = [0_{6x11}; I_11]``).
+``ModelParams(robot="yaw")`` is the hip-yaw biped (``mjcf/biped_yaw.xml``): 13 hinges, :data:`HINGES_YAW`.
 """
 
 from __future__ import annotations
 
 import hashlib
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import mujoco
 import numpy as np
 
 from contourwalk.config.errors import ConfigError
-from contourwalk.config.mjcf import PAPER, SCENE_XML
+from contourwalk.config.mjcf import MJCF_DIR, PAPER, SCENE_XML
 from contourwalk.config.model_params import ModelParams
+
+# the robots a scenario may name (model.robot): the paper's 9-joint biped, and the hip-yaw biped
+SCENES = {"paper": SCENE_XML, "yaw": MJCF_DIR / "scene_yaw.xml"}
+
+
+def scene_path(robot: str) -> Path:
+    """The scene file of a robot (SCENE_XML read at call time for the paper's)."""
+    return SCENE_XML if robot == "paper" else SCENES[robot]
 
 SIDES = ("L", "R")
 LEG_JOINTS = ("hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
 HINGES = ("trunk",) + tuple(f"{j}_{s}" for s in SIDES for j in LEG_JOINTS)
+LEG_JOINTS_YAW = ("hip_roll", "hip_pitch", "hip_yaw", "knee", "ankle_pitch", "ankle_roll")
+HINGES_YAW = ("trunk",) + tuple(f"{j}_{s}" for s in SIDES for j in LEG_JOINTS_YAW)
+ROBOT_HINGES = {"paper": HINGES, "yaw": HINGES_YAW}
 
 
 
@@ -36,7 +49,7 @@ def other(side: str) -> str:
 def build_spec(params: ModelParams, support: str = "held") -> mujoco.MjSpec:
     """The scene's MjSpec with ``params`` applied; with ``support="contact"`` (the ground alone) without
     the stance welds and their mocap anchors, so that nothing but the contacts can hold a foot."""
-    spec = mujoco.MjSpec.from_file(str(SCENE_XML))
+    spec = mujoco.MjSpec.from_file(str(scene_path(params.robot)))
     p = params
     spec.option.timestep = p.timestep
     spec.option.gravity = [0.0, 0.0, -p.gravity]
@@ -90,14 +103,16 @@ class Biped:
         try:
             self.model = build_spec(self.params, self.support).compile()
         except ValueError as exc:  # a malformed MJCF (MuJoCo's XML and compile errors)
-            raise ConfigError(str(SCENE_XML), None, f"MJCF does not compile: {exc}") from None
+            raise ConfigError(str(scene_path(self.params.robot)), None, f"MJCF does not compile: {exc}") from None
         m = self.model
         jid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)
-        self.dof = {n: int(m.jnt_dofadr[jid(n)]) for n in HINGES}
-        self.qadr = {n: int(m.jnt_qposadr[jid(n)]) for n in HINGES}
-        self.act = {n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in HINGES}
-        assert [self.dof[n] for n in HINGES] == list(range(6, 17)), "hinge dofs must follow the base"
-        assert [self.act[n] for n in HINGES] == list(range(11)), "actuators must follow HINGES"
+        self.robot = self.params.robot
+        self.hinges = hinges = ROBOT_HINGES[self.robot]
+        self.dof = {n: int(m.jnt_dofadr[jid(n)]) for n in hinges}
+        self.qadr = {n: int(m.jnt_qposadr[jid(n)]) for n in hinges}
+        self.act = {n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in hinges}
+        assert [self.dof[n] for n in hinges] == list(range(6, 6 + len(hinges))), "hinge dofs must follow the base"
+        assert [self.act[n] for n in hinges] == list(range(len(hinges))), "actuators must follow the hinges"
         site = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, n)
         body = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n)
         self.site_hip = site("hip")
@@ -113,6 +128,11 @@ class Biped:
         self.weld = {s: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, f"hold_{s}") for s in SIDES} if held else {}
         self.nv = m.nv
         self.nu = m.nu
+
+    def gait_hash(self) -> str:
+        """The hash a gait for this robot records: :meth:`hash`, but for the hip-yaw biped its paper
+        twin's: with both yaw hinges at zero it is the paper's biped, so it walks the paper's gaits."""
+        return Biped(self.params.replace(robot="paper"), self.support).hash() if self.robot != "paper" else self.hash()
 
     @property
     def total_mass(self) -> float:
@@ -141,3 +161,12 @@ class Biped:
         for a in parts:
             h.update(np.round(np.asarray(a, dtype=float), 12).tobytes())
         return h.hexdigest()[:16]
+
+
+def yaw_state(paper: Biped, yaw: Biped, qpos: np.ndarray, qvel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A state (qpos, qvel) of the 9-joint biped as the hip-yaw biped's, both yaw hinges at zero."""
+    q, v = np.zeros(yaw.model.nq), np.zeros(yaw.nv)
+    q[:7], v[:6] = qpos[:7], qvel[:6]
+    for n in paper.hinges:
+        q[yaw.qadr[n]], v[yaw.dof[n]] = qpos[paper.qadr[n]], qvel[paper.dof[n]]
+    return q, v

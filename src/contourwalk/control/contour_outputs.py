@@ -1,0 +1,171 @@
+"""The contouring outputs of eq. (11) along a curved contour, for the hip-yaw biped (13 outputs).
+
+The paper's outputs with the X_w axis replaced by the contour's curvilinear coordinates
+(contourwalk.control.contour): x_h -> r_m (the arc length of the hip's closest point), y_h -> r_c
+(its signed distance), and the walking pattern in the path's frame:
+
+    y = [r_m - s_d(t), r_c - sigma(theta), q9, theta_r,h, theta_p,h, x_h2sw, y_h2sw, z_sw, z_h,
+         n_x,sw, n_y,sw, psi_H - psi(r_m), psi_sw - psi(r_m,sw)]
+
+theta = r_m - r_m,st (the hip's progress along the path from the stance foot's closest point);
+x_h2sw = r_m,sw - r_m and y_h2sw = r_c,sw - r_c (the swing sole's curvilinear position from the
+hip's); theta_p,h is the trunk's lean along the tangent at the hip; psi_H, psi_sw the headings of
+the pelvis's and the swing foot's x axes against the tangent psi at their closest points (the two
+yaw hinges make them outputs; the swing foot lands pointing along the tangent at its landing
+point).  On ``{type: line}`` every row is the kernel's (contourwalk.control.kernel.outputs) exactly.
+The rows' Jacobians and drifts follow by the chain rule (contour.chain).
+"""
+
+from __future__ import annotations
+
+from math import asin, atan2, pi, sqrt
+
+import numpy as np
+from numba import njit
+
+from contourwalk.control import contour as cg
+from contourwalk.control.kernel import HIP, HIP_SIDE, PELVIS, SOLE, TRUNK_TOP, _matvec, _set, bezier
+
+NY_YAW = 13
+OUTPUT_NAMES_YAW = ("r_m - s_d", "r_c", "q9", "theta_rh", "theta_ph", "x_h2sw", "y_h2sw", "z_sw", "z_h",
+                    "swing_nx", "swing_ny", "psi_hip", "psi_swing")
+# track: [hint for the hip's closest point, the swing sole's, r_m of the stance foot (m)]
+HINT_HIP, HINT_SWING, S_STANCE = range(3)
+
+
+@njit(cache=True)
+def _wrap(a):
+    return a - 2.0 * pi * np.floor((a + pi) / (2.0 * pi))
+
+
+@njit(cache=True)
+def heading(R, Jr, dr, om, J):
+    """psi = atan2(e_y, e_x) of a body's x axis e = R e_x: value, Jacobian row into J, drift.
+    ė = ω × e; the drift of ë is J̇_r q̇ × e + ω × (ω × e)."""
+    ex, ey, ez = R[0], R[3], R[6]
+    rho2 = ex * ex + ey * ey
+    for j in range(J.shape[0]):
+        J[j] = Jr[2, j] - ez * (ex * Jr[0, j] + ey * Jr[1, j]) / rho2
+    edx, edy = om[1] * ez - om[2] * ey, om[2] * ex - om[0] * ez
+    edz = om[0] * ey - om[1] * ex
+    wx, wy = om[1] * edz - om[2] * edy, om[2] * edx - om[0] * edz  # ω × ė = ω × (ω × e)
+    ax, ay = dr[1] * ez - dr[2] * ey + wx, dr[2] * ex - dr[0] * ez + wy
+    drift = (ex * ay - ey * ax) / rho2 - 2.0 * (ex * edx + ey * edy) * (ex * edy - ey * edx) / rho2**2
+    return atan2(ey, ex), drift
+
+
+@njit(cache=True)
+def curved_outputs(dat, rb, pat, s_d, wk, segments, track, loc_hip, loc_sw, scratch):
+    """y, J (into A's last rows), drift and ẏ of the 13 outputs above; theta and its rate into wk.out.
+    ``track`` (3,): the closest points' hints and the stance foot's r_m; loc_*: (contour.LOCATE,)
+    scratch for the hip's and the swing sole's closest points; scratch: (nv,)."""
+    st = int(wk.step[0])
+    sw = 1 - st
+    p, Jp, dp, vp, y, J, drift = wk.p, wk.Jp, wk.dp, wk.vp, wk.y, wk.A[6:], wk.drift
+    so = SOLE[sw]
+    cg.locate(segments, p[HIP, 0], p[HIP, 1], track[HINT_HIP], loc_hip)
+    cg.locate(segments, p[so, 0], p[so, 1], track[HINT_SWING], loc_sw)
+    track[HINT_HIP], track[HINT_SWING] = loc_hip[cg.S], loc_sw[cg.S]
+    lh, ls = loc_hip, loc_sw
+    vh0, vh1, vs0, vs1 = vp[HIP, 0], vp[HIP, 1], vp[so, 0], vp[so, 1]
+    # r_m of the hip: value, Jacobian (row 0), drift; the phase theta = r_m - r_m,st (m)
+    y[0] = lh[cg.S] - s_d[0]
+    d_s = cg.chain(lh[cg.S_X], lh[cg.S_Y], lh[cg.S_XX], lh[cg.S_XY], lh[cg.S_YY], Jp[HIP, 0], Jp[HIP, 1],
+                   vh0, vh1, dp[HIP, 0], dp[HIP, 1], J[0])
+    Jth = J[0]
+    drift[0] = d_s - s_d[2]
+    theta = lh[cg.S] - track[S_STANCE]
+    thd = lh[cg.S_X] * vh0 + lh[cg.S_Y] * vh1
+    wk.out[0], wk.out[1] = theta, thd
+    ph, dph, ddph = wk.pattern[0], wk.pattern[1], wk.pattern[2]
+    bezier(pat.a[st], pat.theta0, pat.theta_end, theta, ph, dph, ddph, pat.basis)
+    # r_c of the hip (row 1)
+    y[1] = lh[cg.RC]
+    drift[1] = cg.chain(lh[cg.RC_X], lh[cg.RC_Y], lh[cg.RC_XX], lh[cg.RC_XY], lh[cg.RC_YY], Jp[HIP, 0],
+                        Jp[HIP, 1], vh0, vh1, dp[HIP, 0], dp[HIP, 1], J[1])
+    # q9
+    y[2], drift[2] = dat.qpos[rb.trunk_qadr], 0.0
+    for j in range(rb.nv):
+        J[2, j] = 1.0 if j == rb.trunk_dof else 0.0
+    # theta_r,h = asin(dz / w) (as the kernel)
+    a, b = HIP_SIDE[sw], HIP_SIDE[st]
+    r = (p[a, 2] - p[b, 2]) / rb.w
+    c = sqrt(1.0 - r * r)
+    g, h = 1.0 / (rb.w * c), r / (rb.w**2 * c**3)
+    dzdot = vp[a, 2] - vp[b, 2]
+    y[3] = asin(r)
+    _set(J[3], g, Jp[a, 2], -g, Jp[b, 2])
+    drift[3] = g * (dp[a, 2] - dp[b, 2]) + h * dzdot * dzdot
+    # theta_p,h = atan2(dx, dz), dx the trunk top's lean along the tangent t at the hip's closest point:
+    # dx = t·(top - H)_xy with t = (cos psi, sin psi), ṫ = psi̇ n
+    ct, stn = np.cos(lh[cg.PSI]), np.sin(lh[cg.PSI])
+    kap = lh[cg.CURV]
+    ex, ey = p[TRUNK_TOP, 0] - p[HIP, 0], p[TRUNK_TOP, 1] - p[HIP, 1]
+    vx_, vy_ = vp[TRUNK_TOP, 0] - vp[HIP, 0], vp[TRUNK_TOP, 1] - vp[HIP, 1]
+    dx = ct * ex + stn * ey
+    en = -stn * ex + ct * ey  # the lean along the normal
+    psid = kap * thd  # psi̇ at the hip's closest point
+    dz = p[TRUNK_TOP, 2] - p[HIP, 2]
+    r2 = dx * dx + dz * dz
+    gx, gz = dz / r2, -dx / r2
+    hxx, hzz, hxz = -2 * dx * dz / r2**2, 2 * dx * dz / r2**2, (dx * dx - dz * dz) / r2**2
+    # dx's Jacobian: t·(J_top - J_H) + en kappa J_s; its drift: t·(drift) + 2 psi̇ n·(v) - psi̇² dx + en kappa s̈_drift
+    vxx = ct * vx_ + stn * vy_ + en * psid
+    vzz = vp[TRUNK_TOP, 2] - vp[HIP, 2]
+    y[4] = atan2(dx, dz)
+    for j in range(rb.nv):
+        jdx = ct * (Jp[TRUNK_TOP, 0, j] - Jp[HIP, 0, j]) + stn * (Jp[TRUNK_TOP, 1, j] - Jp[HIP, 1, j]) + en * kap * Jth[j]
+        J[4, j] = gx * jdx + gz * (Jp[TRUNK_TOP, 2, j] - Jp[HIP, 2, j])
+    ddx = (ct * (dp[TRUNK_TOP, 0] - dp[HIP, 0]) + stn * (dp[TRUNK_TOP, 1] - dp[HIP, 1])
+           + 2.0 * psid * (-stn * vx_ + ct * vy_) - psid * psid * dx + en * kap * d_s)
+    drift[4] = gx * ddx + gz * (dp[TRUNK_TOP, 2] - dp[HIP, 2]) + hxx * vxx * vxx + 2 * hxz * vxx * vzz + hzz * vzz * vzz
+    # x_h2sw = r_m,sw - r_m, y_h2sw = r_c,sw - r_c
+    y[5] = ls[cg.S] - lh[cg.S]
+    d5 = cg.chain(ls[cg.S_X], ls[cg.S_Y], ls[cg.S_XX], ls[cg.S_XY], ls[cg.S_YY], Jp[so, 0], Jp[so, 1],
+                  vs0, vs1, dp[so, 0], dp[so, 1], J[5])
+    drift[5] = d5 - d_s
+    for j in range(rb.nv):
+        J[5, j] -= Jth[j]
+    y[6] = ls[cg.RC] - lh[cg.RC]
+    d6 = cg.chain(ls[cg.RC_X], ls[cg.RC_Y], ls[cg.RC_XX], ls[cg.RC_XY], ls[cg.RC_YY], Jp[so, 0], Jp[so, 1],
+                  vs0, vs1, dp[so, 0], dp[so, 1], J[6])
+    drift[6] = d6 - drift[1]
+    for j in range(rb.nv):
+        J[6, j] -= J[1, j]
+    # z_sw, z_h
+    y[7], drift[7] = p[so, 2], dp[so, 2]
+    _set(J[7], 1.0, Jp[so, 2], 0.0, Jth)
+    y[8], drift[8] = p[HIP, 2], dp[HIP, 2]
+    _set(J[8], 1.0, Jp[HIP, 2], 0.0, Jth)
+    # the swing foot level: n = R e_z (as the kernel)
+    R = dat.xmat[rb.feet[sw]]
+    n0, n1, n2 = R[2], R[5], R[8]
+    Jr, al, om = wk.Jr[sw], wk.dr[sw], wk.wr[sw]
+    wn = om[0] * n0 + om[1] * n1 + om[2] * n2
+    ww = om[0] * om[0] + om[1] * om[1] + om[2] * om[2]
+    y[9], drift[9] = n0, (al[1] * n2 - al[2] * n1) + om[0] * wn - n0 * ww
+    _set(J[9], n2, Jr[1], -n1, Jr[2])
+    y[10], drift[10] = n1, (al[2] * n0 - al[0] * n2) + om[1] * wn - n1 * ww
+    _set(J[10], n0, Jr[2], -n2, Jr[0])
+    # the pelvis's heading against the tangent at the hip's closest point: psi = psi_0 + kappa (r_m - s_0)
+    v11, d11 = heading(dat.xmat[rb.bodies[HIP]], wk.Jr[PELVIS], wk.dr[PELVIS], wk.wr[PELVIS], J[11])
+    y[11] = _wrap(v11 - lh[cg.PSI])
+    drift[11] = d11 - kap * d_s
+    for j in range(rb.nv):
+        J[11, j] -= kap * Jth[j]
+    # the swing foot's heading against the tangent at its own closest point
+    v12, d12 = heading(R, Jr, al, om, J[12])
+    ks = ls[cg.CURV]
+    y[12] = _wrap(v12 - ls[cg.PSI])
+    d_ss = d5  # the swing sole's r_m drift
+    drift[12] = d12 - ks * d_ss
+    for j in range(rb.nv):
+        J[12, j] -= ks * (J[5, j] + Jth[j])
+    # minus the pattern: r_c - sigma(theta), h_c - phi(theta), by the chain rule through theta
+    for i in range(8):
+        r_ = 1 + i
+        y[r_] -= ph[i]
+        _set(J[r_], 1.0, J[r_], -dph[i], Jth)
+        drift[r_] -= dph[i] * d_s + ddph[i] * thd * thd
+    _matvec(J, dat.qvel, wk.ydot)
+    wk.ydot[0] -= s_d[1]
