@@ -4,8 +4,9 @@ of eq. (11) with PD output feedback (eq. 12-13).
     y = [x_h - s_d(t), y_h - sigma(theta), h_c(q) - phi(theta), n_x,sw, n_y,sw]
     v = -Kp y - Kd ẏ,   u such that ÿ = v  with the stance foot in full static contact
 
-Computed by the compiled kernel (contourwalk.control.kernel) or by the reference classes (contourwalk.control.outputs,
-contourwalk.control.dynamics.StanceSolver); with a contact QP (contourwalk.control.contact_qp) v is the feasible
+Computed by the compiled kernel (contourwalk.control.kernel: the loop runs it inside its compiled
+step); a subclass's own ``command`` or ``compute``, and the contact QP, run from Python at the loop's
+callback point, through the same compiled functions; with a contact QP (contourwalk.control.contact_qp) v is the feasible
 command closest to the PD law's.  The two swing-foot tilt outputs are
 MuJoCo's addition (the paper's swing foot is massless and unactuated): they keep the swing
 foot level so that it lands flat.
@@ -19,12 +20,12 @@ from contourwalk.config.names import OUTPUT_NAMES
 from contourwalk.config.scenario_schema import ControllerSection
 from contourwalk.config.validation import validate
 from contourwalk.control import kernel
-from contourwalk.control.dynamics import StanceSolver
+from contourwalk.control.dynamics import solve_entry
 from contourwalk.control.gait import Gait, GaitFamily
-from contourwalk.control.outputs import OutputFunction
+from contourwalk.control.outputs import N_OUTPUTS, Work, pattern, work
 from contourwalk.control.trajectory import Trajectory
 from contourwalk.model.biped import SIDES, Biped
-from contourwalk.model.kinematics import Kinematics
+from contourwalk.model.kinematics import bind, robot
 
 from .base import Controller, Diagnostics
 
@@ -39,16 +40,16 @@ def check_gains(kp: np.ndarray, kd: np.ndarray, source: str | None = None) -> No
 
 
 class WorkDiagnostics(Diagnostics):
-    """The diagnostics of the compiled controller: views of its kernel.Work."""
+    """The diagnostics of the compiled controller: views of its Work."""
 
-    def __init__(self, wk: kernel.Work):
+    def __init__(self, wk: Work):
         self._wk = wk
         self.y, self.ydot, self.v, self.drift, self.J = wk.y, wk.ydot, wk.v, wk.drift, wk.A[6:]
         self.qacc, self.wrench = wk.qacc, wk.wrench
 
-    theta = property(lambda self: float(self._wk.out[0]))
-    theta_dot = property(lambda self: float(self._wk.out[1]))
-    condition = property(lambda self: float(self._wk.out[2]))
+    theta = property(lambda self: float(self._wk.step[0].theta))
+    theta_dot = property(lambda self: float(self._wk.step[0].theta_dot))
+    condition = property(lambda self: float(self._wk.step[0].condition))
 
 
 class ContouringController(Controller):
@@ -61,15 +62,13 @@ class ContouringController(Controller):
     s_d : the desired position along the contour, s_d(t) (m)
     kp, kd : scalars or 11 per-output gains (defaults: the paper's 841, 58)
     check_condition_every : evaluate cond([J_st; J_y]) every this many calls (0: never)
-    reference : compute with the reference classes (Kinematics, OutputFunction, StanceSolver)
-        instead of the compiled kernel (contourwalk.control.kernel); the two agree to ~1e-15
     """
 
     name = "contouring"
     output_names = OUTPUT_NAMES
 
     def __init__(self, biped: Biped, gait: Gait | GaitFamily, s_d: Trajectory, kp=KP_PAPER, kd=KD_PAPER,
-                 check_condition_every: int = 0, reference: bool = False, wrench_constraint=None):
+                 check_condition_every: int = 0, wrench_constraint=None):
         self.biped = biped
         self.family = gait if isinstance(gait, GaitFamily) else None
         if self.family is not None:  # the first step's blend: for the speed at the start
@@ -78,43 +77,35 @@ class ContouringController(Controller):
         # contourwalk.control.contact_qp.WrenchConstraint or None (the paper's unconstrained law)
         self.wrench_constraint = wrench_constraint
         # the PD law's v of the last call (v differs where the QP was active); the compiled QP's array
-        self.v_pd = wrench_constraint.compiled.v_pd if wrench_constraint is not None else np.zeros(11)
-        self.kp = np.broadcast_to(np.asarray(kp, dtype=float), (11,)).copy()
-        self.kd = np.broadcast_to(np.asarray(kd, dtype=float), (11,)).copy()
+        self.v_pd = wrench_constraint.compiled.v_pd if wrench_constraint is not None else np.zeros(N_OUTPUTS)
+        self.kp = np.broadcast_to(np.asarray(kp, dtype=float), (N_OUTPUTS,)).copy()
+        self.kd = np.broadcast_to(np.asarray(kd, dtype=float), (N_OUTPUTS,)).copy()
         check_gains(self.kp, self.kd)
-        self.kin = Kinematics(biped)
-        self.outputs = OutputFunction(biped, gait.phis())
-        self.solver = StanceSolver(biped)
-        self.robot = kernel.robot(biped)
-        self.work = kernel.work(biped.nv)
+        self.robot = robot(biped)
+        self.work = work(biped.nv, biped.model.nu)
         self.set_gait(gait)
-        self.terms = kernel.Command(*self.command_terms(), np.zeros(11))  # eq. (13)'s gains and reference
-        self._own_command = type(self).command is not ContouringController.command  # (a subclass's law)
-        self.reference = reference
-        self._diagnostics = {False: WorkDiagnostics(self.work), True: Diagnostics()}
+        self.terms = kernel.Command(*self.command_terms(), np.zeros(N_OUTPUTS))  # eq. (13)'s gains and reference
+        # a subclass's own law or computation runs in Python (the loop calls compute at its callback point)
+        self._own_command = type(self).command is not ContouringController.command
+        self._own_compute = type(self).compute is not ContouringController.compute
+        self.diagnostics = WorkDiagnostics(self.work)
         self.set_condition_check(check_condition_every)
-        self._calls = 0
         self._bound = (None, None)
         Controller.set_stance(self, "L", 0.0, 0.0, 0.0)
-        self.work.step[:2] = 0.0
-
-    @property
-    def diagnostics(self) -> Diagnostics:
-        return self._diagnostics[bool(self.reference)]
+        step = self.work.step[0]
+        step.stance, step.x_st = 0, 0.0
 
     @property
     def check_condition_every(self) -> int:
-        return int(self.work.step[3])
+        return int(self.work.step[0].condition_every)
 
     def set_condition_check(self, every: int) -> None:
-        self.work.step[3] = every
+        self.work.step[0].condition_every = every
 
     def set_gait(self, gait: Gait) -> None:
         """Track another walking pattern from now on (a gait family's blend for the coming step)."""
         self.gait = gait
-        sway = gait.sigmas() if gait.has_sway else None
-        self.outputs.set_pattern(gait.phis(), sway)
-        self.pattern = kernel.pattern(gait.phis(), sway)
+        self.pattern = pattern(gait.phis(), gait.sigmas() if gait.has_sway else None)
 
     def reset(self, data, stance: str, x_st: float, y_st: float, t: float) -> None:
         self._new_step(stance, x_st, y_st, t)  # (the first step keeps the initial gait)
@@ -128,7 +119,8 @@ class ContouringController(Controller):
 
     def _new_step(self, stance: str, x_st: float, y_st: float, t: float) -> None:
         Controller.set_stance(self, stance, x_st, y_st, t)
-        self.work.step[0], self.work.step[1] = SIDES.index(stance), x_st
+        step = self.work.step[0]
+        step.stance, step.x_st = SIDES.index(stance), x_st
 
     def touchdown_speed(self, t: float, distance: float) -> float:
         """ṡ_d (m/s) when s_d has advanced ``distance`` (m) from time t (s): the hip speed at the coming
@@ -148,7 +140,7 @@ class ContouringController(Controller):
 
     def command_terms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(Kp, Kd, y_ref) of v = -Kp (y - y_ref) - Kd ẏ: the paper's eq. (13), y_ref = 0."""
-        return self.kp.copy(), self.kd.copy(), np.zeros(11)
+        return self.kp.copy(), self.kd.copy(), np.zeros(N_OUTPUTS)
 
     def command(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:
         """v = -Kp (y - y_ref) - Kd ẏ: the commanded output accelerations."""
@@ -156,26 +148,27 @@ class ContouringController(Controller):
         return -c.kp * (y - c.y_ref) - c.kd * yd + c.v_residual
 
     def compiled(self) -> kernel.Compiled | None:
-        """The compiled parts (the contact QP's with them), unless the reference classes or a subclass's
-        own command() compute."""
-        if self.reference or self._own_command:
+        """The compiled parts (the contact QP's with them), unless something in Python computes: a
+        subclass's own ``command`` or ``compute``."""
+        if self._own_command or self._own_compute:
             return None
         wc = self.wrench_constraint
         return kernel.Compiled(self.robot, self.pattern, self.terms, self.work, self.s_d,
                                wc.compiled if wc is not None else None)
 
-    def compute(self, t: float, data) -> np.ndarray:
-        if self.reference:
-            return self._compute_reference(t, data)
+    def _data(self, data):
         if self._bound[0] is not data:
-            self._bound = (data, kernel.bind(self.biped.model, data))
-        dat, wk = self._bound[1], self.work
+            self._bound = (data, bind(self.biped.model, data))
+        return self._bound[1]
+
+    def compute(self, t: float, data) -> np.ndarray:
+        dat, wk = self._data(data), self.work
         if self._own_command:  # a subclass's command(), in Python, between the kernel's parts
-            kernel.linearize(dat, self.robot, self.pattern, np.array(self.s_d(t)), wk)
+            kernel.linearize_entry(dat, self.robot, self.pattern, np.array(self.s_d(t)), wk)
             wk.v[:] = self.command(t, wk.y, wk.ydot)
-            ok = kernel.solve_for(dat, self.robot, wk)
+            ok = kernel.solve_for_entry(dat, self.robot, wk)
         else:
-            ok = kernel.control(dat, self.robot, self.pattern, self.terms, np.array(self.s_d(t)), wk)
+            ok = kernel.control_entry(dat, self.robot, self.pattern, self.terms, np.array(self.s_d(t)), wk)
         if not ok:
             raise np.linalg.LinAlgError("singular decoupling matrix [J_st; J_y]")
         if self.wrench_constraint is not None:
@@ -183,39 +176,14 @@ class ContouringController(Controller):
             v_c = self.wrench_constraint.project(data, self.stance, wk.v, wk.wrench, wk.A, wk.A[:6])
             if v_c is not None:  # the contact cannot supply what v needs: the nearest v it can
                 wk.v[:] = v_c
-                if not kernel.stance_solve(dat, self.robot, wk):  # (A, and so its condition, is unchanged)
+                if not solve_entry(dat, self.robot, wk):  # (A, and so its condition, is unchanged)
                     raise np.linalg.LinAlgError("singular decoupling matrix [J_st; J_y]")
         return wk.u
 
     def solve(self, data, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q̈, u, λ) of eq. (12) for the command v at the last ``compute``'s state (``data`` as there)."""
-        if self._bound[0] is not data:
-            self._bound = (data, kernel.bind(self.biped.model, data))
         wk = self.work
         wk.v[:] = v
-        if not kernel.stance_solve(self._bound[1], self.robot, wk):
+        if not solve_entry(self._data(data), self.robot, wk):
             raise np.linalg.LinAlgError("singular decoupling matrix [J_st; J_y]")
         return wk.qacc.copy(), wk.u.copy(), wk.wrench.copy()
-
-    def _compute_reference(self, t: float, data) -> np.ndarray:
-        """The same computation with the reference classes (slow, one class per quantity)."""
-        self.outputs.bind(data)
-        kin = self.kin.update(data)
-        y, yd, J, drift = self.outputs.evaluate(kin, self.stance, self.x_st, t, self.s_d(t))
-        v = self.command(t, y, yd)
-        qacc, u, wrench = self.solver.solve(data, kin, self.stance, J, v - drift)  # eq. (12)
-        if self.wrench_constraint is not None:
-            self.v_pd[:] = v
-            v_c = self.wrench_constraint.project(data, self.stance, v, wrench, self.solver.A, self.solver.A[:6])
-            if v_c is not None:
-                v = v_c
-                qacc, u, wrench = self.solver.solve(data, kin, self.stance, J, v - drift)
-        dg = self.diagnostics
-        dg.y, dg.ydot, dg.v, dg.drift, dg.J = y, yd, v, drift, J
-        dg.qacc, dg.wrench = qacc, wrench
-        dg.theta, dg.theta_dot = self.outputs.theta, self.outputs.theta_dot
-        self._calls += 1
-        every = self.check_condition_every
-        if every and self._calls % every == 0:
-            dg.condition = self.solver.decoupling_condition()
-        return u

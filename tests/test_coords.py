@@ -14,7 +14,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from contourwalk.control.outputs import pattern_quantities
+from contourwalk.control.outputs import PATTERN_ROWS, RawRows
 from contourwalk.hybrid.reset import paper_reset_map
 from contourwalk.model import coords
 from contourwalk.model.biped import HINGES, other
@@ -114,10 +114,7 @@ def test_inverse_map_round_trip_on_a_grid(biped, stance):
     m = biped.model
     d = mujoco.MjData(m)
     kin = Kinematics(biped)
-    qs = pattern_quantities(biped, stance)
-    for q in qs:
-        if hasattr(q, "bind"):
-            q.bind(d)
+    rows = RawRows(biped)
     sg = 1.0 if stance == "L" else -1.0
     grid = itertools.product(np.linspace(-0.18, 0.18, 5),  # x̄_h
                              -sg * np.array([0.08, 0.15, 0.2]),  # ȳ_h
@@ -140,7 +137,7 @@ def test_inverse_map_round_trip_on_a_grid(biped, stance):
         coords.qpos_from_paper(biped, q, stance, data=d)
         mujoco.mj_forward(m, d)
         kin.update(d)
-        got = np.array([qq.evaluate(kin)[0] for qq in qs])
+        got = rows(kin, stance)[0][list(PATTERN_ROWS)]  # h_c(q) of eq. (8)
         hip = kin.points["hip"].p
         sole = kin.points[f"sole_{stance}"].p
         err = max(np.abs(got - h_c).max(), abs(hip[0] - sole[0] - xb), abs(hip[1] - sole[1] - yb))

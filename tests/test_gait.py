@@ -15,7 +15,7 @@ import pytest
 
 from contourwalk.app import cli
 from contourwalk.config.errors import ConfigError
-from contourwalk.config.names import OUTPUT_NAMES
+from contourwalk.config.names import OUTPUT_NAMES, TILT_ROWS
 from contourwalk.control.bezier import Bezier
 from contourwalk.control.gait import GAIT_DIR, MIRROR_ROW, Gait
 from contourwalk.control.manifold import ManifoldEvaluator
@@ -28,7 +28,6 @@ from contourwalk.gaitopt.settings import (
     BOUNDED_ROWS,
     EXACT_ROWS,
     SAGITTAL_ROWS,
-    TILT_ROWS,
     OptimizerConfig,
 )
 from contourwalk.model.biped import other

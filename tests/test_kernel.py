@@ -1,12 +1,14 @@
-"""The compiled kernel against its specification, the reference classes.
+"""The compiled kernel against an independent specification.
 
-* the controller (contourwalk.control.kernel) against Kinematics + OutputFunction + StanceSolver:
-  u, y, ẏ, v, J, drift, q̈, the predicted wrench, the phase and cond([J_st; J_y]) on seeded states,
-  for both stances, the contouring controller and the baseline;
-* its walking pattern and linear solve against Bezier and numpy;
-* a closed-loop run with the compiled controller against the same run with the reference one
-  (which runs in Python between the compiled loop's steps);
-* the C-API binding's checks, and the same kernel run as Python (NUMBA_DISABLE_JIT=1).
+* the controller (contourwalk.control.kernel) on seeded states, both stances, the contouring
+  controller and the baseline: its command against eq. (13) written out, its stance solve (q̈, u,
+  the predicted wrench, cond) against numpy.linalg with MuJoCo's own Jacobians (mj_jacSite,
+  mj_jacBody, mj_jacDot) and mass matrix; its outputs' Jacobians and drifts are held to finite
+  differences in test_outputs.py;
+* the walking pattern (eq. 9) against de Casteljau's algorithm and finite differences, inside and
+  beyond the step; the linear solve and the condition number against numpy.linalg;
+* the contact scan against the bindings' own contacts, the C-API binding's checks, and the same
+  kernel run as Python (NUMBA_DISABLE_JIT=1).
 """
 
 from __future__ import annotations
@@ -19,8 +21,10 @@ from contourwalk.controllers import make as make_controller
 from contourwalk.app.runner import build_simulation
 from contourwalk.app.scenario import default_scenario_path, scenario_from_dict
 from contourwalk.config.yamlio import load_yaml
+from contourwalk.control.bezier import Bezier
 from contourwalk.control.gait import GAIT_DIR, Gait
 from contourwalk.control.trajectory import PaperTrajectory
+from contourwalk.model.linalg import condition_number, solve
 
 RTOL = 1e-9
 
@@ -34,70 +38,99 @@ def gait(request):
     return g
 
 
-def close(a, b, what):
+def close(a, b, what, rtol=RTOL):
     a, b = np.asarray(a, float), np.asarray(b, float)
     err = np.max(np.abs(a - b)) / max(1.0, np.max(np.abs(b)))
-    assert err <= RTOL, f"{what}: relative difference {err:.2e}"
+    assert err <= rtol, f"{what}: relative difference {err:.2e}"
+
+
+def stance_jacobian(biped, d, stance):
+    """The stance foot's 6 x nv Jacobian at its sole [translation; rotation] and J̇ q̇, from the bindings."""
+    m, site, body = biped.model, biped.sole[stance], biped.foot[stance]
+    Jp, Jr, Jpd, Jrd = (np.zeros((3, m.nv)) for _ in range(4))
+    mujoco.mj_jacSite(m, d, Jp, None, site)
+    mujoco.mj_jacBody(m, d, None, Jr, body)
+    mujoco.mj_jacDot(m, d, Jpd, Jrd, d.site_xpos[site], body)
+    return np.vstack([Jp, Jr]), np.r_[Jpd @ d.qvel, Jrd @ d.qvel]
 
 
 @pytest.mark.parametrize("kind", ["contouring", "baseline"])
-def test_fast_controller_equals_reference_on_seeded_states(biped, gait, kind, random_states):
+def test_controller_against_eq_12_13_with_numpy(biped, gait, kind, random_states):
+    """v = -Kp (y - y_ref) - Kd ẏ; [J_st; J_y] q̈ = [-J̇_st q̇; v - drift]; M q̈ + bias = [0; u] + J_stᵀ λ."""
     s_d = PaperTrajectory()
-    fast = make_controller(kind, biped, gait, s_d, check_condition_every=1)
-    ref = make_controller(kind, biped, gait, s_d, check_condition_every=1, reference=True)
-    d = mujoco.MjData(biped.model)
+    ctrl = make_controller(kind, biped, gait, s_d, check_condition_every=1)
+    m = biped.model
+    d = mujoco.MjData(m)
+    M = np.zeros((m.nv, m.nv))
     rng = np.random.default_rng(7)
-    bitwise = 0  # states where the two give bit-identical u
     for k, (stance, qpos, qvel) in enumerate(random_states(12, seed=11)):
         d.qpos[:], d.qvel[:] = qpos, qvel
-        mujoco.mj_forward(biped.model, d)
+        mujoco.mj_forward(m, d)
         # theta = x_h - x_st over and beyond the step (-0.091 .. 0.159 m): phi continued past its ends
         x_st = float(d.site_xpos[biped.site_hip][0]) - rng.uniform(-0.15, 0.25)
         y_st = float(d.site_xpos[biped.sole[stance]][1])
         t = rng.uniform(0.0, 10.0)
-        for c in (fast, ref):
-            c.set_stance(stance, x_st, y_st, t)
-        u_ref = ref.compute(t, d).copy()
-        dr = ref.diagnostics
-        r = {n: np.copy(getattr(dr, n)) for n in ("y", "ydot", "v", "J", "drift", "qacc", "wrench")}
-        u_fast = fast.compute(t, d)
-        df = fast.diagnostics
-        close(u_fast, u_ref, f"state {k}: u")
-        bitwise += np.array_equal(u_fast, u_ref)
-        for n, val in r.items():
-            close(getattr(df, n), val, f"state {k}: {n}")
-        assert df.theta == pytest.approx(dr.theta, abs=1e-12)
-        assert df.theta_dot == pytest.approx(dr.theta_dot, abs=1e-12)
-        assert df.condition == pytest.approx(dr.condition, rel=1e-9)
-    assert bitwise < 12  # two computations, not one path twice: equal to RTOL, not bit for bit
+        ctrl.set_stance(stance, x_st, y_st, t)
+        u = ctrl.compute(t, d).copy()
+        dg = ctrl.diagnostics
+        c = ctrl.terms
+        v = -c.kp * (dg.y - c.y_ref) - c.kd * dg.ydot  # eq. (13)
+        close(dg.v, v, f"state {k}: v")
+        Jst, dst = stance_jacobian(biped, d, stance)
+        A = np.vstack([Jst, dg.J])
+        qacc = np.linalg.solve(A, np.r_[-dst, v - dg.drift])  # eq. (12)
+        mujoco.mj_fullM(m, d, M)
+        tau = M @ qacc + d.qfrc_bias
+        lam = np.linalg.solve(Jst[:, :6].T, tau[:6])
+        close(dg.qacc, qacc, f"state {k}: qacc")
+        close(dg.wrench, lam, f"state {k}: wrench")
+        close(u, tau[6:] - Jst[:, 6:].T @ lam, f"state {k}: u")
+        assert dg.condition == pytest.approx(np.linalg.cond(A), rel=1e-9)
+        assert dg.theta == pytest.approx(d.site_xpos[biped.site_hip][0] - x_st, abs=1e-15)
+        assert dg.theta_dot == pytest.approx(d.qvel[0], abs=1e-15)
 
 
-def test_bezier_equals_the_reference_inside_and_beyond_the_step(gait):
-    from contourwalk.control import kernel
-
-    pat = kernel.pattern(gait.phis(), gait.sigmas() if gait.has_sway else None)
-    val, d1, d2 = np.zeros(8), np.zeros(8), np.zeros(8)
-    for k, stance in enumerate("LR"):
-        bz, sg = gait.phi(stance), gait.sigma(stance)
-        for theta in np.linspace(bz.theta0 - 0.05, bz.theta_end + 0.05, 11):
-            kernel.bezier(pat.a[k], pat.theta0, pat.theta_end, theta, val, d1, d2, pat.basis)
-            for got, want, sway in zip((val, d1, d2), bz.extended(theta), sg.extended(theta)):
-                close(got[1:], want, f"phi at theta {theta:.3f}")
-                close(got[:1], sway, f"sigma at theta {theta:.3f}")
-        assert gait.has_sway == bool(np.any(pat.a[k, 0]))
+def de_casteljau(a: np.ndarray, s: float) -> np.ndarray:
+    """The Bezier curve with control points a (n, M+1) at s by repeated linear interpolation."""
+    b = np.array(a, dtype=float)
+    while b.shape[1] > 1:
+        b = (1.0 - s) * b[:, :-1] + s * b[:, 1:]
+    return b[:, 0]
 
 
-def test_linear_solve_equals_numpy():
-    from contourwalk.control import kernel
+def test_bezier_against_de_casteljau_inside_and_beyond_the_step(gait):
+    """phi, phi', phi'' (eq. 9) against de Casteljau's algorithm and its finite differences; beyond
+    [theta0, theta*] the pattern continues along its end tangent (phi'' = 0)."""
+    bz = gait.phi("R")
+    curve = lambda th: de_casteljau(bz.a, (th - bz.theta0) / bz.span)
+    h1, h2 = 1e-5, 1e-4  # (central differences: truncation ~h², rounding ~1e-16 / h^order)
+    for theta in np.linspace(bz.theta0 + 0.01, bz.theta_end - 0.01, 9):
+        val, d1, d2 = bz.all(theta)
+        close(val, curve(theta), "phi", 1e-13)
+        close(d1, (curve(theta + h1) - curve(theta - h1)) / (2 * h1), "phi'", 1e-8)
+        close(d2, (curve(theta + h2) - 2 * curve(theta) + curve(theta - h2)) / h2**2, "phi''", 1e-6)
+        for got, want in zip(bz.extended(theta), (val, d1, d2)):
+            assert np.array_equal(got, want)
+    for edge, past in ((bz.theta0, -0.05), (bz.theta_end, 0.05)):
+        val, d1, d2 = bz.extended(edge + past)
+        e_val, e_d1, _ = bz.all(edge)
+        close(val, e_val + e_d1 * past, "phi beyond the step", 1e-13)
+        close(d1, e_d1, "phi' beyond the step", 1e-13)
+        assert not np.any(d2)
+    sway = Bezier(gait.sway[None, :], gait.theta0, gait.theta_end)
+    close(sway(0.01), de_casteljau(sway.a, (0.01 - gait.theta0) / sway.span), "sigma", 1e-13)
 
+
+def test_linear_solve_and_condition_number_equal_numpy():
     rng = np.random.default_rng(4)
     for n in (6, 17):
         A, b = rng.normal(size=(n, n)), rng.normal(size=n)
         x, LU, piv = np.zeros(n), np.zeros((n, n)), np.zeros(n, dtype=np.int64)
-        assert kernel.solve(A, b, x, LU, piv)
+        assert solve(A, b, x, LU, piv)
         assert np.allclose(x, np.linalg.solve(A, b), rtol=1e-12, atol=1e-12)
+        assert condition_number(A, LU) == pytest.approx(np.linalg.cond(A), rel=1e-10)
     A[3] = 0.0
-    assert not kernel.solve(A, b, x, LU, piv)
+    assert not solve(A, b, x, LU, piv)
 
 
 def paper_data(**changes):
@@ -107,37 +140,15 @@ def paper_data(**changes):
     return data
 
 
-def test_closed_loop_fast_equals_reference():
-    """The same run with the fast and the reference controller: the same log (to rounding)."""
-    logs = []
-    for reference in (False, True):
-        sim = build_simulation(scenario_from_dict(paper_data(duration=0.8), "c.yaml"))
-        sim.ctrl.reference = reference
-        sim.run()
-        assert sim.stop_reason == "completed"
-        logs.append(sim.log.arrays())
-    fast, ref = logs
-    assert fast.keys() == ref.keys()
-    for name in ("qpos", "qvel", "u", "y", "ydot", "v", "theta", "z_sw", "swing_force"):
-        assert np.allclose(fast[name], ref[name], rtol=1e-7, atol=1e-9), name
-    # the stance foot's total wrench as tightly; its split between the contacts and the weld is
-    # MuJoCo's solver's, to its tolerance: 1e-9 of the wrench's scale (2 kN)
-    total = {k: log["wrench"] + log["weld_wrench"] for k, log in (("fast", fast), ("ref", ref))}
-    assert np.allclose(total["fast"], total["ref"], rtol=1e-7, atol=1e-9)
-    scale = np.max(np.abs(ref["wrench"]))
-    assert np.allclose(fast["wrench"], ref["wrench"], rtol=1e-7, atol=1e-9 * scale)
-    assert np.array_equal(fast["stance"], ref["stance"])
-
-
 def test_contacts_read_through_the_c_api_equal_the_bindings():
     """The compiled loop's contact scan (d->ncon, d->contact at the offsets found at import) gives
     the bindings' own contacts and mj_contactForce sums, step by step through touchdowns."""
-    from contourwalk.control import kernel
     from contourwalk.hybrid import flow
+    from contourwalk.model.kinematics import bind, robot
 
     sim = build_simulation(scenario_from_dict(paper_data(duration=2.0), "c.yaml"))
     m, d, b = sim.m, sim.d, sim.plant
-    dat, rb, f = kernel.bind(m, d), kernel.robot(b), np.zeros(6)
+    dat, rb, f = bind(m, d), robot(b), np.zeros(6)
     checked = 0
 
     def probe(sim, i):

@@ -16,17 +16,9 @@ import numpy as np
 import pytest
 
 from contourwalk.control.bezier import Bezier
-from contourwalk.control.outputs import (
-    FootTilt,
-    HipRollAngle,
-    JointAngle,
-    OutputFunction,
-    PointCoordinate,
-    TrunkPitchAngle,
-    pattern_quantities,
-)
+from contourwalk.control.outputs import OUTPUT_NAMES, OutputFunction, RawRows
 from contourwalk.model import coords
-from contourwalk.model.biped import HINGES, Biped
+from contourwalk.model.biped import Biped
 from contourwalk.model.kinematics import Kinematics
 
 TOL = 1e-6
@@ -69,20 +61,25 @@ class Evaluator:
         return q
 
 
-def all_quantities(biped: Biped):
-    qs = []
-    points = ("hip", "hip_L", "hip_R", "trunk_top", "sole_L", "sole_R")
-    for p in points:
+def quantities(ev: Evaluator, rows: dict[str, RawRows]):
+    """Every quantity the outputs are made of, with their Jacobians and drifts, at the state last
+    evaluated: the six points' coordinates (Kinematics), then the raw rows of both stances
+    (x_h, y_h, h_c(q) of eq. 8, the swing foot's tilt: the compiled outputs with a zero pattern)."""
+    kin = ev.kin
+    vals, J, drift, names = [], [], [], []
+    for name, pt in kin.points.items():
         for ax in range(3):
-            qs.append(PointCoordinate(p, ax))
-    for ax in range(3):
-        qs.append(PointCoordinate("sole_R", ax, minus="hip"))
-        qs.append(PointCoordinate("sole_L", ax, minus="hip"))
-    qs += [JointAngle(biped, n) for n in HINGES]
-    qs += [HipRollAngle("L"), HipRollAngle("R"), TrunkPitchAngle()]
-    qs += [FootTilt(s, ax) for s in ("L", "R") for ax in (0, 1)]
-    qs += pattern_quantities(biped, "L") + pattern_quantities(biped, "R")
-    return qs
+            vals.append(pt.p[ax])
+            J.append(pt.J[ax].copy())
+            drift.append(pt.drift[ax])
+            names.append(f"{name}[{ax}]")
+    for stance in ("L", "R"):
+        v, Jr, dr = rows[stance](kin, stance)
+        vals += list(v)
+        J += list(Jr.copy())
+        drift += list(dr)
+        names += [f"{n} ({stance} stance)" for n in ("x_h", "y_h", *OUTPUT_NAMES[2:])]
+    return np.array(vals), np.array(J), np.array(drift), names
 
 
 def rel(a, b, floor=0.0):
@@ -90,23 +87,18 @@ def rel(a, b, floor=0.0):
 
 
 def test_quantities_jacobian_and_drift_against_finite_differences(biped, random_states):
-    qs = all_quantities(biped)
     ev = Evaluator(biped)
-    for q in qs:
-        if isinstance(q, JointAngle):
-            q.bind(ev.d)
+    rows = {s: RawRows(biped) for s in ("L", "R")}
     nv = biped.nv
 
     def values(qpos, qvel):
-        kin = ev.at(qpos, qvel)
-        return np.array([q.evaluate(kin)[0] for q in qs])
+        ev.at(qpos, qvel)
+        return quantities(ev, rows)[0]
 
     worst = {"J": 0.0, "rate": 0.0, "drift": 0.0}
     for stance, qpos, qvel in random_states(8, seed=1):
-        kin = ev.at(qpos, qvel)
-        res = [q.evaluate(kin) for q in qs]
-        J = np.array([r[1] for r in res])
-        drift = np.array([r[2] for r in res])
+        ev.at(qpos, qvel)
+        _, J, drift, names = quantities(ev, rows)
         # Jacobian, column by column
         Jfd = np.zeros_like(J)
         for i in range(nv):
@@ -119,16 +111,16 @@ def test_quantities_jacobian_and_drift_against_finite_differences(biped, random_
         fj = {k: values(ev.shifted(qpos, qvel, k * EPS_J), qvel) for k in (-1, 1)}
         rate_fd = (fj[1] - fj[-1]) / (2 * EPS_J)
         drift_fd = (-f[2] + 16 * f[1] - 30 * f[0] + 16 * f[-1] - f[-2]) / (12 * EPS_D**2)
-        for r, q in enumerate(qs):
+        for r, name in enumerate(names):
             eJ = rel(Jfd[r], J[r])
             eR = rel(rate_fd[r], J[r] @ qvel, FLOOR)
             eD = rel(drift_fd[r], drift[r], FLOOR)
             worst["J"], worst["rate"], worst["drift"] = (max(worst["J"], eJ), max(worst["rate"], eR),
                                                          max(worst["drift"], eD))
-            assert eJ <= TOL, f"{q.name}: Jacobian relative error {eJ:.2e}"
-            assert eR <= TOL, f"{q.name}: J q̇ against dh/dt, relative error {eR:.2e}"
-            assert eD <= TOL, f"{q.name}: drift {drift[r]:.6g} against FD {drift_fd[r]:.6g} ({eD:.2e})"
-    print(f"\n{len(qs)} quantities x 8 states: worst relative errors J {worst['J']:.1e}, "
+            assert eJ <= TOL, f"{name}: Jacobian relative error {eJ:.2e}"
+            assert eR <= TOL, f"{name}: J q̇ against dh/dt, relative error {eR:.2e}"
+            assert eD <= TOL, f"{name}: drift {drift[r]:.6g} against FD {drift_fd[r]:.6g} ({eD:.2e})"
+    print(f"\n{len(names)} quantities x 8 states: worst relative errors J {worst['J']:.1e}, "
           f"J q̇ {worst['rate']:.1e}, drift {worst['drift']:.1e}")
 
 

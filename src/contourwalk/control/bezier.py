@@ -1,25 +1,72 @@
 """Bezier polynomials of eq. (9): phi(theta) = sum_k a_k C(M,k) s^k (1-s)^(M-k), s = (theta-theta0)/(theta*-theta0).
 
-Evaluated as ``a @ basis(s)`` with Bernstein basis vectors, so that phi, dphi/dtheta and
-d2phi/dtheta2 are three matrix-vector products with precomputed coefficient matrices.
+One implementation, compiled: :func:`bernstein_into` (the basis), :func:`polynomial` (phi and its
+first two derivatives in theta) and :func:`bezier` (the same continued along the end tangent outside
+[theta0, theta*], what the controller tracks).  :class:`Bezier` is a named view of them for Python
+callers; the compiled outputs (contourwalk.control.outputs) call them directly.
 """
 
 from __future__ import annotations
 
-from math import comb
-
 import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def bernstein_into(n, s, out):
+    """out[k] = C(n, k) s^k (1 - s)^(n - k), k = 0 .. n (n >= 0)."""
+    for k in range(n + 1):
+        c = 1.0
+        for i in range(k):
+            c = c * (n - i) / (i + 1)
+        out[k] = c * s**k * (1.0 - s) ** (n - k)
+
+
+@njit(cache=True)
+def polynomial(a, theta0, theta_end, theta, val, d1, d2, basis):
+    """phi(theta), dphi/dtheta, d2phi/dtheta2 of the rows of a (n, M+1) (eq. 9) into val, d1, d2
+    (n,); basis: (3, M+1) scratch."""
+    M = a.shape[1] - 1
+    span = theta_end - theta0
+    s = (theta - theta0) / span
+    bernstein_into(M, s, basis[0])
+    if M >= 1:
+        bernstein_into(M - 1, s, basis[1])
+    if M >= 2:
+        bernstein_into(M - 2, s, basis[2])
+    for r in range(a.shape[0]):
+        # d/ds sum a_k B_k^M = M sum (a_{k+1} - a_k) B_k^{M-1}, and once more for the second derivative
+        v, dv, ddv = 0.0, 0.0, 0.0
+        for k in range(M + 1):
+            v += a[r, k] * basis[0, k]
+        for k in range(M):
+            dv += M * (a[r, k + 1] - a[r, k]) * basis[1, k]
+        for k in range(M - 1):
+            ddv += M * (M - 1) * (a[r, k + 2] - 2.0 * a[r, k + 1] + a[r, k]) * basis[2, k]
+        val[r], d1[r], d2[r] = v, dv / span, ddv / span**2
+
+
+@njit(cache=True)
+def bezier(a, theta0, theta_end, theta, val, d1, d2, basis):
+    """:func:`polynomial`, continued linearly (C¹) along the end tangent outside [theta0, theta*]
+    (the second derivative 0 there)."""
+    edge = min(max(theta, theta0), theta_end)
+    polynomial(a, theta0, theta_end, edge, val, d1, d2, basis)
+    if edge != theta:
+        for r in range(a.shape[0]):
+            val[r] += d1[r] * (theta - edge)
+            d2[r] = 0.0
 
 
 def bernstein(M: int, s: float) -> np.ndarray:
     """The M+1 Bernstein basis polynomials of order M at s."""
-    k = np.arange(M + 1)
-    binom = np.array([comb(M, int(i)) for i in k], dtype=float)
-    return binom * s**k * (1.0 - s) ** (M - k)
+    out = np.zeros(M + 1)
+    bernstein_into(M, float(s), out)
+    return out
 
 
 class Bezier:
-    """A vector Bezier polynomial in theta.
+    """A vector Bezier polynomial in theta (a view of :func:`polynomial` and :func:`bezier`).
 
     Parameters
     ----------
@@ -28,43 +75,37 @@ class Bezier:
     """
 
     def __init__(self, a: np.ndarray, theta0: float, theta_end: float):
-        self.a = np.atleast_2d(np.asarray(a, dtype=float))
+        self.a = np.ascontiguousarray(np.atleast_2d(np.asarray(a, dtype=float)))
         self.M = self.a.shape[1] - 1
         self.theta0 = float(theta0)
         self.theta_end = float(theta_end)
         self.span = self.theta_end - self.theta0
-        M = self.M
-        # derivative coefficients in s: d/ds sum a_k B_k^M = M sum (a_{k+1}-a_k) B_k^{M-1}
-        self.da = M * np.diff(self.a, axis=1) if M >= 1 else np.zeros((self.a.shape[0], 1))
-        self.dda = (M - 1) * np.diff(self.da, axis=1) if M >= 2 else np.zeros((self.a.shape[0], 1))
-        self._binom = [np.array([comb(n, i) for i in range(n + 1)], dtype=float) for n in range(M + 1)]
+        self._basis = np.zeros((3, self.M + 1))
 
     def s(self, theta: float) -> float:
         return (theta - self.theta0) / self.span
 
-    def _basis(self, n: int, s: float) -> np.ndarray:
-        k = np.arange(n + 1)
-        return self._binom[n] * s**k * (1.0 - s) ** (n - k)
+    def _evaluate(self, function, theta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        n = self.a.shape[0]
+        val, d1, d2 = np.zeros(n), np.zeros(n), np.zeros(n)
+        function(self.a, self.theta0, self.theta_end, float(theta), val, d1, d2, self._basis)
+        return val, d1, d2
 
     def __call__(self, theta: float) -> np.ndarray:
         """phi(theta), shape (n,)."""
-        return self.a @ self._basis(self.M, self.s(theta))
+        return self._evaluate(polynomial, theta)[0]
 
     def d(self, theta: float) -> np.ndarray:
         """dphi/dtheta, shape (n,), in units of phi per m."""
-        if self.M < 1:
-            return np.zeros(self.a.shape[0])
-        return (self.da @ self._basis(self.M - 1, self.s(theta))) / self.span
+        return self._evaluate(polynomial, theta)[1]
 
     def dd(self, theta: float) -> np.ndarray:
         """d2phi/dtheta2, shape (n,)."""
-        if self.M < 2:
-            return np.zeros(self.a.shape[0])
-        return (self.dda @ self._basis(self.M - 2, self.s(theta))) / self.span**2
+        return self._evaluate(polynomial, theta)[2]
 
     def all(self, theta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(phi, dphi/dtheta, d2phi/dtheta2) at theta."""
-        return self(theta), self.d(theta), self.dd(theta)
+        return self._evaluate(polynomial, theta)
 
     def extended(self, theta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(phi, dphi/dtheta, d2phi/dtheta2) with phi continued linearly (C¹) outside
@@ -75,9 +116,4 @@ class Bezier:
         (e.g. under a model mismatch that holds it a millimetre high) would be lifted away from
         the ground; continued along its end tangent it keeps descending and lands.
         """
-        if self.theta0 <= theta <= self.theta_end:
-            return self.all(theta)
-        edge = self.theta_end if theta > self.theta_end else self.theta0
-        p, dp = self(edge), self.d(edge)
-        return p + dp * (theta - edge), dp, np.zeros_like(dp)
-
+        return self._evaluate(bezier, theta)

@@ -1,222 +1,286 @@
-"""The paper's output functions (Sec. III), each with its value, Jacobian and drift.
+"""The outputs of eq. (11) with the sway and the swing foot's tilt: value, Jacobian, drift, rate.
 
-Every quantity here is a scalar function h(q) of the configuration; ``evaluate(kin)`` returns
-``(h, dh/dq, d)`` where ``d = dh/dq' q̈ ... `` is the *drift*: the part of ḧ that does not
-depend on q̈, so that ḧ = (dh/dq) q̈ + d.  Jacobians are rows over MuJoCo's nv = 17 velocity
-coordinates (see :mod:`contourwalk.model.biped`).
+    y = [x_h - s_d(t), y_h - sigma(theta), h_c(q) - phi(theta), n_x,sw, n_y,sw]      (:class:`Output`)
 
-h_c(q) of eq. (8): [q9, theta_r,h, theta_p,h, x_h2sw, y_h2sw, z_sw, z_h] is
-:func:`pattern_quantities`; the phase theta = x̄_h; the full output y = h(t, q) of eq. (11) plus
-the swing-foot level outputs (MuJoCo's feet have mass, see README) is :class:`OutputFunction`.
+h_c(q) of eq. (8) is [q9, theta_r,h, theta_p,h, x_h2sw, y_h2sw, z_sw, z_h]; theta = x̄_h = x_h - x_st
+is the phase (m), sigma(theta) the gait's lateral sway (0: the paper's contour error y_h), phi(theta)
+the walking pattern (eq. 9); the two tilt rows are MuJoCo's addition (the paper's swing foot is
+massless).  Every row is a function of the points and frames of contourwalk.model.kinematics; its
+drift is the part of ÿ that does not depend on q̈ (ÿ = J q̈ + drift, the terms of eq. 12).
+
+:func:`outputs` is the one implementation (compiled; the loop runs it).  :class:`OutputFunction` is
+a named view of it for Python callers, and :func:`raw_rows` the same rows with a zero pattern and
+s_d = 0 (x_h, y_h, h_c(q), the tilt: what the gait optimizer constrains).
 """
 
 from __future__ import annotations
 
+from math import asin, atan2, sqrt
+from typing import NamedTuple
+
 import numpy as np
+from numba import njit
 
-from contourwalk.control.bezier import Bezier
-from contourwalk.model.biped import PAPER, Biped, other
-from contourwalk.model.kinematics import Kinematics
-
-
-class Quantity:
-    """A scalar function of q: value, Jacobian row (nv,), drift (so that ḧ = J q̈ + drift)."""
-
-    name = "quantity"
-
-    def evaluate(self, kin: Kinematics) -> tuple[float, np.ndarray, float]:
-        raise NotImplementedError
-
-
-class PointCoordinate(Quantity):
-    """Coordinate ``axis`` (0 = x, 1 = y, 2 = z) of a point, optionally minus another point's."""
-
-    def __init__(self, point: str, axis: int, minus: str | None = None, name: str = ""):
-        self.point, self.axis, self.minus = point, axis, minus
-        self.name = name or f"{point}[{axis}]"
-
-    def evaluate(self, kin):
-        a = kin.points[self.point]
-        i = self.axis
-        if self.minus is None:
-            return float(a.p[i]), a.J[i], float(a.drift[i])
-        b = kin.points[self.minus]
-        return float(a.p[i] - b.p[i]), a.J[i] - b.J[i], float(a.drift[i] - b.drift[i])
+from contourwalk.config.names import (  # noqa: F401 (the rows' names, re-exported)
+    N_OUTPUTS,
+    OUTPUT_NAMES,
+    PATTERN_FIRST,
+    PATTERN_NAMES,
+    PATTERN_ROWS,
+    TILT_ROWS,
+    Output,
+)
+from contourwalk.control.bezier import Bezier, bezier
+from contourwalk.model.biped import SIDES, Biped
+from contourwalk.model.kinematics import HIP_SIDE, SOLE, Frame, Kinematics, Point, kinematics, points_and_frames
+from contourwalk.model.linalg import combine, matvec
 
 
-class JointAngle(Quantity):
-    """A hinge angle (rad): its qpos, a unit Jacobian row, zero drift."""
+class Pattern(NamedTuple):
+    """The walking pattern of one gait, per stance (0 = L, 1 = R): ``a`` (2, 8, M+1) Bezier
+    coefficients of [sigma, phi_1 .. phi_7] (eq. 9; sigma = 0 without a sway), theta_0, theta* (m)."""
 
-    def __init__(self, biped: Biped, joint: str):
-        self.name = joint
-        self.qadr = biped.qadr[joint]
-        self.row = np.zeros(biped.nv)
-        self.row[biped.dof[joint]] = 1.0
-        self._qpos = None
-
-    def bind(self, data) -> None:
-        self._qpos = data.qpos
-
-    def evaluate(self, kin):
-        return float(self._qpos[self.qadr]), self.row, 0.0
+    a: np.ndarray
+    theta0: float
+    theta_end: float
+    basis: np.ndarray  # (3, M+1) scratch
 
 
-class HipRollAngle(Quantity):
-    """theta_r,h: angle from the horizontal plane to the vector H_st -> H_sw (rad).
-
-    theta = asin(dz / w) with dz = z(H_sw) - z(H_st) and w the (constant) hip width.
-    """
-
-    name = "theta_rh"
-
-    def __init__(self, stance: str):
-        self.st, self.sw = f"hip_{stance}", f"hip_{other(stance)}"
-        self.w = PAPER["w"]
-
-    def evaluate(self, kin):
-        a, b = kin.points[self.sw], kin.points[self.st]
-        dz = a.p[2] - b.p[2]
-        Jz = a.J[2] - b.J[2]
-        dzdot = a.v[2] - b.v[2]
-        r = dz / self.w
-        c = np.sqrt(1.0 - r * r)
-        g = 1.0 / (self.w * c)  # d theta / d dz
-        h = r / (self.w**2 * c**3)  # d2 theta / d dz2
-        return float(np.arcsin(r)), g * Jz, float(g * (a.drift[2] - b.drift[2]) + h * dzdot**2)
+def pattern(phi: dict[str, Bezier], sway: dict[str, Bezier] | None = None) -> Pattern:
+    """From the gait's Bezier objects per stance (``Gait.phis()``, ``Gait.sigmas()`` or None)."""
+    bz = phi["L"]
+    a = np.zeros((2, 1 + len(PATTERN_ROWS), bz.M + 1))
+    for i, st in enumerate(SIDES):
+        a[i, 1:] = phi[st].a
+        if sway is not None:
+            a[i, 0] = sway[st].a[0]
+    return Pattern(a, bz.theta0, bz.theta_end, np.zeros((3, bz.M + 1)))
 
 
-class TrunkPitchAngle(Quantity):
-    """theta_p,h: angle from the Z_w axis to the trunk link H -> trunk top (rad), signed.
-
-    theta = atan2(dx, dz) of d = p(trunk top) - p(H): positive when the trunk leans forward.
-    """
-
-    name = "theta_ph"
-
-    def evaluate(self, kin):
-        a, b = kin.points["trunk_top"], kin.points["hip"]
-        dx, dz = a.p[0] - b.p[0], a.p[2] - b.p[2]
-        r2 = dx * dx + dz * dz
-        gx, gz = dz / r2, -dx / r2
-        hxx, hzz, hxz = -2 * dx * dz / r2**2, 2 * dx * dz / r2**2, (dx * dx - dz * dz) / r2**2
-        vx, vz = a.v[0] - b.v[0], a.v[2] - b.v[2]
-        J = gx * (a.J[0] - b.J[0]) + gz * (a.J[2] - b.J[2])
-        drift = (gx * (a.drift[0] - b.drift[0]) + gz * (a.drift[2] - b.drift[2])
-                 + hxx * vx * vx + 2 * hxz * vx * vz + hzz * vz * vz)
-        return float(np.arctan2(dx, dz)), J, float(drift)
+def zero_pattern() -> Pattern:
+    """phi = sigma = 0: the outputs are then the raw rows [x_h - s_d, y_h, h_c(q), the tilt]."""
+    return Pattern(np.zeros((2, 1 + len(PATTERN_ROWS), 3)), -1.0, 1.0, np.zeros((3, 3)))
 
 
-class FootTilt(Quantity):
-    """Component ``axis`` (0 = x, 1 = y) of the foot's sole normal n = R e_z in the world (-).
-
-    n_x = n_y = 0 is a level foot.  ṅ = ω × n, n̈ = α × n + ω × (ω × n).
-    """
-
-    def __init__(self, side: str, axis: int):
-        self.frame, self.axis = f"foot_{side}", axis
-        self.name = f"n{'xy'[axis]}_{side}"
-
-    def evaluate(self, kin):
-        fr = kin.frames[self.frame]
-        n = fr.R[:, 2]
-        # rows of -[n]x Jr: (ω × n)_i
-        i = self.axis
-        j, k = (i + 1) % 3, (i + 2) % 3
-        J = fr.Jr[j] * n[k] - fr.Jr[k] * n[j]
-        w = fr.w
-        # ω × (ω × n) = ω (ω·n) - n (ω·ω), component i
-        wn = w[0] * n[0] + w[1] * n[1] + w[2] * n[2]
-        ww = w[0] * w[0] + w[1] * w[1] + w[2] * w[2]
-        drift = (fr.drift[j] * n[k] - fr.drift[k] * n[j]) + w[i] * wn - n[i] * ww
-        return float(n[i]), J, float(drift)
+STEP = np.dtype([("stance", np.int64),  # 0 = L, 1 = R
+                 ("x_st", np.float64),  # the stance foot's x at the step's start (m), eq. (11)
+                 ("theta", np.float64),  # the phase x_h - x_st at the last evaluation (m)
+                 ("theta_dot", np.float64),  # m/s
+                 ("phase_fraction", np.float64),  # (theta - theta_0) / step length (1 at theta*)
+                 ("condition", np.float64),  # cond([J_st; J_y]) when last checked
+                 ("calls", np.int64),  # stance solves so far
+                 ("condition_every", np.int64)])  # check the condition every this many solves (0: never)
 
 
-def pattern_quantities(biped: Biped, stance: str) -> list[Quantity]:
-    """h_c(q) of eq. (8) for the given stance leg, in the paper's order."""
-    sw = other(stance)
-    return [
-        JointAngle(biped, "trunk"),  # q9
-        HipRollAngle(stance),  # theta_r,h
-        TrunkPitchAngle(),  # theta_p,h
-        PointCoordinate(f"sole_{sw}", 0, minus="hip", name="x_h2sw"),
-        PointCoordinate(f"sole_{sw}", 1, minus="hip", name="y_h2sw"),
-        PointCoordinate(f"sole_{sw}", 2, name="z_sw"),
-        PointCoordinate("hip", 2, name="z_h"),
-    ]
+def step_record() -> np.recarray:
+    return np.zeros(1, STEP).view(np.recarray)
 
 
+class Work(NamedTuple):
+    """The controller's per-call inputs (``step``), results and scratch (one set per controller)."""
+
+    step: np.recarray  # one STEP record
+    kinematics: object  # contourwalk.model.kinematics.PointsAndFrames
+    y: np.ndarray  # (ny,)
+    ydot: np.ndarray
+    v: np.ndarray  # the command, eq. (13)
+    drift: np.ndarray
+    A: np.ndarray  # (6 + ny, nv): [J_st; J_y] (J_y: the output Jacobian)
+    b: np.ndarray  # (6 + ny,)
+    qacc: np.ndarray  # (nv,) predicted q̈
+    tau: np.ndarray  # (nv,) M q̈ + bias
+    u: np.ndarray  # (nu,) hinge torques (N·m)
+    wrench: np.ndarray  # (6,) [F; T about the stance sole point], world axes: the λ of eq. (12)
+    pattern: np.ndarray  # (3, 8) [sigma, phi] and their first and second derivatives at theta
+    LU: np.ndarray  # (6 + ny, nv) scratch
+    piv: np.ndarray
 
 
+def work(nv: int, nu: int | None = None, ny: int = N_OUTPUTS) -> Work:
+    z = np.zeros
+    nu = nv - 6 if nu is None else nu
+    return Work(step_record(), points_and_frames(nv), z(ny), z(ny), z(ny), z(ny), z((6 + ny, nv)), z(6 + ny), z(nv),
+                z(nv), z(nu), z(6), z((3, 1 + len(PATTERN_ROWS))), z((6 + ny, nv)), np.zeros(6 + ny, dtype=np.int64))
+
+
+@njit(cache=True, inline="always")
+def outputs(data, robot, pattern, s_d, work):
+    """y, J (into A's last rows), drift and ẏ of eq. (11), with the sway and the swing foot's tilt, at
+    the points and frames in work.kinematics, for the stance and x_st in work.step; the phase theta
+    and its rate into work.step.  s_d = (s_d, ṡ_d, s̈_d) (m, m/s, m/s²)."""
+    step = work.step[0]
+    st = step.stance
+    sw = 1 - st
+    kin = work.kinematics
+    HIP = Point.HIP
+    p, Jp, dp, vp = kin.position, kin.jacobian, kin.drift, kin.velocity
+    y, J, drift = work.y, work.A[6:], work.drift
+    Jx = Jp[HIP, 0]
+    theta, thd = p[HIP, 0] - step.x_st, vp[HIP, 0]  # the phase theta = x̄_h (m)
+    step.theta, step.theta_dot = theta, thd
+    step.phase_fraction = (theta - pattern.theta0) / (pattern.theta_end - pattern.theta0)
+    ph, dph, ddph = work.pattern[0], work.pattern[1], work.pattern[2]  # [sigma, phi_1 .. phi_7], derivatives
+    bezier(pattern.a[st], pattern.theta0, pattern.theta_end, theta, ph, dph, ddph, pattern.basis)
+    # x_h - s_d(t)
+    X = Output.X_H
+    y[X] = p[HIP, 0] - s_d[0]
+    combine(J[X], 1.0, Jx, 0.0, Jx)
+    drift[X] = dp[HIP, 0] - s_d[2]
+    # h(q) of the contour row and of h_c (eq. 8), each value, Jacobian row, drift:
+    # y_h
+    r = Output.Y_H
+    y[r], drift[r] = p[HIP, 1], dp[HIP, 1]
+    combine(J[r], 1.0, Jp[HIP, 1], 0.0, Jx)
+    # q9
+    r = Output.Q9
+    y[r], drift[r] = data.qpos[robot.trunk_qadr], 0.0
+    for j in range(robot.nv):
+        J[r, j] = 1.0 if j == robot.trunk_dof else 0.0
+    # theta_r,h = asin(dz / w), dz = z(H_sw) - z(H_st)
+    r = Output.THETA_RH
+    a, b = HIP_SIDE[sw], HIP_SIDE[st]
+    ratio = (p[a, 2] - p[b, 2]) / robot.w
+    c = sqrt(1.0 - ratio * ratio)
+    g, h = 1.0 / (robot.w * c), ratio / (robot.w**2 * c**3)  # d theta / d dz, d2 theta / d dz2
+    dzdot = vp[a, 2] - vp[b, 2]
+    y[r] = asin(ratio)
+    combine(J[r], g, Jp[a, 2], -g, Jp[b, 2])
+    drift[r] = g * (dp[a, 2] - dp[b, 2]) + h * dzdot * dzdot
+    # theta_p,h = atan2(dx, dz) of the trunk top relative to H
+    r, T = Output.THETA_PH, Point.TRUNK_TOP
+    dx, dz = p[T, 0] - p[HIP, 0], p[T, 2] - p[HIP, 2]
+    r2 = dx * dx + dz * dz
+    gx, gz = dz / r2, -dx / r2
+    hxx, hzz, hxz = -2 * dx * dz / r2**2, 2 * dx * dz / r2**2, (dx * dx - dz * dz) / r2**2
+    vx, vz = vp[T, 0] - vp[HIP, 0], vp[T, 2] - vp[HIP, 2]
+    y[r] = atan2(dx, dz)
+    for j in range(robot.nv):
+        J[r, j] = gx * (Jp[T, 0, j] - Jx[j]) + gz * (Jp[T, 2, j] - Jp[HIP, 2, j])
+    drift[r] = (gx * (dp[T, 0] - dp[HIP, 0]) + gz * (dp[T, 2] - dp[HIP, 2])
+                + hxx * vx * vx + 2 * hxz * vx * vz + hzz * vz * vz)
+    # the swing sole relative to H (x_h2sw, y_h2sw), its height z_sw, the hip height z_h
+    so = SOLE[sw]
+    for i in range(2):
+        r = Output.X_H2SW.value + i
+        y[r], drift[r] = p[so, i] - p[HIP, i], dp[so, i] - dp[HIP, i]
+        combine(J[r], 1.0, Jp[so, i], -1.0, Jp[HIP, i])
+    r = Output.Z_SW
+    y[r], drift[r] = p[so, 2], dp[so, 2]
+    combine(J[r], 1.0, Jp[so, 2], 0.0, Jx)
+    r = Output.Z_H
+    y[r], drift[r] = p[HIP, 2], dp[HIP, 2]
+    combine(J[r], 1.0, Jp[HIP, 2], 0.0, Jx)
+    # y_h - sigma(theta) and h_c(q) - phi(theta), by the chain rule through theta = x_h - x_st
+    for i in range(ph.shape[0]):
+        r = PATTERN_FIRST.value + i
+        y[r] -= ph[i]
+        combine(J[r], 1.0, J[r], -dph[i], Jx)
+        drift[r] -= dph[i] * dp[HIP, 0] + ddph[i] * thd * thd
+    # the swing foot level: its sole normal n = R e_z, ṅ = ω × n, n̈ = α × n + ω × (ω × n)
+    R = data.xmat[robot.feet[sw]]
+    n0, n1, n2 = R[2], R[5], R[8]
+    frame = Frame.FOOT_L.value + sw
+    Jr, al, om = kin.rotation_jacobian[frame], kin.rotation_drift[frame], kin.angular_velocity[frame]
+    wn = om[0] * n0 + om[1] * n1 + om[2] * n2
+    ww = om[0] * om[0] + om[1] * om[1] + om[2] * om[2]
+    r = Output.SWING_NX
+    y[r], drift[r] = n0, (al[1] * n2 - al[2] * n1) + om[0] * wn - n0 * ww
+    combine(J[r], n2, Jr[1], -n1, Jr[2])
+    r = Output.SWING_NY
+    y[r], drift[r] = n1, (al[2] * n0 - al[0] * n2) + om[1] * wn - n1 * ww
+    combine(J[r], n0, Jr[2], -n2, Jr[0])
+    matvec(J, data.qvel, work.ydot)
+    work.ydot[X] -= s_d[1]
+
+
+@njit(cache=True, inline="always")
+def linearize(data, robot, pattern, s_d, work):
+    """The points and frames, then the outputs of eq. (11), at the state in ``data`` (current
+    position and velocity stages)."""
+    kinematics(data, robot, work.kinematics)
+    outputs(data, robot, pattern, s_d, work)
+
+
+@njit(cache=True)
+def evaluate(data, robot, pattern, s_d, work):
+    """:func:`outputs` as an entry point for Python callers (the views below, the gait optimizer), at
+    the points and frames already in work.kinematics."""
+    outputs(data, robot, pattern, s_d, work)
+
+
+def _on(work: Work, kin: Kinematics) -> Work:
+    """``work`` reading the points and frames of ``kin``'s record."""
+    return work if work.kinematics is kin.record else work._replace(kinematics=kin.record)
+
+
+# ---------------------------------------------------------------------- the named views
 class OutputFunction:
-    """y = h(t, q) of eq. (11), plus the swing foot's two tilt outputs (11 outputs in all).
+    """y = h(t, q) of eq. (11), plus the swing foot's two tilt outputs (a view of :func:`outputs`).
 
     y   = [x_h - s_d(t), y_h - sigma(theta), h_c(q) - phi(theta), n_x,sw, n_y,sw]
-    sigma: the gait's lateral sway (m); sigma = 0 is the paper's contour error y_h.
     theta = x̄_h = x_h - x_st (phase, m), with (x_st, y_st) the stance foot position of the step.
-    ``evaluate`` returns (y, ẏ, J, drift) with ÿ = J q̈ + drift (the terms of eq. 12:
-    drift = d/dq(dh/dq q̇) q̇ + ∂²h/∂t²).
+    ``evaluate(kin, stance, x_st, t, s_d)`` returns (y, ẏ, J, drift) with ÿ = J q̈ + drift at the
+    state ``kin`` was last updated on (its MjData).
     """
 
-    n = 11
+    n = N_OUTPUTS
 
     def __init__(self, biped: Biped, gait_phi: dict[str, Bezier], sway: dict[str, Bezier] | None = None):
         """gait_phi: {'L': Bezier, 'R': Bezier}, the 7 walking-pattern rows for each stance;
         sway: the same for the hip's lateral sway sigma(theta) (one row), None for sigma = 0."""
         self.biped = biped
+        self.work = work(biped.nv, biped.model.nu)
+        self.y, self.ydot, self.drift, self.J = self.work.y, self.work.ydot, self.work.drift, self.work.A[6:]
         self.set_pattern(gait_phi, sway)
-        self._h_c = {s: pattern_quantities(biped, s) for s in ("L", "R")}
-        self._tilt = {s: [FootTilt(other(s), 0), FootTilt(other(s), 1)] for s in ("L", "R")}
-        self._xh = PointCoordinate("hip", 0, name="x_h")
-        self._yh = PointCoordinate("hip", 1, name="y_h")
-        nv = biped.nv
-        self.y = np.zeros(self.n)
-        self.ydot = np.zeros(self.n)
-        self.J = np.zeros((self.n, nv))
-        self.drift = np.zeros(self.n)
-        self.theta = 0.0
-        self.theta_dot = 0.0
 
     def set_pattern(self, gait_phi: dict[str, Bezier], sway: dict[str, Bezier] | None = None) -> None:
         """Track another walking pattern (a gait family's blend for the coming step)."""
-        self.phi = gait_phi
-        self.sway = sway
+        self.phi, self.sway = gait_phi, sway
+        self.pattern = pattern(gait_phi, sway)
+
+    @property
+    def theta(self) -> float:
+        return float(self.work.step[0].theta)
+
+    @property
+    def theta_dot(self) -> float:
+        return float(self.work.step[0].theta_dot)
 
     def bind(self, data) -> None:
-        for qs in self._h_c.values():
-            for q in qs:
-                if isinstance(q, JointAngle):
-                    q.bind(data)
+        """(Kept for callers of the former per-quantity classes: the state is the one ``kin`` holds.)"""
 
-    def evaluate(self, kin: Kinematics, stance: str, x_st: float, t: float,
-                 s_d: tuple[float, float, float]):
+    def evaluate(self, kin: Kinematics, stance: str, x_st: float, t: float, s_d: tuple[float, float, float]):
         """Outputs at time t (s) with s_d = (s_d(t), ṡ_d(t), s̈_d(t)) in m, m/s, m/s²."""
-        qd = kin.qvel
-        y, yd, J, dr = self.y, self.ydot, self.J, self.drift
-        xh, Jx, dx = self._xh.evaluate(kin)
-        yh, Jy, dy = self._yh.evaluate(kin)
-        y[0], J[0], dr[0] = xh - s_d[0], Jx, dx - s_d[2]
-        yd[0] = Jx @ qd - s_d[1]
-        # phase theta = x̄_h = x_h - x_st
-        theta = xh - x_st
-        thd = Jx @ qd
-        self.theta, self.theta_dot = theta, thd
-        if self.sway is None:
-            y[1], J[1], dr[1] = yh, Jy, dy
-        else:  # contour error about the sway: y_h - sigma(theta)
-            sg, dsg, ddsg = (float(x[0]) for x in self.sway[stance].extended(theta))
-            y[1], J[1], dr[1] = yh - sg, Jy - dsg * Jx, dy - dsg * dx - ddsg * thd * thd
-        yd[1] = J[1] @ qd
-        phi, dphi, ddphi = self.phi[stance].extended(theta)  # C¹ beyond the step's ends
-        for i, q in enumerate(self._h_c[stance]):
-            v, Jq, dq = q.evaluate(kin)
-            r = 2 + i
-            y[r] = v - phi[i]
-            J[r] = Jq - dphi[i] * Jx
-            yd[r] = J[r] @ qd
-            dr[r] = dq - dphi[i] * dx - ddphi[i] * thd * thd
-        for i, q in enumerate(self._tilt[stance]):
-            v, Jq, dq = q.evaluate(kin)
-            r = 9 + i
-            y[r], J[r], dr[r] = v, Jq, dq
-            yd[r] = Jq @ qd
-        return y, yd, J, dr
+        data = kin._bound[0]
+        if data is None:
+            raise ValueError("OutputFunction.evaluate needs a Kinematics updated on an MjData")
+        self.work = _on(self.work, kin)
+        step = self.work.step[0]
+        step.stance, step.x_st = SIDES.index(stance), x_st
+        evaluate(kin.bound(data), kin.robot, self.pattern, np.asarray(s_d, dtype=float), self.work)
+        return self.y, self.ydot, self.J, self.drift
+
+
+def raw_rows(kin: Kinematics, stance: str, out: Work | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The outputs with a zero pattern and s_d = 0 at the state ``kin`` was last updated on:
+    values [x_h, y_h, h_c(q), n_x,sw, n_y,sw] (11,), their Jacobian (11, nv) and drift (11,)."""
+    out = RawRows(kin.biped) if out is None else out
+    return out(kin, stance)
+
+
+class RawRows:
+    """:func:`raw_rows` with its own buffers (reused)."""
+
+    ZERO = zero_pattern()
+    S_D = np.zeros(3)
+
+    def __init__(self, biped: Biped):
+        self.work = work(biped.nv, biped.model.nu)
+
+    def __call__(self, kin: Kinematics, stance: str):
+        data = kin._bound[0]
+        self.work = _on(self.work, kin)
+        step = self.work.step[0]
+        step.stance, step.x_st = SIDES.index(stance), 0.0
+        evaluate(kin.bound(data), kin.robot, self.ZERO, self.S_D, self.work)
+        return self.work.y, self.work.A[6:], self.work.drift

@@ -21,7 +21,7 @@ import numpy as np
 from numba import njit
 
 from contourwalk.control import daqp_solver
-from contourwalk.control.kernel import solve as lu_solve
+from contourwalk.model.linalg import solve as lu_solve
 from contourwalk.model.mjapi import mj_mulM
 
 # stats: [calls, active calls, active (0/1), violation (N or N m), slack (N or N m), slack max, exit flag]

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from contourwalk.config.errors import ConfigError
-from contourwalk.config.names import OUTPUT_NAMES
+from contourwalk.config.names import OUTPUT_NAMES, TILT_ROWS
 from contourwalk.control.gait import Gait, GaitFamily, load_gait_or_family, resolve_gait_path
 from contourwalk.gaitopt.constraints import Evaluator, clearance_profile, speed_acceleration_corners
 from contourwalk.gaitopt.settings import (
@@ -18,9 +18,9 @@ from contourwalk.gaitopt.settings import (
     BOUNDED_ROWS,
     EXACT_ROWS,
     PAPER_ROWS,
+    PHI_SWING,
     SAGITTAL_ROWS,
     SMOOTH_ROWS,
-    TILT_ROWS,
     OptimizerConfig,
     member_config,
 )
@@ -49,8 +49,8 @@ def smoothness(gait: Gait, weights=(1.0, 1.0, 1.0, 1.0)) -> float:
     x, w = np.polynomial.legendre.leggauss(M)
     s = 0.5 * (x + 1.0)
     bz = gait.phi("L")
-    dd = np.array([bz.dda @ bz._basis(M - 2, si) for si in s])  # (n, 7): d²phi/ds²
-    return float(0.5 * np.sum(w[:, None] * dd[:, 3:7] ** 2 * np.asarray(weights)[None, :]))
+    dd = np.array([bz.dd(bz.theta0 + si * bz.span) * bz.span**2 for si in s])  # (n, 7): d²phi/ds²
+    return float(0.5 * np.sum(w[:, None] * dd[:, PHI_SWING] ** 2 * np.asarray(weights)[None, :]))
 
 
 def sway_smoothness(gait: Gait) -> float:
@@ -59,7 +59,7 @@ def sway_smoothness(gait: Gait) -> float:
     x, w = np.polynomial.legendre.leggauss(max(M, 1))
     s = 0.5 * (x + 1.0)
     bz = gait.sigma("L")
-    dd = np.array([float((bz.dda @ bz._basis(M - 2, si))[0]) for si in s])
+    dd = np.array([float(bz.dd(bz.theta0 + si * bz.span)[0]) * bz.span**2 for si in s])
     return float(0.5 * np.sum(w * dd**2))
 
 
@@ -77,8 +77,8 @@ def check(gait: Gait, cfg: OptimizerConfig, biped: Biped | None = None, fine: in
         add("model_hash", 0.0, f"== {b.hash()}", False, note=f"gait made for model {gait.model_hash}")
     imp = ev.impact(gait)
     for i, nm in enumerate(OUTPUT_NAMES):
-        unit = "rad" if nm in ("q9", "theta_rh", "theta_ph") else ("-" if i >= 9 else "m")
-        tag = " (tilt, MuJoCo's addition)" if i >= 9 else ""
+        unit = "rad" if nm in ("q9", "theta_rh", "theta_ph") else ("-" if i in TILT_ROWS else "m")
+        tag = " (tilt, MuJoCo's addition)" if i in TILT_ROWS else ""
         add(f"A1[{nm}]", abs(imp["A1"][i]), f"<= {tol:g}", abs(imp["A1"][i]) <= tol, unit, tag.strip())
     add("A1[theta+ - theta0]", abs(imp["theta_plus"] - gait.theta0), f"<= {tol:g}",
         abs(imp["theta_plus"] - gait.theta0) <= tol, "m")
@@ -87,7 +87,7 @@ def check(gait: Gait, cfg: OptimizerConfig, biped: Biped | None = None, fine: in
     sagittal = abs(gait.y_std + PAPER["w"] / 2) < 1e-12 and not gait.has_sway
     for i, nm in enumerate(OUTPUT_NAMES):
         v = abs(imp["A3"][i])
-        unit = "rad/m" if nm in ("q9", "theta_rh", "theta_ph") else ("1/m" if i >= 9 else "m/m")
+        unit = "rad/m" if nm in ("q9", "theta_rh", "theta_ph") else ("1/m" if i in TILT_ROWS else "m/m")
         if i in BOUNDED_ROWS or (i in SAGITTAL_ROWS and not sagittal):
             add(f"A3[{nm}]", v, f"<= {cfg.bounded_max:g}", v <= cfg.bounded_max, unit,
                 "bounded: not exactly reachable with v_z < 0 (docs/gait.md)")
@@ -96,7 +96,7 @@ def check(gait: Gait, cfg: OptimizerConfig, biped: Biped | None = None, fine: in
         else:
             add(f"A3[{nm}]", v, f"<= {tol:g}", v <= tol, unit, "per unit thetadot-")
     exact = EXACT_ROWS + ABSORBED_ROWS + (SAGITTAL_ROWS if sagittal else ())
-    p9 = float(np.max(np.abs(np.r_[imp["A1"][:9], imp["A3"][list(exact)], imp["A2"]])))
+    p9 = float(np.max(np.abs(np.r_[imp["A1"][list(PAPER_ROWS)], imp["A3"][list(exact)], imp["A2"]])))
     add("A1-A3 paper rows, exact (max)", p9, f"<= {tol:g}", p9 <= tol, "",
         "A1 all 9, A2, A3 all but " + ", ".join(OUTPUT_NAMES[i] for i in PAPER_ROWS if i not in exact))
     # eq. (16)

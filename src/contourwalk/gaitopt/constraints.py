@@ -6,9 +6,10 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from contourwalk.config.names import TILT_ROWS, Output
 from contourwalk.control.gait import Gait
 from contourwalk.gaitopt.evaluation import GaitModel
-from contourwalk.gaitopt.settings import BOUNDED_ROWS, FINE_GRID, SAGITTAL_ROWS, OptimizerConfig
+from contourwalk.gaitopt.settings import BOUNDED_ROWS, FINE_GRID, PAPER_ROWS, SAGITTAL_ROWS, OptimizerConfig
 from contourwalk.model import foot
 from contourwalk.model.biped import PAPER, Biped
 from contourwalk.model.impact import rigid_impact, sole_corners
@@ -127,19 +128,21 @@ class Evaluator:
             self._core_cache = {key: core}  # the finite-difference sweeps reuse the last one
         vals, rates = core["vals"], core["rates"]
         pR, dpR, _ = phiR.all(core["theta_plus"])
-        y_val = np.zeros(11)
-        y_val[0] = 0.0  # x_h - s_d: neither x_h nor s_d jumps at an impact
+        X, Y, PHI = Output.X_H, Output.Y_H, slice(Output.Q9, Output.Z_H + 1)
+        tilt = list(TILT_ROWS)
+        y_val = np.zeros(len(Output))
+        y_val[X] = 0.0  # x_h - s_d: neither x_h nor s_d jumps at an impact
         sR, dsR = float(gait.sigma("R")(core["theta_plus"])[0]), float(gait.sigma("R").d(core["theta_plus"])[0])
-        y_val[1] = vals[1] - sR  # y_h - sigma_R(theta+)
-        y_val[2:9] = vals[2:9] - pR
-        y_val[9:] = vals[9:]
+        y_val[Y] = vals[Y] - sR  # y_h - sigma_R(theta+)
+        y_val[PHI] = vals[PHI] - pR
+        y_val[tilt] = vals[tilt]
         thd_pre = 1.0
-        thd_post = rates[0]
-        ydot = np.zeros(11)
-        ydot[0] = thd_post - thd_pre  # ẋ_h⁺ - ṡ_d (ṡ_d = θ̇⁻)
-        ydot[1] = rates[1] - dsR * thd_post
-        ydot[2:9] = rates[2:9] - dpR * thd_post
-        ydot[9:] = rates[9:]
+        thd_post = rates[X]
+        ydot = np.zeros(len(Output))
+        ydot[X] = thd_post - thd_pre  # ẋ_h⁺ - ṡ_d (ṡ_d = θ̇⁻)
+        ydot[Y] = rates[Y] - dsR * thd_post
+        ydot[PHI] = rates[PHI] - dpR * thd_post
+        ydot[tilt] = rates[tilt]
         out = dict(core)
         out.update({"A1": y_val, "A3": ydot, "A2": thd_post / thd_pre - 1.0,
                     "dz_start": float(phiL.d(gait.theta0)[5])})
@@ -164,8 +167,8 @@ class Evaluator:
         # eq. (16): the left-stance quantities at q* against their targets
         valsL, _, _ = gm.rows["L"].jac(kin)
         target16 = np.r_[th_end, sg - y_st, p]
-        got16 = valsL[:9].copy()
-        got16[1] -= y_st  # ȳ_h = y_h - y_st
+        got16 = valsL[list(PAPER_ROWS)].copy()
+        got16[Output.Y_H] -= y_st  # ȳ_h = y_h - y_st
         eq16 = np.abs(got16 - target16)
         res = rigid_impact(b, d, "R", kin=kin)
         # swap: right stance with (x_st, y_st) = the landing sole's position

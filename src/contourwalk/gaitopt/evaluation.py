@@ -8,31 +8,38 @@ import mujoco
 import numpy as np
 import scipy.linalg as sla
 
-from contourwalk.control.outputs import FootTilt, JointAngle, PointCoordinate, pattern_quantities
+from contourwalk.control.dynamics import forces_entry, rows_entry
+from contourwalk.control.outputs import RawRows
+from contourwalk.gaitopt.settings import PHI_SWING, SWING_ROWS, X_ROW, Y_ROW
 from contourwalk.model.biped import HINGES, Biped, other
 from contourwalk.model.coords import inverse_map, qpos_from_paper
 from contourwalk.model.kinematics import Kinematics
 
 
 class _Rows:
-    """The 11 raw quantities of one stance leg: x_h, y_h, h_c (eq. 8), swing sole normal (n_x, n_y).
+    """The 11 raw quantities of one stance leg: x_h, y_h, h_c (eq. 8), swing sole normal (n_x, n_y):
+    the kernel's outputs with a zero pattern and s_d = 0 (contourwalk.control.outputs.RawRows).
 
-    ``jac(kin)`` returns values (11,), Jacobian (11, nv) and drift (11,) (ḧ = J q̈ + drift).
+    ``jac(kin)`` returns values (11,), Jacobian (11, nv) and drift (11,) (ḧ = J q̈ + drift); its
+    ``work`` then holds [J_st; J_rows] after ``stance_rows``.
     """
 
-    def __init__(self, biped: Biped, data: mujoco.MjData, stance: str):
-        self.q = ([PointCoordinate("hip", 0), PointCoordinate("hip", 1)] + pattern_quantities(biped, stance)
-                  + [FootTilt(other(stance), 0), FootTilt(other(stance), 1)])
-        for q in self.q:
-            if isinstance(q, JointAngle):
-                q.bind(data)
-        n = len(self.q)
-        self.v, self.J, self.d = np.zeros(n), np.zeros((n, biped.nv)), np.zeros(n)
+    def __init__(self, biped: Biped, stance: str):
+        self.stance = stance
+        self.raw = RawRows(biped)
+
+    @property
+    def work(self):
+        return self.raw.work
 
     def jac(self, kin: Kinematics):
-        for i, q in enumerate(self.q):
-            self.v[i], self.J[i], self.d[i] = q.evaluate(kin)
-        return self.v, self.J, self.d
+        return self.raw(kin, self.stance)
+
+    def matrix(self, kin: Kinematics):
+        """[J_st; J_rows] (17 x nv) and the rows' values."""
+        vals, _, _ = self.jac(kin)
+        rows_entry(self.work)
+        return self.work.A, vals
 
 
 class GaitModel:
@@ -44,7 +51,7 @@ class GaitModel:
         self.m = biped.model
         self.data = mujoco.MjData(self.m)
         self.kin = Kinematics(biped)
-        self.rows = {s: _Rows(biped, self.data, s) for s in ("L", "R")}
+        self.rows = {s: _Rows(biped, s) for s in ("L", "R")}
         self.M = np.zeros((biped.nv, biped.nv))
         self.weight = biped.total_mass * biped.params.gravity
         self._hinge_adr = np.array([biped.qadr[n] for n in HINGES])
@@ -69,10 +76,8 @@ class GaitModel:
         d = self.data
         d.qvel[:] = 0.0
         mujoco.mj_forward(self.m, d)
-        kin = self.kin.update(d)
-        Jst, _ = kin.foot_jacobian(stance)
-        v, J, _ = self.rows[stance].jac(kin)
-        return np.vstack([Jst, J]), v.copy()
+        A, vals = self.rows[stance].matrix(self.kin.update(d))
+        return A.copy(), vals.copy()
 
     def step_point(self, qpos: np.ndarray, dphi: np.ndarray, ddphi: np.ndarray, stance: str = "L",
                    dsig: float = 0.0, ddsig: float = 0.0) -> dict:
@@ -84,29 +89,29 @@ class GaitModel:
         A, vals = self._velocity_matrix(stance)
         mujoco.mj_fullM(self.m, d, self.M)
         g = d.qfrc_bias.copy()  # qvel = 0: gravity only
-        Jst = A[:6].copy()
+
         lu, piv = sla.lu_factor(A, check_finite=False)
-        rhs = np.zeros(17)
-        rhs[6] = 1.0  # ẋ_h = θ̇ = 1
-        rhs[7] = dsig  # ẏ_h = sigma' θ̇
-        rhs[11:15] = dphi[3:7]  # ḣ_c = phi' θ̇ (rows 3..6; rows 0..2 of phi are zero)
+        rhs = np.zeros(A.shape[0])
+        rhs[X_ROW] = 1.0  # ẋ_h = θ̇ = 1
+        rhs[Y_ROW] = dsig  # ẏ_h = sigma' θ̇
+        rhs[SWING_ROWS] = dphi[PHI_SWING]  # ḣ_c = phi' θ̇ (the absorbed rows; rows 0..2 of phi are zero)
         qp = sla.lu_solve((lu, piv), rhs, check_finite=False)
         d.qvel[:] = qp
         mujoco.mj_forward(self.m, d)
         kin = self.kin.update(d)
         _, dst = kin.foot_jacobian(stance)
         _, _, drift = self.rows[stance].jac(kin)
-        acc = np.zeros(17)
+        acc = np.zeros(A.shape[0])
         acc[:6] = -dst
         acc[6:] = -drift
-        acc[11:15] += ddphi[3:7]
-        acc[7] += ddsig
+        acc[SWING_ROWS] += ddphi[PHI_SWING]
+        acc[Y_ROW] += ddsig
         qpp_b = sla.lu_solve((lu, piv), acc, check_finite=False)
         c = d.qfrc_bias - g
         tau = np.stack([g, self.M @ qp, self.M @ qpp_b + c])  # (3, nv): gravity, θ̈, θ̇²
-        JbT = Jst[:, :6].T
-        lam = sla.solve(JbT, tau[:, :6].T, check_finite=False).T  # (3, 6)
-        u = tau[:, 6:] - lam @ Jst[:, 6:]
+        # λ and u of each term as in the stance solve of eq. (12) (its work holds J_st in A[:6])
+        lam, u = np.zeros((3, 6)), np.zeros((3, self.m.nu))
+        forces_entry(kin.bound(d), kin.robot, self.rows[stance].work, tau, lam, u)
         return {"qpos": qpos, "qdot": qp, "u": u, "wrench": lam, "A": A, "values": vals}
 
     # -------------------------------------------------------------- impact
@@ -119,10 +124,10 @@ class GaitModel:
         d.qpos[:] = qpos
         A, _ = self._velocity_matrix(stance)
         lu = sla.lu_factor(A, check_finite=False)
-        rhs = np.zeros((17, 6))
-        rhs[6, 0] = 1.0
-        rhs[11:15, 1:5] = np.eye(4)
-        rhs[7, 5] = 1.0  # ẏ_h = sigma' θ̇
+        rhs = np.zeros((A.shape[0], 6))
+        rhs[X_ROW, 0] = 1.0
+        rhs[SWING_ROWS, 1:5] = np.eye(4)
+        rhs[Y_ROW, 5] = 1.0  # ẏ_h = sigma' θ̇
         sol = sla.lu_solve(lu, rhs, check_finite=False)  # columns: v0, V
         mujoco.mj_fullM(self.m, d, self.M)
         kin = self.kin

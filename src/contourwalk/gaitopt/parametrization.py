@@ -35,7 +35,7 @@ import numpy as np
 
 from contourwalk.control.gait import MIRROR_ROW, Gait
 from contourwalk.gaitopt.evaluation import GaitModel
-from contourwalk.gaitopt.settings import OptimizerConfig
+from contourwalk.gaitopt.settings import ABSORBED_ROWS, PHI_ABSORBED, OptimizerConfig
 
 
 class Parametrization:
@@ -48,7 +48,7 @@ class Parametrization:
     (phi_5'(theta*) = -sigma'(theta*)) and A2 alone is solved with phi_4'(theta*).
     """
 
-    ROWS = (3, 4, 5, 6)
+    ROWS = PHI_ABSORBED  # rows of phi (3..6: x_h2sw, y_h2sw, z_sw, z_h)
 
     def __init__(self, cfg: OptimizerConfig, gm: GaitModel):
         self.cfg, self.gm = cfg, gm
@@ -124,7 +124,7 @@ class Parametrization:
             dxy = np.linalg.solve(R[:2, :2], rhs)
         dphi_end = np.r_[dxy, fixed]
         rates = r0 + R[:, :4] @ dphi_end + R[:, 4] * dsig_end  # new-stance raw rates per unit θ̇⁻; rates[0] = θ̇⁺
-        dphi0_R = rates[2 + np.array(self.ROWS)] / rates[0]  # phi_R'(theta_0), rows 3..6
+        dphi0_R = rates[list(ABSORBED_ROWS)] / rates[0]  # phi_R'(theta_0), rows 3..6
         dphi0_L = dphi0_R.copy()
         dphi0_L[MIRROR_ROW - 3] *= -1.0
         a[:, 0], a[:, M] = a0, aM

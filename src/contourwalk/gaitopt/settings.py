@@ -7,6 +7,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from contourwalk.config.names import Output
 from contourwalk.config.schema import OptimizerFile, validate
 from contourwalk.config.yamlio import load_yaml
 from contourwalk.control.gait import GAIT_DIR
@@ -15,13 +16,18 @@ from contourwalk.model.biped import Biped, ModelParams
 DEFAULT_CONFIG = GAIT_DIR / "optimize.yaml"
 DEFAULT_OUT = GAIT_DIR / "default.yaml"
 
-# rows of the 11 outputs (eq. 11 + swing tilt) as indices into OUTPUT_NAMES
-PAPER_ROWS = tuple(range(9))
-TILT_ROWS = (9, 10)
-ABSORBED_ROWS = (5, 6, 7, 8)  # x_h2sw, y_h2sw, z_sw, z_h: absorbed by a_1
-EXACT_ROWS = (0, 1)  # A2 (x_h - s_d rate) and the contour rate y_h: exact through phi_4', phi_5'(theta*)
-SAGITTAL_ROWS = (2, 4)  # q9, theta_ph: vanish with EXACT_ROWS when y_std = -w/2, else bounded
-BOUNDED_ROWS = (3,)  # theta_rh: the impact cannot zero it with v_z < 0 (docs/gait.md)
+# rows of the 11 outputs (eq. 11 + swing tilt, contourwalk.config.names.Output)
+PAPER_ROWS = tuple(range(Output.Z_H + 1))
+ABSORBED_ROWS = (Output.X_H2SW, Output.Y_H2SW, Output.Z_SW, Output.Z_H)  # absorbed by a_1
+EXACT_ROWS = (Output.X_H, Output.Y_H)  # A2 (x_h - s_d rate) and the contour rate y_h: exact through phi_4', phi_5'(theta*)
+SAGITTAL_ROWS = (Output.Q9, Output.THETA_PH)  # vanish with EXACT_ROWS when y_std = -w/2, else bounded
+BOUNDED_ROWS = (Output.THETA_RH,)  # the impact cannot zero it with v_z < 0 (docs/gait.md)
+# the rows of phi (eq. 9: q9, theta_rh, theta_ph, x_h2sw, y_h2sw, z_sw, z_h) of the absorbed outputs
+PHI_ABSORBED = tuple(r - Output.Q9 for r in ABSORBED_ROWS)
+# rows of [J_st; J_rows] q̇ = rhs (the stance foot's 6 rows first)
+X_ROW, Y_ROW = 6 + Output.X_H, 6 + Output.Y_H
+SWING_ROWS = slice(6 + ABSORBED_ROWS[0], 6 + ABSORBED_ROWS[-1] + 1)
+PHI_SWING = slice(PHI_ABSORBED[0], PHI_ABSORBED[-1] + 1)
 SMOOTH_ROWS = ("x_h2sw", "y_h2sw", "z_sw", "z_h")  # (+ the sway sigma, weight ``sway_smoothness``)
 FINE_GRID = 81  # phase samples for the cheap kinematic constraints (clearance, leg extension)
 

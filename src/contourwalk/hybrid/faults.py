@@ -14,9 +14,10 @@ import numpy as np
 from numba import njit
 
 from contourwalk.config.errors import SimulationFault
-from contourwalk.control import kernel
-from contourwalk.control.kernel import HIP_LOW, LINK_DOWN, NOT_FINITE, OK, PELVIS_LOW, TILTED, TOO_FAST, WARNING
+from contourwalk.control.kernel import condition_interval
+from contourwalk.hybrid.events import FaultCode
 from contourwalk.model.biped import Biped
+from contourwalk.model.kinematics import bind
 
 FAULT_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
                   mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_CNSTRFULL,
@@ -49,7 +50,7 @@ def checks(plant: Biped, o: FaultOptions) -> tuple:
 
 @njit(cache=True, inline="always")
 def fault(dat, checks):
-    """(code, index) of the first fault in the state of ``dat`` (kernel.OK: none): non-finite state,
+    """(code, index) of the first fault in the state of ``dat`` (FaultCode.OK: none): non-finite state,
     a speed beyond max_speed, a MuJoCo warning, the pelvis below fall_height, the trunk tilted beyond
     fall_tilt, a hip below hip_height, a link's lowest point below the floor (index: the lowest)."""
     settings, ids, warnings, caps, half = checks
@@ -60,28 +61,28 @@ def fault(dat, checks):
     for k in range(caps.shape[0]):
         total += dat.geom_xpos[caps[k], 2] + dat.geom_xmat[caps[k], 8]
     if not isfinite(total):
-        return NOT_FINITE, 0
+        return FaultCode.NOT_FINITE.value, 0
     for i in range(dat.qvel.shape[0]):
         if abs(dat.qvel[i]) > settings[3]:
-            return TOO_FAST, i
+            return FaultCode.TOO_FAST.value, i
     for w in warnings:
         if dat.warnings[w] > 0:
-            return WARNING, w
+            return FaultCode.WARNING.value, w
     if dat.xpos[ids[0], 2] < settings[0]:
-        return PELVIS_LOW, 0
+        return FaultCode.PELVIS_LOW.value, 0
     if acos(min(1.0, max(-1.0, dat.xmat[ids[1], 8]))) > settings[1]:
-        return TILTED, 0
+        return FaultCode.TILTED.value, 0
     for k in (2, 3):
         if dat.site_xpos[ids[k], 2] < settings[2]:
-            return HIP_LOW, k - 2
+            return FaultCode.HIP_LOW.value, k - 2
     low, lowest = 0.0, -1
     for k in range(caps.shape[0]):  # a capsule's axis ends: centre ± half-length along its z
         z = dat.geom_xpos[caps[k], 2] - abs(dat.geom_xmat[caps[k], 8]) * half[k]
         if z < low:
             low, lowest = z, k
     if lowest >= 0:
-        return LINK_DOWN, lowest
-    return OK, 0
+        return FaultCode.LINK_DOWN.value, lowest
+    return FaultCode.OK.value, 0
 
 
 class FaultMonitor:
@@ -94,33 +95,33 @@ class FaultMonitor:
 
     def check(self, d: mujoco.MjData) -> None:
         if self._bound is None or self._bound[0] is not d:
-            self._bound = (d, kernel.bind(self.m, d))
+            self._bound = (d, bind(self.m, d))
         code, index = fault(self._bound[1], self.checks)
-        if code != OK:
+        if code != FaultCode.OK:
             raise self.fault(d, int(code), int(index))
 
     def fault(self, d: mujoco.MjData, code: int, index: int) -> SimulationFault:
         """The SimulationFault for a code and index of :func:`fault` at the state in ``d``."""
         o = self.opts
-        if code == NOT_FINITE:
+        if code == FaultCode.NOT_FINITE:
             return SimulationFault("diverged", "state, acceleration or positions are not finite")
-        if code == TOO_FAST:
+        if code == FaultCode.TOO_FAST:
             return SimulationFault("diverged", f"|q̇| reached {np.max(np.abs(d.qvel)):.1f} > {o.max_speed}")
-        if code == WARNING:
+        if code == FaultCode.WARNING:
             return SimulationFault("mujoco_warning", f"MuJoCo warning {mujoco.mjtWarning(index).name}")
-        if code == PELVIS_LOW:
+        if code == FaultCode.PELVIS_LOW:
             return SimulationFault("fell", f"pelvis height {d.xpos[self.plant.pelvis][2]:.3f} m < {o.fall_height}")
-        if code == TILTED:
+        if code == FaultCode.TILTED:
             z = float(d.xmat[self.checks[1][1], 8])
             return SimulationFault("fell", f"trunk tilt {np.degrees(acos(max(-1.0, min(1.0, z)))):.0f} deg")
-        if code == HIP_LOW:
+        if code == FaultCode.HIP_LOW:
             return SimulationFault("fell", "a hip reached the ground")
         body = mujoco.mj_id2name(self.m, mujoco.mjtObj.mjOBJ_BODY, int(self.m.geom_bodyid[self.checks[3][index]]))
         return SimulationFault("fell", f"the {body} touched the ground (a contact other than the feet)")
 
     def condition_interval(self, condition: float) -> int:
         """Raise if cond([J_st; J_y]) is beyond its maximum, else how often the controller should check it."""
-        every = kernel.condition_interval(condition, self.opts.condition_max, self.opts.condition_every)
+        every = condition_interval(condition, self.opts.condition_max, self.opts.condition_every)
         if every < 0:
             raise SimulationFault("singular_decoupling",
                                   f"cond([J_st; J_y]) = {condition:.3g} > {self.opts.condition_max:g}")

@@ -16,9 +16,12 @@ import numpy as np
 from numba import njit
 
 from contourwalk.control import kernel, wrench_qp
-from contourwalk.control.kernel import END, FAULT, LOG_STATE, OK, RUNNING, SINGULAR, SOLE, TOUCHDOWN
+from contourwalk.control.dynamics import stance_solve
+from contourwalk.hybrid.events import Event, FaultCode
 from contourwalk.hybrid.faults import fault
 from contourwalk.hybrid.guard import sole_zdot, touchdown
+from contourwalk.model.kinematics import SOLE
+from contourwalk.model.linalg import copy
 from contourwalk.model.mjapi import (
     contact_base,
     contact_count,
@@ -32,8 +35,14 @@ from contourwalk.model.mjapi import (
     mj_step2,
 )
 
-SINGULAR_MATRIX = 5  # advance(): [J_st; J_y] is singular (the stance solve failed)
-CONTACT_QP_FAILED = 6  # advance(): the contact QP failed (DAQP's exit flag in its stats)
+# the codes as plain ints in compiled code (a boxed IntEnum member returned to Python runs Python code,
+# which a Ctrl-C could interrupt half-way)
+END, FAULT, RUNNING, SINGULAR, SINGULAR_MATRIX, TOUCHDOWN, CONTACT_QP_FAILED = (int(e) for e in (
+    Event.END, Event.FAULT, Event.RUNNING, Event.SINGULAR, Event.SINGULAR_MATRIX, Event.TOUCHDOWN,
+    Event.CONTACT_QP_FAILED))
+OK = int(FaultCode.OK)
+LOG_STATE = int(mujoco.mjtState.mjSTATE_TIME | mujoco.mjtState.mjSTATE_QPOS | mujoco.mjtState.mjSTATE_QVEL
+                | mujoco.mjtState.mjSTATE_CTRL)
 STATE_TIME = int(mujoco.mjtState.mjSTATE_TIME)
 # per foot, the log's raw columns (log.FOOT_FIELDS, in this order): sole point (3), position (3),
 # quaternion (4), rotation (9), cfrc_ext (6), its root's subtree com (3), cvel (6)
@@ -139,8 +148,8 @@ def control_due(lp):
 def sense(dat, cdat, lp):
     """The controller's own data (sensor noise, or its own model): the plant's state, with the next
     row of noise, through the controller's model's position and velocity stages."""
-    kernel.copy(cdat.qpos, dat.qpos)
-    kernel.copy(cdat.qvel, dat.qvel)
+    copy(cdat.qpos, dat.qpos)
+    copy(cdat.qvel, dat.qvel)
     nq, nv = cdat.qpos.shape[0] - 7, cdat.qvel.shape[0] - 6
     sq, sqd = lp.noise_std[0], lp.noise_std[1]
     if sq > 0.0 or sqd > 0.0:
@@ -160,7 +169,7 @@ def sense(dat, cdat, lp):
 
 @njit(cache=True, inline="always")
 def step_control(dat, cdat, sensor, rb, pat, cmd, wk, wq, lp):
-    """The controller's update at this step; OK, or SINGULAR_MATRIX, or SINGULAR (cond([J_st; J_y])
+    """The controller's update at this step; RUNNING, or SINGULAR_MATRIX, or SINGULAR (cond([J_st; J_y])
     beyond its maximum), or CONTACT_QP_FAILED.  With the contact QP on (wq.enabled), v is the feasible
     command nearest the PD law's (contourwalk.control.wrench_qp) and the torques are solved for it."""
     lp.counters[1] = 0
@@ -169,28 +178,28 @@ def step_control(dat, cdat, sensor, rb, pat, cmd, wk, wq, lp):
     if not kernel.control(cdat, rb, pat, cmd, lp.s_d[lp.counters[0]], wk):
         return SINGULAR_MATRIX
     if wq.enabled[0] != 0.0:
-        st = int(wk.step[0])
+        st = wk.step[0].stance
         status = wrench_qp.project(cdat.m, cdat.d, st, cdat.xmat[rb.feet[st]], wk.wrench, wk.v, wk.A, wq)
         if status == wrench_qp.FAILED:
             return CONTACT_QP_FAILED
-        if status == wrench_qp.REPLACED and not kernel.stance_solve(cdat, rb, wk):  # (A and its condition: unchanged)
+        if status == wrench_qp.REPLACED and not stance_solve(cdat, rb, wk):  # (A and its condition: unchanged)
             return SINGULAR_MATRIX
-    kernel.copy(dat.ctrl, wk.u)
+    copy(dat.ctrl, wk.u)
     return watch_condition(wk, lp)
 
 
 @njit(cache=True, inline="always")
 def watch_condition(wk, lp):
     """The fault monitor's look at cond([J_st; J_y]) after a control update: SINGULAR beyond its
-    maximum, else the controller's check interval renewed when it changed (wk.step[3])."""
-    cond = wk.out[2]
+    maximum, else the controller's check interval renewed when it changed (work.step.condition_every)."""
+    cond = wk.step[0].condition
     if cond != lp.condition[0]:
         every = kernel.condition_interval(cond, lp.condition[1], int(lp.condition[2]))
         if every < 0:
             return SINGULAR
-        wk.step[3] = every
+        wk.step[0].condition_every = every
         lp.condition[0] = cond
-    return OK
+    return RUNNING
 
 
 @njit(cache=True, inline="always")
@@ -210,15 +219,15 @@ def step_end(dat, rb, wk, checks, lp, t, fraction, stance):
     # MjData still holds the step's starting kinematics and velocities, and this step's forces
     mj_rnePostConstraint(dat.m, dat.d)  # cfrc_ext: contacts + weld on the stance foot
     for dst, src in ((lp.y, wk.y), (lp.ydot, wk.ydot), (lp.v, wk.v), (lp.wrench_needed, wk.wrench)):
-        kernel.copy(dst[i], src)
-    kernel.copy(lp.qacc[i], dat.qacc)
+        copy(dst[i], src)
+    copy(lp.qacc[i], dat.qacc)
     J = wk.A[6:]
-    for r in range(lp.y.shape[1]):  # ÿ from MuJoCo's q̈: J q̈ + drift
+    for r in range(wk.y.shape[0]):  # ÿ from MuJoCo's q̈: J q̈ + drift
         s = wk.drift[r]
         for j in range(dat.qacc.shape[0]):
             s += J[r, j] * dat.qacc[j]
         lp.ydd[i, r] = s
-    lp.theta[i] = wk.out[0]
+    lp.theta[i] = wk.step[0].theta
     _copy_feet(dat, rb, lp.raw[i])
     force = foot_contacts(dat, rb, stance, lp.wrench[i])
     lp.swing_force[i] = force
@@ -230,8 +239,8 @@ def step_end(dat, rb, wk, checks, lp, t, fraction, stance):
     sole, foot = rb.sites[SOLE[sw]], rb.feet[sw]
     zdot = sole_zdot(dat.cvel[foot], dat.site_xpos[sole], dat.subtree_com[rb.roots[sw]])
     if touchdown(lp.guard_state, lp.guard_settings, t, dat.site_xpos[sole, 2], zdot, force, fraction):
-        return TOUCHDOWN, 0, 0
-    return RUNNING, 0, 0
+        return TOUCHDOWN, OK, 0
+    return RUNNING, OK, 0
 
 
 @njit(cache=True)
@@ -239,14 +248,13 @@ def advance(dat, cdat, sensor, rb, pat, cmd, wk, wq, checks, lp, n):
     """Up to n steps with the compiled controller; (event, fault code, index) of the last."""
     for _ in range(n):
         if lp.counters[0] >= lp.n_steps - 1:
-            return END, 0, 0
+            return END, OK, 0
         t = step_begin(dat, lp)
         if control_due(lp):
             status = step_control(dat, cdat, sensor, rb, pat, cmd, wk, wq, lp)
-            if status != OK:
-                return status, 0, 0
-        fraction = (wk.out[0] - pat.theta0) / (pat.theta_end - pat.theta0)
-        event, code, index = step_end(dat, rb, wk, checks, lp, t, fraction, int(wk.step[0]))
+            if status != RUNNING:
+                return status, OK, 0
+        event, code, index = step_end(dat, rb, wk, checks, lp, t, wk.step[0].phase_fraction, wk.step[0].stance)
         if event != RUNNING:
             return event, code, index
-    return RUNNING, 0, 0
+    return RUNNING, OK, 0

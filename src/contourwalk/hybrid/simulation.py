@@ -17,14 +17,17 @@ import mujoco
 import numpy as np
 
 from contourwalk.config.errors import SimulationFault
-from contourwalk.control import kernel, wrench_qp
+from contourwalk.control import wrench_qp
+from contourwalk.control.outputs import work
 from contourwalk.hybrid import flow
+from contourwalk.hybrid.events import Event, FaultCode
 from contourwalk.hybrid.faults import FaultMonitor, FaultOptions
 from contourwalk.hybrid.guard import TouchdownGuard
 from contourwalk.hybrid.log import STANCE_CODE, Log
 from contourwalk.hybrid.reset import Impact, ImpactReset, LandingTransient
 from contourwalk.hybrid.support import Support
 from contourwalk.model.biped import Biped
+from contourwalk.model.kinematics import bind, robot
 
 __all__ = ["Impact", "SimOptions", "Simulation", "SimulationFault"]
 
@@ -79,10 +82,10 @@ class Simulation:
         own = controller_model is not None and controller_model is not self.m
         ctrl_model = controller_model if own else self.m
         self._sensor = mujoco.MjData(ctrl_model) if (own or opts.noise_q or opts.noise_qd) else None
-        self._dat = kernel.bind(self.m, d)
-        self._cdat = kernel.bind(ctrl_model, self._sensor) if self._sensor is not None else self._dat
-        self._robot = kernel.robot(plant)
-        self._work = kernel.work(self.m.nv)  # the diagnostics of a controller that runs in Python
+        self._dat = bind(self.m, d)
+        self._cdat = bind(ctrl_model, self._sensor) if self._sensor is not None else self._dat
+        self._robot = robot(plant)
+        self._work = work(self.m.nv, self.m.nu)  # the diagnostics of a controller that runs in Python
         self._no_contact_qp = wrench_qp.disabled(self.m.nv)  # (the compiled loop's argument without one)
         self._loop = self._make_loop()
         sole = d.site_xpos[plant.sole[stance]]
@@ -182,21 +185,21 @@ class Simulation:
             i = self.log.n = int(self._loop.counters[0])
             if probe is not None and i > before:
                 probe(self, i - 1)
-            if event == kernel.FAULT:
+            if event == Event.FAULT:
                 raise self.faults.fault(self.d, code, index)
-            if event == kernel.SINGULAR:
+            if event == Event.SINGULAR:
                 raise SimulationFault("singular_decoupling", f"cond([J_st; J_y]) = {self.ctrl.diagnostics.condition:.3g}"
                                                              f" > {self.opts.faults.condition_max:g}")
-            if event == flow.SINGULAR_MATRIX:
+            if event == Event.SINGULAR_MATRIX:
                 raise np.linalg.LinAlgError("singular decoupling matrix [J_st; J_y]")
-            if event == flow.CONTACT_QP_FAILED:  # (as WrenchConstraint.project)
+            if event == Event.CONTACT_QP_FAILED:  # (as WrenchConstraint.project)
                 flag = int(self.ctrl.compiled().contact.stats[wrench_qp.EXIT_FLAG])
                 raise np.linalg.LinAlgError(f"contact QP failed (DAQP exit flag {flag})")
             if self._landing is not None and i > before:
                 self._settle(i - 1)
-            if event == kernel.TOUCHDOWN:
+            if event == Event.TOUCHDOWN:
                 return True
-            if event == kernel.END:
+            if event == Event.END:
                 return False
             if i >= until:
                 return False
@@ -212,7 +215,7 @@ class Simulation:
                                 self.faults.checks, self._loop, n)
         lp, wk = self._loop, self._work
         if lp.counters[0] >= lp.n_steps - 1:
-            return kernel.END, 0, 0
+            return Event.END, FaultCode.OK, 0
         t = flow.step_begin(self._dat, lp)
         if flow.control_due(lp):
             lp.counters[1] = 0
@@ -222,11 +225,12 @@ class Simulation:
             dg = self.ctrl.diagnostics
             wk.y[:], wk.ydot[:], wk.v[:], wk.drift[:], wk.wrench[:] = dg.y, dg.ydot, dg.v, dg.drift, dg.wrench
             wk.A[6:] = dg.J if dg.J is not None else 0.0
-            wk.out[:] = dg.theta, dg.theta_dot, dg.condition
-            wk.step[3] = self.ctrl.check_condition_every
-            if flow.watch_condition(wk, lp) != kernel.OK:
-                return kernel.SINGULAR, 0, 0
-            self.ctrl.set_condition_check(int(wk.step[3]))
+            step = wk.step[0]
+            step.theta, step.theta_dot, step.condition = dg.theta, dg.theta_dot, dg.condition
+            step.condition_every = self.ctrl.check_condition_every
+            if flow.watch_condition(wk, lp) != Event.RUNNING:
+                return Event.SINGULAR, FaultCode.OK, 0
+            self.ctrl.set_condition_check(int(wk.step[0].condition_every))
         return flow.step_end(self._dat, self._robot, wk, self.faults.checks, lp, t, self.ctrl.phase_fraction(),
                              STANCE_CODE[self.stance])
 

@@ -19,10 +19,10 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from contourwalk.control import kernel
 from contourwalk.hybrid import flow
 from contourwalk.model.biped import SIDES, Biped, other
 from contourwalk.model.foot import cop_from_wrench, cop_margin
+from contourwalk.model.kinematics import bind, robot
 
 SUPPORT_MODES = ("held", "contact")
 NAN = float("nan")
@@ -43,7 +43,7 @@ class Support:
         self.mode = mode
         self.landing_pos = {s: np.zeros(3) for s in SIDES}
         self.landing_quat = {s: np.array([1.0, 0, 0, 0]) for s in SIDES}
-        self._robot = kernel.robot(biped)
+        self._robot = robot(biped)
         self._bound = (None, None)
         # below this normal force (N) the centre of pressure and friction ratio are undefined
         # (reported as NaN); the normal force itself is logged, a negative one means lift-off
@@ -75,7 +75,7 @@ class Support:
     # -------------------------------------------------------------- measures
     def _contacts(self, data: mujoco.MjData, side: str) -> tuple[np.ndarray, float]:
         if self._bound[0] is not data:
-            self._bound = (data, kernel.bind(self.biped.model, data))
+            self._bound = (data, bind(self.biped.model, data))
         wrench = np.zeros(6)
         other_normal = flow.foot_contacts(self._bound[1], self._robot, SIDES.index(side), wrench)
         return wrench, other_normal
