@@ -66,7 +66,7 @@ def main(argv=None) -> int:
     import gymnasium as gym
 
     import contourwalk as cw
-    import contourwalk.envs  # noqa: F401
+    import contourwalk.envs
 
     scn = cw.load("paper", duration=a.duration)
     env = gym.make("contourwalk/Paper-v0", duration=a.duration, frame_skip=a.frame_skip)

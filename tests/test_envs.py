@@ -1,15 +1,13 @@
 """contourwalk.envs: the Gymnasium environments (the `gym` extra, installed by .ci/setup.sh)."""
 
 import numpy as np
-import pytest
+from conftest import need
 
 import contourwalk as cw
 
-from conftest import need  # noqa: E402
-
 gym = need("gymnasium")  # the gym extra: .ci/setup.sh installs it (skipped without it, but not in CI)
-import contourwalk.envs  # noqa: E402,F401 - registers the ids
-from contourwalk.envs import OBSERVATION_NAMES, WalkingEnv  # noqa: E402
+import contourwalk.envs
+from contourwalk.envs import OBSERVATION_NAMES, WalkingEnv
 
 
 def _rollout(env, action, limit=100_000):
@@ -81,7 +79,7 @@ def test_a_zero_action_is_the_run_of_contourwalk_run(tmp_path):
 
 def test_a_zero_action_on_the_ground_is_its_run():
     env = gym.make("contourwalk/Ground-v0", duration=0.6, frame_skip=7)
-    *_, truncated, info = _rollout(env, np.zeros(11, np.float32))
+    *_, truncated, _ = _rollout(env, np.zeros(11, np.float32))
     assert truncated
     ref = cw.run("ground", duration=0.6)
     assert _differ(ref.log, env.unwrapped.log_arrays()) == []
@@ -105,7 +103,7 @@ def test_the_residual_moves_the_robot_and_is_bounded():
 def test_terminated_on_a_fall_with_zero_torques():
     env = WalkingEnv("paper", duration=3.0, action_type="torque")
     assert env.action_space.high.max() == 1.0 and env.torque_limit == contourwalk.envs.walking.TORQUE_LIMIT
-    obs, ret, n, terminated, truncated, info = _rollout(env, np.zeros(11, np.float32))
+    *_, terminated, truncated, info = _rollout(env, np.zeros(11, np.float32))
     assert terminated and not truncated and info["stop_reason"] == "fell" and info["time"] < 3.0
     assert np.all(env.sim.log.u[1:env.sim.log.n] == 0.0)  # the action's torques, not the controller's
     env.reset()

@@ -17,13 +17,13 @@ NO_PUSH_BASE = {"disturbances.push": {"magnitude": 0.0, "direction_deg": 90.0, "
 
 
 def tiny_sweep(tmp_path, **kw):
-    """Four short runs: one succeeds, one falls (the controller's model 2 % of the plant's mass), two
-    are refused (an initial error out of range)."""
+    """Four short runs: one succeeds, one completes with its contour error above the bound (15 cm initially:
+    2.5e-5 m in the last 0.1 s against 1e-5), two fall (the controller's model 2 % of the plant's mass)."""
     base = write(tmp_path / "base.yaml", scenario(**NO_PUSH_BASE, **{"initial.errors": {"contour": 1e-4}}))
     data = {"name": "tiny", "base": base.name, "duration": 0.5, "sample": "grid",
             "parameters": {"controller.model_mass_scale": {"values": [1.0, 0.02]},
-                           "initial.errors.contour": {"values": [1e-4, 0.5]}},
-            "success": {"contour_error": 0.01, "position_error": 0.01, "window": 0.1}}
+                           "initial.errors.contour": {"values": [1e-4, 0.15]}},
+            "success": {"contour_error": 1e-5, "position_error": 0.01, "window": 0.1}}
     data.update(kw)
     return write(tmp_path / "sweep.yaml", data)
 
@@ -35,11 +35,11 @@ def check_rows(rows):
     assert ok["success"] == "True" and ok["stop_reason"] == "completed"
     assert float(ok["sim_time"]) == pytest.approx(0.5)
     assert float(ok["contour_error_final"]) < 1e-3
-    assert by[(0.02, 1e-4)]["stop_reason"] == "fell" and by[(0.02, 1e-4)]["success"] == "False"
-    for key in ((1.0, 0.5), (0.02, 0.5)):
-        r = by[key]
-        assert r["stop_reason"] == "config_error" and r["success"] == "False"
-        assert "initial.errors.contour: expected a number <= 0.2" in r["message"]
+    late = by[(1.0, 0.15)]
+    assert late["stop_reason"] == "completed" and late["success"] == "False"
+    assert 1e-5 < float(late["contour_error_max_window"]) < 1e-3
+    for key in ((0.02, 1e-4), (0.02, 0.15)):
+        assert by[key]["stop_reason"] == "fell" and by[key]["success"] == "False"
 
 
 def test_grid_sweep_on_two_local_workers(tmp_path, capsys):
@@ -55,7 +55,7 @@ def test_grid_sweep_on_two_local_workers(tmp_path, capsys):
     assert list(rows[0]) == ["index", "controller.model_mass_scale", "initial.errors.contour", *ROW_FIELDS]
     summary = json.loads((out / "summary.json").read_text())
     assert summary["runs"] == summary["runs_done"] == 4 and summary["successes"] == 1
-    assert summary["stop_reasons"] == {"completed": 1, "fell": 1, "config_error": 2}
+    assert summary["stop_reasons"] == {"completed": 2, "fell": 2}
     assert summary["workers"] == 2 and not summary["interrupted"]
     assert (out / "success.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert not [p for p in out.iterdir() if p.name.endswith(".tmp")]
@@ -186,3 +186,104 @@ def test_the_hardest_pushes_of_the_shipped_sweep_are_walked_off(tmp_path):
                           "disturbances.push.start": {"values": [2.4, 2.6, 2.8]}}
     res = run_sweep(load_sweep(write(tmp_path / "s.yaml", data)), out_dir=tmp_path / "o", workers=2, progress=False)
     assert [r["success"] for r in res.rows] == [True, True, True], [r["message"] for r in res.rows]
+
+
+# ---------------------------------------------------------------------- sweeps that lose nothing
+def _seed_sweep(tmp_path, n=8, duration=1.0):
+    write(tmp_path / "base.yaml", scenario(**NO_PUSH_BASE))
+    return write(tmp_path / "seeds.yaml", {"name": "seeds", "base": "base.yaml", "duration": duration,
+                                           "parameters": {"seed": {"values": list(range(1, n + 1))},
+                                                          "initial.errors.contour": {"values": [0.001]}}})
+
+
+def _stable(rows):
+    """results.csv's rows but for what depends on the machine (wall and CPU times)."""
+    return [{k: v for k, v in r.items() if k not in ("wall_time", "cpu_time")} for r in rows]
+
+
+def test_a_sweep_killed_with_kill_9_keeps_every_finished_run_and_resume_completes_it(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    path = _seed_sweep(tmp_path)
+    out = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "contourwalk.app.cli", "sweep", "--config", str(path), "--out", str(out),
+           "--workers", "0", "--quiet"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
+    results = out / "results.csv"
+    deadline = time.monotonic() + 240
+    while time.monotonic() < deadline and proc.poll() is None:
+        if results.exists() and len(results.read_text().splitlines()) >= 3:  # the header and two finished runs
+            break
+        time.sleep(0.005)
+    assert proc.poll() is None, "the sweep ended before it could be killed"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    rows = read_results(results)
+    assert 2 <= len(rows) < 8
+    assert all(r["stop_reason"] == "completed" and r["success"] == "True" and float(r["sim_time"]) > 0.99
+               for r in rows)  # every row written is a whole, finished run
+    assert not (out / "summary.json").exists()  # (it was killed: nothing else was written)
+    # --resume runs only the others and ends as an uninterrupted sweep would
+    assert cli.main(["sweep", "--config", str(path), "--out", str(out), "--workers", "0", "--quiet",
+                     "--resume"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["resumed"] == len(rows) and summary["runs_done"] == 8 and summary["successes"] == 8
+    whole = run_sweep(load_sweep(path), out_dir=tmp_path / "whole", workers=0, progress=False)
+    assert whole.summary["resumed"] == 0
+    assert _stable(read_results(results)) == _stable(read_results(tmp_path / "whole" / "results.csv"))
+    for key in ("runs", "runs_done", "successes", "failures", "stop_reasons", "success_rate"):
+        assert summary[key] == whole.summary[key]
+
+
+def test_resume_reruns_a_torn_line_and_unfinished_runs_and_refuses_another_sweeps_results(tmp_path, capsys):
+    path = _seed_sweep(tmp_path, n=4, duration=0.2)
+    out = tmp_path / "o"
+    run_sweep(load_sweep(path), out_dir=out, workers=0, progress=False)
+    ref = read_results(out / "results.csv")
+    text = (out / "results.csv").read_text().splitlines(keepends=True)
+    # row 1 interrupted, row 3 torn in the middle of its line (the header is line 0)
+    interrupted = text[2].replace(",completed,", ",interrupted,")
+    (out / "results.csv").write_text(text[0] + text[1] + interrupted + text[3] + text[4][:25])
+    res = run_sweep(load_sweep(path), out_dir=out, workers=0, progress=False, resume=True)
+    assert res.summary["resumed"] == 2 and res.summary["runs_done"] == 4  # rows 0 and 2 kept; 1 and 3 run again
+    assert _stable(read_results(out / "results.csv")) == _stable(ref)
+    assert [r["stop_reason"] for r in read_results(out / "results.csv")] == ["completed"] * 4
+    # another sweep's results.csv: one line, exit 2, nothing run
+    other = write(tmp_path / "other.yaml", {"name": "other", "base": "base.yaml", "duration": 0.2,
+                                            "parameters": {"seed": {"values": [7, 8]}}})
+    before = (out / "results.csv").read_text()
+    assert cli.main(["sweep", "--config", str(other), "--out", str(out), "--resume", "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--resume: expected the columns of this sweep" in err
+    assert (out / "results.csv").read_text() == before
+
+
+def test_every_grid_point_is_checked_before_the_first_run(tmp_path, capsys):
+    """`kd: [58, -5]` used to run, give a config_error row and exit 0: now one line, exit 2, nothing run."""
+    write(tmp_path / "base.yaml", scenario(**NO_PUSH_BASE))
+    path = write(tmp_path / "bad.yaml", {"name": "bad", "base": "base.yaml", "duration": 0.2,
+                                         "parameters": {"controller.kd": {"values": [58, -5]}}})
+    out = tmp_path / "out"
+    assert cli.main(["sweep", "--config", str(path), "--out", str(out), "--workers", "0"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith(f"contourwalk: {path}: parameters.controller.kd: point 1 "
+                                                         "of 2 (controller.kd = -5) is not a valid scenario")
+    assert not (out / "results.csv").exists()
+
+
+def test_shipped_sweeps_answer_by_name(capsys):
+    from contourwalk.config.paths import SCENARIO_DIR
+
+    assert load_sweep("push").source == str(SCENARIO_DIR / "sweep_push.yaml")  # its name: push
+    assert load_sweep("ground").source == str(SCENARIO_DIR / "sweep_ground.yaml")
+    assert load_sweep("sweep_push").name == "push"  # (and by file name, as before)
+    assert cli.main(["sweep", "--help"]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    assert "Shipped sweeps: ground (sweep_ground.yaml), push (sweep_push.yaml)" in out
+    assert cli.main(["sweep", "--config", "nope"]) == 2
+    assert "no shipped sweep of that name (shipped: ground (sweep_ground.yaml), push (sweep_push.yaml))" in \
+        capsys.readouterr().err

@@ -26,6 +26,12 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"contourwalk: {prog + ': ' if prog else ''}{message}\n")
 
 
+def _shipped_sweeps() -> str:
+    from contourwalk.config.paths import shipped_sweeps
+
+    return ", ".join(f"{name} ({path.name})" for name, path in shipped_sweeps().items())
+
+
 def _shipped() -> str:
     from contourwalk.config.paths import shipped_scenarios
 
@@ -117,10 +123,12 @@ def cmd_sweep(a) -> int:
     sw = load_sweep(a.config)
     if a.out:
         _writable_dir(a.out, "--out")
-    res = run_sweep(sw, out_dir=a.out, workers=a.workers, scheduler=a.scheduler, progress=not a.quiet)
+    res = run_sweep(sw, out_dir=a.out, workers=a.workers, scheduler=a.scheduler, progress=not a.quiet,
+                    resume=a.resume)
     s = res.summary
     reasons = ", ".join(f"{k} {v}" for k, v in sorted(s["stop_reasons"].items()))
-    print(f"{s['sweep']}: {s['successes']}/{s['runs_done']} runs succeeded ({reasons}) of {s['runs']}; "
+    resumed = f"; {s['resumed']} kept from results.csv" if s.get("resumed") else ""
+    print(f"{s['sweep']}: {s['successes']}/{s['runs_done']} runs succeeded ({reasons}) of {s['runs']}{resumed}; "
           f"{s['wall_time']:.1f} s wall, {s['runs_per_minute'] or 0:.1f} runs/min on {s['workers']} workers"
           + ("; INTERRUPTED" if s["interrupted"] else ""))
     print(f"  wrote {res.out_dir}/" + ", ".join(s["files"]))
@@ -286,8 +294,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("sweep", help="many runs of a scenario over a grid or a random sample of its keys",
                        description="Many runs of a scenario over a grid or a seeded random sample of its "
-                                   "parameters (docs/robustness.md, scenarios/sweep_push.yaml).")
-    s.add_argument("--config", required=True, metavar="SWEEP.yaml", help="sweep file (docs/scenario.md)")
+                                   "parameters (docs/robustness.md, scenarios/sweep_push.yaml).  Shipped sweeps: "
+                                   f"{_shipped_sweeps()}.  Every point is checked before the first run; each "
+                                   "finished run's row is written to results.csv as it finishes.")
+    s.add_argument("--config", required=True, metavar="SWEEP.yaml|NAME",
+                   help=f"sweep file (docs/scenario.md), or a shipped sweep by name ({_shipped_sweeps()})")
+    s.add_argument("--resume", action="store_true", help="keep the finished runs of the output folder's "
+                                                         "results.csv and run only the others")
     s.add_argument("--out", metavar="DIR", help="output folder (default: runs/sweeps/<sweep>/)")
     s.add_argument("--workers", type=int, help="local worker processes (default: one per core; 0: in this process)")
     s.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler address (tcp://host:port), or 'local' "

@@ -5,15 +5,15 @@ file names a base scenario and the parameters to vary by their dotted key paths
 (``disturbances.push.0.start``); its keys: ``schema.SweepFile``, docs/scenario.md; an example:
 scenarios/sweep_push.yaml.  Each point is a picklable task; :func:`run_task` turns it into a row and
 never raises (a failed run is a failed row).  Local processes or a Dask cluster run the tasks, both
-as ``concurrent.futures`` executors.  Written atomically: results.csv (checkpointed as runs finish),
-summary.json, success.png (docs/robustness.md).
+as ``concurrent.futures`` executors.  Every point is validated as a scenario before the first run.
+results.csv gets each finished run's row the moment it finishes (contourwalk.app.sweep_results; ``resume``
+runs only the points without one) and is rewritten whole at the end; summary.json and success.png are
+written atomically (docs/robustness.md).
 """
 
 from __future__ import annotations
 
 import copy
-import csv
-import io
 import itertools
 import json
 import math
@@ -28,16 +28,16 @@ from pathlib import Path
 import numpy as np
 
 from contourwalk.app.scenario import set_path
-from contourwalk.config.atomic import atomic_write, write_json
+from contourwalk.app.sweep_results import ROW_FIELDS, ResultsFile, columns, read_results, resume_rows, write_results
+from contourwalk.config.atomic import write_json
 from contourwalk.config.errors import ConfigError
-from contourwalk.config.paths import SCENARIO_DIR, resolve_scenario_path
+from contourwalk.config.paths import SCENARIO_DIR, resolve_scenario_path, resolve_sweep_path
 from contourwalk.config.schema import ParameterSpec, SuccessSection, SweepFile, validate
 from contourwalk.config.yamlio import load_yaml
 
+__all__ = ["ROW_FIELDS", "Sweep", "SweepResult", "load_sweep", "read_results", "run_sweep", "run_task", "set_path",
+           "sweep_from_dict"]
 DEFAULT_SUCCESS = SuccessSection().model_dump()
-ROW_FIELDS = ("success", "stop_reason", "sim_time", "steps", "contour_error_final", "position_error_final",
-              "contour_error_max_window", "position_error_max_window", "wall_time", "cpu_time", "message")
-CHECKPOINT_EVERY = 10.0  # s of wall time between rewrites of results.csv while the sweep runs
 
 
 @dataclass
@@ -142,6 +142,7 @@ def sweep_from_dict(data: dict, source: str | None = None) -> Sweep:
             if exc.key and (exc.key == path or exc.key.startswith(path + ".") or path.startswith(exc.key)) and \
                     "unknown key" in exc.message:
                 raise ConfigError(source, f"parameters.{path}", f"not a scenario key: {exc}") from None
+    _validate_points(points, base, f.duration, source, str(base_path))
     success = f.success.model_dump()
     return Sweep(name=name, source=source, base_path=base_path, base=base,
                  parameters={p: spec.model_dump(exclude_none=True) for p, spec in f.parameters.items()},
@@ -149,9 +150,29 @@ def sweep_from_dict(data: dict, source: str | None = None) -> Sweep:
                  sample=f.sample, seed=f.seed)
 
 
+def _validate_points(points: list[dict], base: dict, duration: float | None, source: str | None,
+                     base_source: str) -> None:
+    """Every point's scenario, as its run will load it, before anything runs: the first invalid one is a
+    ConfigError naming the point and the key (a sweep does not start with runs that cannot)."""
+    from contourwalk.app.scenario import scenario_from_dict
+
+    for i, point in enumerate(points):
+        data = apply_point(base, point)
+        if duration is not None:
+            data["duration"] = duration
+        try:
+            scenario_from_dict(data, base_source)
+        except ConfigError as exc:
+            what = ", ".join(f"{k} = {v}" for k, v in point.items())
+            key = next((k for k in point if exc.key and (exc.key == k or exc.key.startswith(k + "."))), None)
+            raise ConfigError(source, f"parameters.{key}" if key else "parameters",
+                              f"point {i} of {len(points)} ({what}) is not a valid scenario: "
+                              f"{exc.key + ': ' if exc.key else ''}{exc.message}") from None
+
+
 def load_sweep(path: str | Path) -> Sweep:
-    """A sweep file, or a shipped one by name (``sweep_push``)."""
-    p = resolve_scenario_path(path)
+    """A sweep file, or a shipped one by its ``name:`` (``push``) or file name (``sweep_push``)."""
+    p = resolve_sweep_path(path)
     return sweep_from_dict(load_yaml(p), str(p))
 
 
@@ -294,8 +315,13 @@ def default_workers() -> int:
 
 
 def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, workers: int | None = None,
-              scheduler: str | None = None, progress: bool = True, executor: Executor | None = None) -> SweepResult:
+              scheduler: str | None = None, progress: bool = True, executor: Executor | None = None,
+              resume: bool = False) -> SweepResult:
     """Run every point of ``sweep``; write results.csv, summary.json and success.png into ``out_dir``.
+
+    results.csv gets each finished run's row as it finishes (appended, flushed to the disk); ``resume``:
+    keep the finished rows of ``out_dir``'s results.csv of this sweep and run only the other points (the
+    results are those of an uninterrupted sweep, but for the wall and CPU times).
 
     ``workers``: local processes (default: one per core; 0 runs in this process); ``scheduler``: a
     Dask scheduler address (``tcp://host:port``) or ``local`` for a local Dask cluster of ``workers``;
@@ -307,23 +333,33 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, workers: int | No
     workers = default_workers() if workers is None else int(workers)
     if workers < 0 or (workers == 0 and scheduler):
         raise ConfigError(None, "--workers", f"expected a positive number of workers, got {workers}")
-    tasks = sweep.tasks()
-    rows: list[dict] = []
-    bar = SweepProgress(len(tasks), progress)
+    cols = columns(sweep.parameters)
+    kept = resume_rows(out / "results.csv", sweep.parameters, sweep.points) if resume else []
+    done = {r["index"] for r in kept}
+    tasks = [t for t in sweep.tasks() if t["index"] not in done]
+    rows: list[dict] = list(kept)
+    bar = SweepProgress(len(sweep.points), progress)
+    bar(len(rows), sum(bool(r["success"]) for r in rows))
     t0 = time.perf_counter()
     interrupted = False
     close = None
     own_executor = executor is None
     n_workers = workers
-    last_write = time.perf_counter()
     futures: dict = {}
+    results = ResultsFile(out / "results.csv", cols, kept)
+
+    def finished(row: dict) -> None:
+        rows.append(row)
+        if row["stop_reason"] != "interrupted":  # (an interrupted run is not finished: --resume runs it)
+            results.append(row)
+        bar(len(rows), sum(bool(r["success"]) for r in rows))
+
     try:
         if workers == 0 and executor is None:
             for task in tasks:
-                rows.append(run_task(task))
+                finished(run_task(task))
                 if rows[-1]["stop_reason"] == "interrupted":
                     raise KeyboardInterrupt
-                bar(len(rows), sum(r["success"] for r in rows))
         else:
             if own_executor and scheduler:
                 executor, close, n_workers = _dask_executor(scheduler, workers)
@@ -337,24 +373,23 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, workers: int | No
                 except BaseException as exc:  # noqa: BLE001 - a worker died: a failed row
                     row = {"index": task["index"], **task["params"], "success": False,
                            "stop_reason": "worker_error", "message": f"{type(exc).__name__}: {exc}"}
-                rows.append(row)
-                bar(len(rows), sum(r["success"] for r in rows))
-                if time.perf_counter() - last_write > CHECKPOINT_EVERY:
-                    _write_csv(out / "results.csv", sweep, rows)
-                    last_write = time.perf_counter()
+                finished(row)
     except KeyboardInterrupt:
         interrupted = True
     finally:
+        results.close()
         if executor is not None and own_executor:
             _shutdown(executor, futures, interrupted)
         if close is not None:
             close()
-    bar(len(rows), sum(r["success"] for r in rows), final=True)
+    bar(len(rows), sum(bool(r["success"]) for r in rows), final=True)
     wall = time.perf_counter() - t0
     rows.sort(key=lambda r: r["index"])
     files = [out / "results.csv", out / "summary.json"]
-    _write_csv(files[0], sweep, rows)
-    summary = _summary(sweep, rows, wall, n_workers, scheduler, interrupted, len(tasks))
+    write_results(files[0], cols, rows)
+    summary = _summary(sweep, rows, [r for r in rows if r["index"] not in done],
+                       wall, n_workers, scheduler, interrupted, len(sweep.points))
+    summary["resumed"] = len(kept)  # rows kept from an earlier results.csv (--resume)
     if rows:
         try:
             write_success_plot(out / "success.png", sweep, rows)
@@ -375,50 +410,25 @@ def _shutdown(executor: Executor, futures, interrupted: bool) -> None:
     executor.shutdown(wait=not interrupted)
 
 
-def _summary(sweep: Sweep, rows: list[dict], wall: float, workers: int, scheduler, interrupted: bool,
-             total: int) -> dict:
+def _summary(sweep: Sweep, rows: list[dict], ran: list[dict], wall: float, workers: int, scheduler,
+             interrupted: bool, total: int) -> dict:
+    """summary.json: counts over all ``rows``, rates over the runs of this invocation (``ran``)."""
     reasons: dict[str, int] = {}
     for r in rows:
         reasons[r["stop_reason"]] = reasons.get(r["stop_reason"], 0) + 1
     ok = sum(bool(r["success"]) for r in rows)
-    sim_s = sum(r.get("sim_time") or 0.0 for r in rows)
-    cpu_s = sum(r.get("cpu_time") or 0.0 for r in rows)
+    sim_s = sum(r.get("sim_time") or 0.0 for r in ran)
+    cpu_s = sum(r.get("cpu_time") or 0.0 for r in ran)
     return {"sweep": sweep.name, "source": sweep.source, "base": str(sweep.base_path), "sample": sweep.sample,
             "seed": sweep.seed, "parameters": sweep.parameters, "duration": sweep.duration,
             "success_criteria": sweep.success, "runs": total, "runs_done": len(rows), "successes": ok,
             "failures": len(rows) - ok, "success_rate": ok / len(rows) if rows else None,
             "stop_reasons": reasons, "interrupted": interrupted, "wall_time": wall,
-            "runs_per_minute": len(rows) / wall * 60 if wall > 0 else None,
+            "runs_per_minute": len(ran) / wall * 60 if wall > 0 else None,
             "sim_seconds_per_wall_second": sim_s / wall if wall > 0 else None,
             "sim_seconds": sim_s, "cpu_seconds": cpu_s,
             "sim_seconds_per_cpu_second": sim_s / cpu_s if cpu_s > 0 else None,
             "workers": workers, "scheduler": scheduler or "local processes"}
-
-
-def _csv_value(v):
-    if v is None:
-        return ""
-    if isinstance(v, float):
-        return repr(v) if math.isfinite(v) else ""
-    if isinstance(v, (list, dict)):
-        return json.dumps(v)
-    return v
-
-
-def _write_csv(path: Path, sweep: Sweep, rows: list[dict]) -> None:
-    cols = ["index", *sweep.parameters, *ROW_FIELDS]
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(cols)
-    for r in sorted(rows, key=lambda r: r["index"]):
-        w.writerow([_csv_value(r.get(c)) for c in cols])
-    atomic_write(path, buf.getvalue())
-
-
-def read_results(path: str | Path) -> list[dict]:
-    """results.csv back as dicts of strings."""
-    with open(path, newline="", encoding="utf-8") as f:
-        return list(csv.DictReader(f))
 
 
 # ---------------------------------------------------------------------- the success plot

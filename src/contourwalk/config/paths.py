@@ -20,6 +20,33 @@ def shipped_scenarios() -> list[str]:
     return sorted(p.stem for p in SCENARIO_DIR.glob("*.yaml") if not p.stem.startswith("sweep_"))
 
 
+def shipped_sweeps() -> dict[str, Path]:
+    """The shipped sweep files (scenarios/sweep_*.yaml) by the ``name:`` they give their runs (``push``)."""
+    import re
+
+    out = {}
+    for p in sorted(SCENARIO_DIR.glob("sweep_*.yaml")):
+        m = re.search(r"^name:\s*['\"]?([\w.-]+)", p.read_text(encoding="utf-8"), re.MULTILINE)
+        out[m.group(1) if m else p.stem] = p
+    return out
+
+
+def resolve_sweep_path(name_or_path: str | Path) -> Path:
+    """A file as given if it exists; else a shipped sweep by its ``name:`` (``push``), or by its file name or
+    path in the repository (``sweep_push``, ``scenarios/sweep_push.yaml``), from any directory."""
+    p = Path(name_or_path)
+    if p.exists():
+        return p
+    sweeps = shipped_sweeps()
+    if str(name_or_path) in sweeps:
+        return sweeps[str(name_or_path)]
+    bare = p.suffix not in (".yaml", ".yml") and len(p.parts) == 1
+    if bare and not (SCENARIO_DIR / f"{p.name}.yaml").exists():
+        shipped = ", ".join(f"{k} ({v.name})" for k, v in sweeps.items())
+        raise ConfigError(str(p), None, f"no such file, and no shipped sweep of that name (shipped: {shipped})")
+    return resolve_scenario_path(p)
+
+
 def resolve_scenario_path(name_or_path: str | Path) -> Path:
     """A file as given if it exists; else a shipped scenario by name (``compare``) or by its path in the
     repository (``scenarios/compare.yaml``), from any directory."""

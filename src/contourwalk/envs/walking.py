@@ -6,6 +6,7 @@ See :class:`WalkingEnv` (the observation, action, reward and episode end, with u
 from __future__ import annotations
 
 import math
+from typing import ClassVar
 
 import gymnasium as gym
 import numpy as np
@@ -102,7 +103,7 @@ class WalkingEnv(gym.Env):
     ``overrides`` by key path (``initial__errors__contour=0.0``); ``support`` overrides the scenario's.
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
+    metadata: ClassVar[dict] = {"render_modes": ["rgb_array"], "render_fps": 30}
 
     def __init__(self, scenario="paper", *, support: str | None = None, action_type: str = "v_residual",
                  frame_skip: int = 10, residual_scale=V_RESIDUAL_SCALE, torque_limit: float = TORQUE_LIMIT,
