@@ -94,6 +94,16 @@ class ContouringController(Controller):
         Controller.set_stance(self, "L", 0.0, 0.0, 0.0)
         step = self.work.step[0]
         step.stance, step.x_st = 0, 0.0
+        self.double_support = None  # contourwalk.control.double_support.DoubleSupport while both feet stand
+
+    def start_standing(self, double_support) -> None:
+        """A standing start: the run begins in double support (its plan's gait for the first step)."""
+        self.double_support = double_support
+        self.set_gait(double_support.plan.gait)
+
+    def lift_off(self, t: float) -> None:
+        """The lift-off guard fired at t (s): single support of the left leg from now on (the plan's gait)."""
+        self.double_support = None
 
     @property
     def check_condition_every(self) -> int:
@@ -149,8 +159,8 @@ class ContouringController(Controller):
 
     def compiled(self) -> kernel.Compiled | None:
         """The compiled parts (the contact QP's with them), unless something in Python computes: a
-        subclass's own ``command`` or ``compute``."""
-        if self._own_command or self._own_compute:
+        subclass's own ``command`` or ``compute``, or double support (contourwalk.control.double_support)."""
+        if self._own_command or self._own_compute or self.double_support is not None:
             return None
         wc = self.wrench_constraint
         return kernel.Compiled(self.robot, self.pattern, self.terms, self.work, self.s_d,
@@ -163,6 +173,8 @@ class ContouringController(Controller):
 
     def compute(self, t: float, data) -> np.ndarray:
         dat, wk = self._data(data), self.work
+        if self.double_support is not None:  # both feet on the ground (contourwalk.control.double_support)
+            return self.double_support.compute(t, data, dat, wk)
         if self._own_command:  # a subclass's command(), in Python, between the kernel's parts
             kernel.linearize_entry(dat, self.robot, self.pattern, np.array(self.s_d(t)), wk)
             wk.v[:] = self.command(t, wk.y, wk.ydot)

@@ -33,8 +33,13 @@ controller:
 s_d:
   type: paper          # the paper's s_d(t) = 2.3 exp(-0.3 (t + 0.5)) + 0.6 t - 2.2: from rest to 0.6 m/s
 initial:
-  phase: 0.5
-  errors: {}
+  standing: {lift_off: 0.8, window: 0.1, pole: 8.0}
+  errors:              # the paper's (scenarios/paper.yaml)
+    position: 0.02
+    contour: 0.02
+    z_h: 0.005
+    theta_ph: 0.02
+    x_h2sw: 0.01
 video:
   fps: 30
   width: 640

@@ -112,11 +112,10 @@ def test_the_shipped_family_blends_linearly_and_keeps_A1(ground):
 
 @pytest.fixture(scope="module")
 def ground_run(tmp_path_factory):
-    """scenarios/ground.yaml for 2 s from zero initial errors, with figures."""
+    """scenarios/ground.yaml (a standing start from the paper's initial errors) for 2.6 s, with figures."""
     out = tmp_path_factory.mktemp("ground")
     scn = load_scenario(SCENARIO_DIR / "ground.yaml")
-    scn.errors = np.zeros(11)
-    run_scenario(scn, out_dir=out, video=False, progress=False, duration=2.0)
+    run_scenario(scn, out_dir=out, video=False, progress=False, duration=2.6)
     return out, json.loads((out / "summary.json").read_text())
 
 
@@ -133,14 +132,20 @@ def test_contact_run_has_no_weld_and_none_acts(tmp_path):
 
 
 def test_a_short_ground_run_keeps_the_feet_put(ground_run):
-    """Contacts alone: no fall, the stance feet within the issue's bounds (slip <= 2 mm, rotation
-    <= 10 mrad, measured CoP inside the sole outside 20 ms after each touchdown, friction <= mu)."""
+    """A standing start from the paper's 2 cm errors on contacts alone: no fall, the stance feet within the
+    issue's bounds (slip <= 2 mm, raw rotation <= 10 mrad, measured CoP inside the sole outside 20 ms after
+    each touchdown, friction <= mu), and the trailing foot within them while both feet stand."""
     out, s = ground_run
     assert s["stop_reason"] == "completed" and s["steps"] >= 5
     assert s["stance_slip_max"] <= 2e-3
     assert s["stance_rotation_max"] <= 10e-3
     assert s["cop_margin_min_settled"] >= 0.0
     assert s["friction_ratio_max"] <= 0.8
+    assert 0.7 <= s["double_support_time"] <= 0.8 and not s["lift_off_forced"]
+    assert s["double_support_trailing_slip_max"] <= 2e-3 and s["double_support_trailing_rotation_max"] <= 10e-3
+    assert s["double_support_trailing_cop_margin_min_settled"] >= 0.0
+    assert s["double_support_trailing_friction_ratio_max"] <= 0.8
+    assert s["contour_error_time_to_1pct"] <= 1.0 and s["position_error_time_to_1pct"] <= 1.0  # s
     assert (out / "footprints.png").stat().st_size > 20_000
 
 

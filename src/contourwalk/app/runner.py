@@ -17,7 +17,7 @@ from contourwalk.analysis.metrics import summarize
 from contourwalk.app.scenario import Scenario
 from contourwalk.config.atomic import write_json
 from contourwalk.config.errors import ConfigError
-from contourwalk.control.gait import Gait, load_gait_or_family, resolve_gait_path
+from contourwalk.control.gait import Gait, GaitFamily, load_gait_or_family, resolve_gait_path
 from contourwalk.control.manifold import ManifoldEvaluator
 from contourwalk.hybrid.simulation import SimOptions, Simulation
 from contourwalk.model.biped import Biped, yaw_state
@@ -122,6 +122,49 @@ def initial_state(scn: Scenario, plant: Biped, gait: Gait):
     if scn.support == "contact":  # the stance sole 0.1 mm into the floor: MuJoCo generates no contact at a
         qpos[2] -= GROUND_SINK     # distance of exactly 0, and a foot without one falls at the first step
     return qpos, st.qvel
+
+
+def standing_summary(sim: Simulation) -> dict:
+    """summary.json's keys of a standing start: the time in double support (s; the whole run where the
+    trailing foot never lifted), whether the lift-off guard had to force it, and the trailing foot's
+    slip, rotation, centre of pressure and friction while both feet stood."""
+    if sim.trailing is None:
+        return {"double_support_time": 0.0}
+    t = sim.lift_off_time if sim.lift_off_time is not None else sim.d.time
+    return {"double_support_time": float(t), "lift_off_forced": bool(sim.lift_off.forced),
+            **sim.trailing.summary(sim.m.opt.timestep)}
+
+
+def standing_start(scn: Scenario, plant: Biped, ctrl, gait):
+    """A standing start (initial.standing): the double-support domain's plan and controller given to
+    ``ctrl``; returns the keyframe's qpos and the lift-off guard (docs/ground.md)."""
+    from contourwalk.control import standing
+    from contourwalk.control.double_support import DoubleSupport, DoubleSupportQP
+    from contourwalk.hybrid.domains import LiftOffGuard
+
+    st, wc = scn.standing, scn.controller.get("wrench_constraint")
+    if not hasattr(ctrl, "start_standing") or wc is None:
+        raise ConfigError(scn.source, "initial.standing", "a standing start needs the contouring controller with "
+                                                          "its contact QP (controller.wrench_constraint)")
+    first = gait
+    if isinstance(gait, GaitFamily):  # the blend for the speed at the first touchdown after lift-off
+        first = gait.at(scn.s_d(st["lift_off"])[1])
+        for _ in range(3):
+            first = gait.at(ctrl.touchdown_speed(st["lift_off"], first.step_length))
+    try:
+        p = standing.plan(plant, first, scn.s_d, st["lift_off"], st["window"])
+        qpos = standing.initial_pose(plant, p, scn.s_d, scn.errors)
+    except (ValueError, np.linalg.LinAlgError) as exc:
+        raise ConfigError(scn.source, "initial.standing", str(exc)) from None
+    qpos[2] -= GROUND_SINK  # (both soles 0.1 mm into the floor, as initial_state's stance sole)
+    weight = ctrl.biped.total_mass * ctrl.biped.params.gravity
+    qp = DoubleSupportQP(ctrl.biped, cop_margin=wc["cop_margin"], mu=ctrl.biped.params.friction - wc["mu_margin"],
+                         torsion=wc["torsion"], normal_min=0.5 * wc["normal_min"] * weight)
+    ds = DoubleSupport(ctrl.biped, p, scn.s_d, ctrl.kp, ctrl.kd, qp, pole=st["pole"])
+    ctrl.start_standing(ds)
+    # lift-off when the trailing foot's normal force falls to the touchdown guard's "firm contact" (20 N,
+    # 5 % of the weight): below it the unloading foot stands on its corners and its CoP is its edge
+    return qpos, LiftOffGuard(p.t_lift - p.window, p.t_lift + 0.1, force_max=SimOptions.touchdown_force)
 
 
 @dataclass
@@ -271,10 +314,16 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         ctrl, cbiped = make_controller(scn, plant, gait, controller)
     else:  # an object of the caller's
         ctrl, cbiped = controller, plant
-    qpos0, qvel0 = initial_state(scn, plant, getattr(ctrl, "gait", gait))  # (a gait family: the first blend)
+    lift_off = None
+    if scn.standing is not None:  # both feet on the ground, double support first
+        qpos0, lift_off = standing_start(scn, plant, ctrl, gait)
+        qvel0 = np.zeros(plant.nv)
+    else:
+        qpos0, qvel0 = initial_state(scn, plant, getattr(ctrl, "gait", gait))  # (a gait family: the first blend)
     opts = SimOptions(duration=scn.duration, support=scn.support, control_dt=scn.controller["control_dt"],
                       push=scn.pushes or None, noise_q=scn.noise_q, noise_qd=scn.noise_qd, seed=scn.noise_seed)
-    return Simulation(plant, ctrl, qpos0, qvel0, "L", scn.s_d, opts, controller_model=cbiped.model)
+    return Simulation(plant, ctrl, qpos0, qvel0, "L", scn.s_d, opts, controller_model=cbiped.model,
+                      lift_off=lift_off)
 
 
 def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None | bool = None,
@@ -305,6 +354,7 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
         from contourwalk.analysis.footprints import settled_motion
 
         summary.update(settled_motion(plant, arrays))
+    summary.update(standing_summary(sim))
     wc = getattr(ctrl, "wrench_constraint", None)
     if wc is not None:  # the contact QP: how often v_PD needed more than the foot can give
         summary["contact_constraint_active_fraction"] = wc.active_calls / wc.calls if wc.calls else 0.0

@@ -40,6 +40,7 @@ class Scenario:
     controller: dict  # type, kp, kd (11-vectors), control_dt, model_mass_scale
     s_d: Trajectory
     phase: float
+    standing: dict | None  # initial.standing: lift_off, window, pole (s, s, 1/s), or None
     errors: np.ndarray  # (11,) y(0)
     pushes: list[dict]  # each {"force": [Fx, Fy, Fz] N, "start": s, "duration": s}
     noise_q: float
@@ -111,7 +112,8 @@ def scenario_from_dict(data: dict, source: str | None = None, **overrides) -> Sc
     noise = f.disturbances.noise
     return Scenario(name=name, source=source, duration=f.duration, support=f.support, seed=f.seed, gait=f.gait,
                     gait_model_check=f.gait_model_check, model=model, controller=controller, s_d=s_d,
-                    phase=f.initial.phase, errors=errors, pushes=pushes, noise_q=noise.q, noise_qd=noise.qd,
+                    phase=f.initial.phase, standing=f.initial.standing.model_dump() if f.initial.standing else None,
+                    errors=errors, pushes=pushes, noise_q=noise.q, noise_qd=noise.qd,
                     noise_seed=f.seed if noise.seed is None else noise.seed, video=f.video.model_dump(),
                     description=f.description, raw=data, file=f, contour=contour)
 

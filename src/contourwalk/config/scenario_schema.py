@@ -245,12 +245,27 @@ ErrorsSection = create_model(
        for i, k in enumerate(ERROR_KEYS)})
 
 
+class StandingSection(Section):
+    """A standing start (support: contact): both feet on the ground, a double-support domain, then the
+    first step (docs/ground.md)."""
+
+    lift_off: float = Field(0.8, ge=0.2, le=3.0, description="the planned lift-off of the trailing foot (s): "
+                                                             "the hip reaches the first step's theta0 when s_d does")
+    window: float = Field(0.1, ge=0.05, le=0.5, description="the trailing foot unloads over this last part of "
+                                                            "double support (s)")
+    pole: float = Field(8.0, gt=0.0, le=40.0, description="double support's pole for the hip's position and "
+                                                          "contour rows (1/s: Kp = pole², Kd = 2 pole; the "
+                                                          "other rows keep controller.kp, kd)")
+
+
 class InitialSection(Section):
     """Where and how the run starts: left stance, on the walking pattern up to ``errors``."""
 
     phase: float = Field(0.1, ge=0.0, le=0.95, description="where in the first step the run starts "
-                                                           "(fraction of theta0 -> theta*)")
+                                                           "(fraction of theta0 -> theta*); not with standing")
     errors: ErrorsSection = Field(default_factory=ErrorsSection)
+    standing: StandingSection | None = Field(None, description="start standing on both feet in double support "
+                                                                "(support: contact)")
 
 
 # ---------------------------------------------------------------------- disturbances
@@ -361,6 +376,16 @@ class ScenarioFile(Section):
         dt = self.controller.control_dt
         if dt is not None and dt < self.model.timestep * 0.999:
             fail(f"expected at least the timestep {self.model.timestep} s, got {dt}", "controller.control_dt")
+        if self.initial.standing is not None:
+            if self.support != "contact":
+                fail("a standing start needs support: contact", "initial.standing")
+            if "phase" in self.initial.model_fields_set:
+                fail("a standing start begins before the first step: no phase", "initial.phase")
+            e = self.initial.errors
+            for k in ("q9", "z_sw", "swing_nx", "swing_ny"):
+                if getattr(e, k) != 0.0:
+                    fail("a standing start has no q9 error (the two flat feet fix the pelvis' pitch: q9 follows "
+                         "theta_ph), and the trailing foot stands flat on the ground", f"initial.errors.{k}")
         return self
 
 

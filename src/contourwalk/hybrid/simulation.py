@@ -20,13 +20,14 @@ from contourwalk.config.errors import SimulationFault
 from contourwalk.control import wrench_qp
 from contourwalk.control.outputs import work
 from contourwalk.hybrid import flow
+from contourwalk.hybrid.domains import DOUBLE_SUPPORT, SINGLE_SUPPORT, LiftOffGuard, TrailingFoot
 from contourwalk.hybrid.events import Event, FaultCode
 from contourwalk.hybrid.faults import FaultMonitor, FaultOptions
 from contourwalk.hybrid.guard import TouchdownGuard
 from contourwalk.hybrid.log import STANCE_CODE, Log
 from contourwalk.hybrid.reset import Impact, ImpactReset, LandingTransient
 from contourwalk.hybrid.support import Support
-from contourwalk.model.biped import Biped
+from contourwalk.model.biped import Biped, other
 from contourwalk.model.kinematics import bind, robot
 
 __all__ = ["Impact", "SimOptions", "Simulation", "SimulationFault"]
@@ -54,12 +55,15 @@ class Simulation:
     """Runs a controller against MuJoCo from an initial state.
 
     ``plant`` is the biped that MuJoCo integrates; the controller may hold a different model.
+    ``lift_off``: a standing start (contourwalk.hybrid.domains): the run begins in double support, which
+    this guard ends (the controller's ``lift_off(t)`` starts single support).
     """
 
     CHUNK = 500  # compiled steps between returns to Python (progress, Ctrl-C)
 
     def __init__(self, plant: Biped, controller, qpos0: np.ndarray, qvel0: np.ndarray,
-                 stance: str, s_d, opts: SimOptions, controller_model: mujoco.MjModel | None = None):
+                 stance: str, s_d, opts: SimOptions, controller_model: mujoco.MjModel | None = None,
+                 lift_off: LiftOffGuard | None = None):
         self.plant, self.m, self.ctrl, self.s_d, self.opts, self.stance = plant, plant.model, controller, s_d, opts, stance
         self.d = d = mujoco.MjData(self.m)
         d.qpos[:], d.qvel[:] = qpos0, qvel0
@@ -91,6 +95,11 @@ class Simulation:
         sole = d.site_xpos[plant.sole[stance]]
         self.x_st, self.y_st = float(sole[0]), float(sole[1])
         self.support.hold(d, stance)
+        # the domain (eq. 4 and its standing start): double support until the lift-off guard fires
+        self.domain, self.lift_off, self.lift_off_time = (DOUBLE_SUPPORT if lift_off else SINGLE_SUPPORT), lift_off, None
+        self.trailing = TrailingFoot() if lift_off else None
+        if lift_off:
+            self.support.mark_landing(d, other(stance))  # (the trailing foot's slip and rotation from here)
         controller.reset(d, stance, self.x_st, self.y_st, 0.0)
         controller.set_condition_check(opts.faults.condition_every)
         self._new_segment(0)
@@ -197,6 +206,8 @@ class Simulation:
                 raise np.linalg.LinAlgError(f"contact QP failed (DAQP exit flag {flag})")
             if self._landing is not None and i > before:
                 self._settle(i - 1)
+            if self.domain is DOUBLE_SUPPORT and i > before and event != Event.END and self._lifts_off(i - 1):
+                return True
             if event == Event.TOUCHDOWN:
                 return True
             if event == Event.END:
@@ -234,10 +245,25 @@ class Simulation:
         return flow.step_end(self._dat, self._robot, wk, self.faults.checks, lp, t, self.ctrl.phase_fraction(),
                              STANCE_CODE[self.stance])
 
+    def _lifts_off(self, i: int) -> bool:
+        """Double support, the step of row i: the lift-off guard on the trailing foot's normal contact force
+        (the loop's swing_force column), else the trailing foot's measures of the row."""
+        if self.lift_off(self.d.time, float(self._loop.swing_force[i])):
+            return True
+        self.trailing.add(self.support.measure(self.d, other(self.stance)))
+        return False
+
     def _jump(self) -> None:
-        """The touchdown in the step just logged: the swap of eq. (2) (the landing leg becomes the
+        """The guard that fired in the step just logged: lift-off (double support -> single support,
+        the identity reset) or the touchdown: the swap of eq. (2) (the landing leg becomes the
         stance leg), the rigid map's prediction beside MuJoCo's impact, the weld moved."""
         i, d, sup = self.log.n - 1, self.d, self.support
+        if self.domain is DOUBLE_SUPPORT:
+            self.domain, self.lift_off_time = SINGLE_SUPPORT, d.time
+            self.ctrl.lift_off(d.time)
+            self._loop.counters[1] = 1  # single support's control now
+            self.guard.new_step()
+            return
         imp = self.reset(self.log.t[i], self.log.qpos[i], self.log.qvel[i], self.stance, self.guard.surface_time)
         self.impacts.append(imp)
         sup.release(d, self.stance)
