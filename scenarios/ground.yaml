@@ -6,12 +6,14 @@
 # feasible v nearest the PD law's, contourwalk.control.contact_qp).  The gait `ground` is a family of gaits
 # made for 0.07-0.6 m/s with the same step time (0.3 s), blended by speed once per step.
 #
-# What differs from the paper scenario, and why (numbers in docs/ground.md):
-# - s_d: the paper's own, from rest to 0.6 m/s.
-# - initial.errors: none.  Starting from rest, even a quarter of the paper's errors (5 mm) makes the
-#   first, slow steps fall; scenarios/ground_errors.yaml starts from the paper's 2 cm errors at speed.
-# - initial.phase: 0.5 (the paper: 0.1): mid-step, where the sway holds the hip over the stance foot, so
-#   that the robot at rest stands on one foot.
+# The paper's scenario (scenarios/paper.yaml) on the ground: its s_d, its initial errors, 15 s.  What differs,
+# and why (numbers in docs/ground.md):
+# - initial.standing: the robot starts standing on both feet (the first step's theta0 feet), in a
+#   double-support domain: the hip's rows absorb the 2 cm errors (their own pole, 8/s: the soles reach
+#   0.15 m, the paper's Kp = 841 would ask for a centre of pressure 1.4 m away), the weight shifts onto the
+#   left foot, and the trailing foot's lift-off starts the paper's single support at 0.77 s.
+# - initial.errors: the paper's, with theta_ph's 0.02 rad carried by the trunk joint (two flat feet fix
+#   the pelvis' pitch), x_h2sw's 1 cm by the trailing foot's place.
 name: ground
 description: >
   The contouring controller on a realistic foot on the ground alone: 15 s along the paper's s_d(t)
