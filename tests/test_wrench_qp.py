@@ -129,10 +129,11 @@ class PythonQP(ContouringController):
 
 
 def test_a_ground_run_with_the_compiled_qp_equals_the_python_qp_run():
-    """scenarios/ground.yaml, the first 1.2 s (the QP active in about 2 % of its control updates):
-    the compiled loop with the compiled QP, and the same controller in Python with
-    WrenchConstraint.project, give the same log to rounding."""
-    scn = load_scenario(SCENARIO_DIR / "ground.yaml")
+    """scenarios/ground.yaml started mid-step on one foot from zero errors (as before its standing start),
+    the first 1.2 s (the QP active in about 2 % of its control updates): the compiled loop with the
+    compiled QP, and the same controller in Python with WrenchConstraint.project, give the same log to
+    rounding."""
+    scn = load_scenario(SCENARIO_DIR / "ground.yaml", initial={"phase": 0.5, "errors": {}})
     runs = []
     for cls in (ContouringController, PythonQP):
         sim = build_simulation(scn, duration=1.2, controller=cls)

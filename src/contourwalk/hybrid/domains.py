@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from contourwalk.control.double_support import NAMES as DOUBLE_SUPPORT_OUTPUTS
-from contourwalk.control.outputs import OUTPUT_NAMES
+from contourwalk.config.names import OUTPUT_NAMES
 
 
 @dataclass(frozen=True)

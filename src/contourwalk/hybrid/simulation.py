@@ -145,10 +145,7 @@ class Simulation:
         t0 = time.perf_counter()
         if self._s_d is None:  # s_d at each row's time: the log's, and the controller's (the same, unless
             self._s_d = np.array([self.s_d(t) for t in self.times.tolist()])  # it has its own)
-            compiled = self.ctrl.compiled()
-            if compiled is not None:
-                self._loop.s_d[:] = self._s_d if compiled.s_d is self.s_d else \
-                    [compiled.s_d(t) for t in self.times.tolist()]
+            self._compiled_s_d()
         until = min(self.log.n + int(n), self.n_steps - 1)
         try:
             while self.log.n < until:
@@ -245,6 +242,13 @@ class Simulation:
         return flow.step_end(self._dat, self._robot, wk, self.faults.checks, lp, t, self.ctrl.phase_fraction(),
                              STANCE_CODE[self.stance])
 
+    def _compiled_s_d(self) -> None:
+        """The compiled controller's s_d at each row's time into the loop (when the controller is compiled)."""
+        compiled = self.ctrl.compiled()
+        if compiled is not None:
+            self._loop.s_d[:] = self._s_d if compiled.s_d is self.s_d else \
+                [compiled.s_d(t) for t in self.times.tolist()]
+
     def _lifts_off(self, i: int) -> bool:
         """Double support, the step of row i: the lift-off guard on the trailing foot's normal contact force
         (the loop's swing_force column), else the trailing foot's measures of the row."""
@@ -261,6 +265,7 @@ class Simulation:
         if self.domain is DOUBLE_SUPPORT:
             self.domain, self.lift_off_time = SINGLE_SUPPORT, d.time
             self.ctrl.lift_off(d.time)
+            self._compiled_s_d()  # (single support may run compiled, double support does not)
             self._loop.counters[1] = 1  # single support's control now
             self.guard.new_step()
             return
