@@ -8,8 +8,7 @@ import pytest
 
 from contourwalk.app.runner import build_simulation
 from contourwalk.app.scenario import SCENARIO_DIR, load_scenario
-from contourwalk.control import kernel
-from contourwalk.control.double_support import ROWS
+from contourwalk.control.double_support import ROWS, feet_jacobian
 from contourwalk.hybrid.domains import DOUBLE_SUPPORT, SINGLE_SUPPORT, LiftOffGuard, domain_graph
 
 
@@ -18,8 +17,7 @@ def _compute(sim, t: float):
     ctrl = sim.ctrl
     mujoco.mj_forward(sim.m, sim.d)
     u = ctrl.compute(t, sim.d).copy()
-    wk = ctrl.work
-    Jc = np.vstack([wk.Jp[kernel.SOLE_L], wk.Jr[0], wk.Jp[kernel.SOLE_R], wk.Jr[1]])
+    Jc, _ = feet_jacobian(ctrl.work)
     return ctrl.double_support, u, Jc
 
 
@@ -33,8 +31,7 @@ def _check_split(sim, ds, u, Jc, t):
     mujoco.mj_fullM(sim.m, sim.d, M)
     tau = M @ sim.ctrl.work.qacc + sim.d.qfrc_bias
     np.testing.assert_allclose(tau, np.r_[np.zeros(6), u] + Jc.T @ ds.lam, atol=1e-7 * qp.weight)
-    np.testing.assert_allclose(Jc @ sim.ctrl.work.qacc, -np.concatenate([sim.ctrl.work.dp[kernel.SOLE_L],
-                               sim.ctrl.work.dr[0], sim.ctrl.work.dp[kernel.SOLE_R], sim.ctrl.work.dr[1]]),
+    np.testing.assert_allclose(Jc @ sim.ctrl.work.qacc, -feet_jacobian(sim.ctrl.work)[1],
                                atol=1e-8)  # both feet stay put (eq. 12's stance rows, twice)
 
 

@@ -1,6 +1,6 @@
 """The double-support domain: both feet flat on the ground, before the first single-support step.
 
-Outputs (rows of the single-support output vector of eq. 11, kernel.NY order):
+Outputs (rows of the single-support output vector of eq. 11, config.names.Output order):
 
     y_DS = [x_h − s_d(t), y_h − y_d(t), θ_rh, θ_ph, z_h − z_d(t)]
 
@@ -31,9 +31,11 @@ import mujoco
 import numpy as np
 
 from contourwalk.control import kernel
+from contourwalk.control.outputs import Work, pattern
 from contourwalk.control.standing import StandingPlan
 from contourwalk.model import foot
 from contourwalk.model.biped import Biped
+from contourwalk.model.kinematics import Data, Frame, Point, robot
 
 ROWS = (0, 1, 3, 4, 8)  # the rows of the single-support outputs that double support tracks
 NAMES = ("x_h - s_d", "y_h - y_d", "theta_rh", "theta_ph", "z_h - z_d")
@@ -147,10 +149,21 @@ class DoubleSupportQP:
         return qacc_p + N @ xi, lam, E @ xi + c
 
 
+def feet_jacobian(wk: Work) -> tuple[np.ndarray, np.ndarray]:
+    """(J_c (12, nv), J̇_c q̇ (12,)) of both feet at their sole points, [left; right], each [linear;
+    angular], from the points and frames in wk (after linearize)."""
+    kin = wk.kinematics
+    Jc = np.vstack([kin.jacobian[Point.SOLE_L], kin.rotation_jacobian[Frame.FOOT_L],
+                    kin.jacobian[Point.SOLE_R], kin.rotation_jacobian[Frame.FOOT_R]])
+    dc = np.concatenate([kin.drift[Point.SOLE_L], kin.rotation_drift[Frame.FOOT_L],
+                         kin.drift[Point.SOLE_R], kin.rotation_drift[Frame.FOOT_R]])
+    return Jc, dc
+
+
 class DoubleSupport:
     """The double-support domain's controller: outputs, the PD law (its own gains on the hip's position
     rows, the paper's on the rest), the two-foot QP and the torques.  It writes its numbers into the
-    contouring controller's kernel.Work (the loop logs them): y, ẏ, v, drift, J for ROWS, the
+    contouring controller's Work (the loop logs them): y, ẏ, v, drift, J for ROWS, the
     model's q̈, u, and the stance (left) foot's wrench."""
 
     def __init__(self, biped: Biped, plan: StandingPlan, s_d, kp: np.ndarray, kd: np.ndarray,
@@ -160,8 +173,8 @@ class DoubleSupport:
         self.kp, self.kd = np.asarray(kp, float)[rows].copy(), np.asarray(kd, float)[rows].copy()
         self.kp[:2], self.kd[:2] = pole**2, 2.0 * pole  # x_h, y_h: a double pole at -pole (1/s)
         self.pole = pole
-        self.robot = kernel.robot(biped)
-        self.pattern = kernel.pattern(plan.gait.phis(), plan.gait.sigmas() if plan.gait.has_sway else None)
+        self.robot = robot(biped)
+        self.pattern = pattern(plan.gait.phis(), plan.gait.sigmas() if plan.gait.has_sway else None)
         self.M = np.zeros((biped.nv, biped.nv))
         self.lam = np.zeros(12)
         self.y = np.zeros(len(ROWS))
@@ -179,25 +192,25 @@ class DoubleSupport:
         """When the trailing foot's planned load reaches zero (s)."""
         return self.plan.t_lift - 0.02
 
-    def compute(self, t: float, data: mujoco.MjData, dat: kernel.Data, wk: kernel.Work) -> np.ndarray:
+    def compute(self, t: float, data: mujoco.MjData, dat: Data, wk: Work) -> np.ndarray:
         """The torques u (11,) at time t; wk holds the outputs (eq. 11's rows, ROWS replaced)."""
-        rb, HIP = self.robot, kernel.HIP
         sd = np.array(self.s_d(t))
-        wk.step[0], wk.step[1] = 0, self.plan.x_st
-        kernel.linearize(dat, rb, self.pattern, sd, wk)  # every row of eq. (11) at this state
+        step = wk.step[0]
+        step.stance, step.x_st = 0, self.plan.x_st
+        kernel.linearize_entry(dat, self.robot, self.pattern, sd, wk)  # every row of eq. (11) at this state
+        kin = wk.kinematics
         (yr, ydr, yddr), (zr, zdr, zddr) = self.plan.hip_reference(t)
-        J = wk.A[6:]
+        J, H = wk.A[6:], Point.HIP
         for r, axis, ref in ((1, 1, (yr, ydr, yddr)), (8, 2, (zr, zdr, zddr))):  # y_h − y_d, z_h − z_d
-            wk.y[r], wk.ydot[r], wk.drift[r] = wk.p[HIP, axis] - ref[0], wk.vp[HIP, axis] - ref[1], wk.dp[HIP, axis] - ref[2]
-            J[r] = wk.Jp[HIP, axis]
+            wk.y[r] = kin.position[H, axis] - ref[0]
+            wk.ydot[r], wk.drift[r] = kin.velocity[H, axis] - ref[1], kin.drift[H, axis] - ref[2]
+            J[r] = kin.jacobian[H, axis]
         rows = list(ROWS)
         self.y = wk.y[rows].copy()
         self.v_pd = -self.kp * self.y - self.kd * wk.ydot[rows]  # eq. (13)
-        Jc = np.vstack([wk.Jp[kernel.SOLE_L], wk.Jr[0], wk.Jp[kernel.SOLE_R], wk.Jr[1]])
-        dc = np.concatenate([wk.dp[kernel.SOLE_L], wk.dr[0], wk.dp[kernel.SOLE_R], wk.dr[1]])
+        Jc, dc = feet_jacobian(wk)
         mujoco.mj_fullM(self.biped.model, data, self.M)
         bias = np.array(data.qfrc_bias)
-        w = self.qp.weight
         loaded = t < self.plan.t_lift - self.plan.window
         normal_min = (self.qp.normal_min, self.qp.normal_min if loaded else 0.0)
         qacc, lam, _ = self.qp.solve(data, Jc, dc, J[rows], wk.drift[rows], self.v_pd, self.M, bias,
@@ -208,5 +221,4 @@ class DoubleSupport:
         wk.v[:] = J @ qacc + wk.drift  # the model's ÿ (on ROWS: the QP's v)
         wk.wrench[:] = lam[:6]
         wk.u[:] = tau[6:] - Jc[:, 6:].T @ lam
-        assert w > 0
         return wk.u

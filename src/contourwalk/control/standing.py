@@ -22,12 +22,13 @@ import numpy as np
 from contourwalk.control import kernel
 from contourwalk.control.gait import Gait
 from contourwalk.control.manifold import ManifoldEvaluator
+from contourwalk.control.outputs import pattern, work
 from contourwalk.model import foot
 from contourwalk.model.biped import Biped
+from contourwalk.model.kinematics import Frame, Point, bind, robot
 
 POLY = np.polynomial.polynomial
 Z_H = 6  # phi_7 (z_h) in the gait's rows
-KEYFRAME_ROWS = (0, 1, 3, 4, 8)  # x_h - s_d, y_h, theta_rh, theta_ph, z_h (q9 follows: see double_support)
 
 
 def quintic(start: tuple, end: tuple, T: float) -> np.ndarray:
@@ -121,24 +122,24 @@ def keyframe(biped: Biped, gait: Gait, x_st: float, hip: np.ndarray, trailing_of
     d = mujoco.MjData(m)
     d.qpos[:] = q
     d.qpos[0] = hip[0]
-    rb, wk = kernel.robot(biped), kernel.work(biped.nv)
-    pat = kernel.pattern(gait.phis())  # (only the raw rows' values are used)
-    wk.step[0], wk.step[1] = 0, x_st
-    dat = kernel.bind(m, d)
-    rows = list(KEYFRAME_ROWS)
+    rb, wk = robot(biped), work(biped.nv, m.nu)
+    pat = pattern(gait.phis())  # (only the raw rows' values are used: phi_2 = phi_3 = 0)
+    wk.step[0].stance, wk.step[0].x_st = 0, x_st
+    dat = bind(m, d)
     target = np.asarray(hip, float)
+    kin, H = wk.kinematics, Point.HIP
     for _ in range(iters):
         mujoco.mj_forward(m, d)
-        kernel.linearize(dat, rb, pat, np.zeros(3), wk)
+        kernel.linearize_entry(dat, rb, pat, np.zeros(3), wk)
         res, jac = [], []
-        for s, site, frame in (("L", kernel.SOLE_L, 0), ("R", kernel.SOLE_R, 1)):
+        for s, site, frame in (("L", Point.SOLE_L, Frame.FOOT_L), ("R", Point.SOLE_R, Frame.FOOT_R)):
             p, quat = feet[s]
             e = np.zeros(3)
             mujoco.mju_subQuat(e, d.xquat[biped.foot[s]], quat)  # (body axes)
             res += [d.site_xpos[biped.sole[s]] - p, d.xmat[biped.foot[s]].reshape(3, 3) @ e]
-            jac += [wk.Jp[site], wk.Jr[frame]]
-        raw = np.array([wk.p[kernel.HIP, 0], wk.p[kernel.HIP, 1], wk.y[3], wk.y[4], wk.p[kernel.HIP, 2]])
-        J = np.vstack(jac + [wk.A[6 + 0], wk.Jp[kernel.HIP, 1], wk.A[6 + 3], wk.A[6 + 4], wk.Jp[kernel.HIP, 2]])
+            jac += [kin.jacobian[site], kin.rotation_jacobian[frame]]
+        raw = np.array([kin.position[H, 0], kin.position[H, 1], wk.y[3], wk.y[4], kin.position[H, 2]])
+        J = np.vstack(jac + [wk.A[6 + 0], kin.jacobian[H, 1], wk.A[6 + 3], wk.A[6 + 4], kin.jacobian[H, 2]])
         r = np.concatenate(res + [raw - target])
         if np.max(np.abs(r)) < tol:
             return d.qpos.copy()
