@@ -14,10 +14,13 @@ import numpy as np
 from contourwalk.config.errors import ConfigError
 from contourwalk.control import contour as cg
 from contourwalk.control import kernel
-from contourwalk.control.contour_outputs import HINT_SWING, NY_YAW, OUTPUT_NAMES_YAW, S_STANCE, curved_outputs
+from contourwalk.control.contour_outputs import HINT_SWING, NY_YAW, OUTPUT_NAMES_YAW, S_STANCE, curved_control
+from contourwalk.control.dynamics import solve_entry
 from contourwalk.control.gait import Gait, GaitFamily
+from contourwalk.control.outputs import pattern, work
 from contourwalk.control.trajectory import Trajectory
 from contourwalk.model.biped import SIDES, Biped
+from contourwalk.model.kinematics import bind, robot
 
 from .base import Controller, Diagnostics
 from .contouring import KD_PAPER, KP_PAPER, WorkDiagnostics, check_gains
@@ -62,8 +65,8 @@ class CurvedContouringController(Controller):
         check_gains(self.kp[:11], self.kd[:11])  # the paper's rows; the heading rows' as theirs (a PD each):
         if not (np.all(self.kp[11:] > 0) and np.all(self.kd[11:] > 0)):  # Hurwitz when both are positive
             raise ConfigError(None, "controller.kp", "expected positive gains for the heading rows")
-        self.robot = kernel.robot(biped)
-        self.work = kernel.work(biped.nv)
+        self.robot = robot(biped)
+        self.work = work(biped.nv, biped.nu, NY_YAW)
         self.terms = kernel.Command(self.kp.copy(), self.kd.copy(), np.zeros(NY_YAW), np.zeros(NY_YAW))
         self.track = np.zeros(3)  # the closest points' hints and the stance foot's r_m (contour_outputs)
         self._loc = np.zeros((3, cg.LOCATE))
@@ -76,14 +79,14 @@ class CurvedContouringController(Controller):
 
     @property
     def check_condition_every(self) -> int:
-        return int(self.work.step[3])
+        return int(self.work.step[0].condition_every)
 
     def set_condition_check(self, every: int) -> None:
-        self.work.step[3] = every
+        self.work.step[0].condition_every = every
 
     def set_gait(self, gait: Gait) -> None:
         self.gait = gait
-        self.pattern = kernel.pattern(gait.phis(), gait.sigmas() if gait.has_sway else None)
+        self.pattern = pattern(gait.phis(), gait.sigmas() if gait.has_sway else None)
 
     def reset(self, data, stance: str, x_st: float, y_st: float, t: float) -> None:
         self._new_step(stance, x_st, y_st)
@@ -99,7 +102,7 @@ class CurvedContouringController(Controller):
 
     def _new_step(self, stance: str, x_st: float, y_st: float) -> None:
         Controller.set_stance(self, stance, x_st, y_st, 0.0)
-        self.work.step[0], self.work.step[1] = SIDES.index(stance), x_st
+        self.work.step[0].stance, self.work.step[0].x_st = SIDES.index(stance), x_st
         tr = self.track
         old_stance = tr[S_STANCE]
         cg.locate(self.contour.segments, x_st, y_st, tr[HINT_SWING], self._loc[2])  # the landing foot
@@ -107,23 +110,20 @@ class CurvedContouringController(Controller):
         tr[HINT_SWING] = old_stance  # the new swing foot stood there
 
     def phase_fraction(self) -> float:
-        return (float(self.work.out[0]) - self.gait.theta0) / self.gait.step_length
+        return (float(self.work.step[0].theta) - self.gait.theta0) / self.gait.step_length
 
     def compute(self, t: float, data) -> np.ndarray:
         if self._bound[0] is not data:
-            self._bound = (data, kernel.bind(self.biped.model, data))
+            self._bound = (data, bind(self.biped.model, data))
         dat, wk = self._bound[1], self.work
-        kernel.kinematics(dat, self.robot, wk)
-        curved_outputs(dat, self.robot, self.pattern, np.array(self.s_d(t)), wk, self.contour.segments, self.track,
-                       self._loc[0], self._loc[1], self._scratch)
-        kernel.pd(self.terms, wk)
-        if not kernel.solve_for(dat, self.robot, wk):
+        if not curved_control(dat, self.robot, self.pattern, self.terms, np.array(self.s_d(t)), wk,
+                              self.contour.segments, self.track, self._loc[0], self._loc[1], self._scratch):
             raise np.linalg.LinAlgError("singular decoupling matrix [J_st; J_y]")
         wc = self.wrench_constraint
         if wc is not None:  # the contact cannot supply what v needs: the nearest v it can (as ContouringController)
             v_c = wc.project(data, self.stance, wk.v, wk.wrench, wk.A, wk.A[:6])
             if v_c is not None:
                 wk.v[:] = v_c
-                if not kernel.stance_solve(dat, self.robot, wk):
+                if not solve_entry(dat, self.robot, wk):
                     raise np.linalg.LinAlgError("singular decoupling matrix [J_st; J_y]")
         return wk.u

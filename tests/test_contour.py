@@ -12,11 +12,13 @@ import mujoco
 import numpy as np
 import pytest
 
+from contourwalk.config.paths import GAIT_DIR
 from contourwalk.control import contour as cg
-from contourwalk.control import kernel
-from contourwalk.control.contour_outputs import NY_YAW, curved_outputs
-from contourwalk.control.gait import GAIT_DIR, Gait
+from contourwalk.control.contour_outputs import NY_YAW, curved_linearize
+from contourwalk.control.gait import Gait
+from contourwalk.control.outputs import evaluate, pattern, work
 from contourwalk.model.biped import HINGES_YAW, SCENES, Biped, ModelParams
+from contourwalk.model.kinematics import bind, robot
 
 EPS_J, EPS_D = 1e-6, 1e-3
 
@@ -108,22 +110,21 @@ class Outputs:
 
     def __init__(self, contour, stance=0, s_stance=-0.15):
         self.m, self.d = YAW.model, mujoco.MjData(YAW.model)
-        self.rb = kernel.robot(YAW)
-        self.wk = kernel.work(YAW.nv)
+        self.rb = robot(YAW)
+        self.wk = work(YAW.nv, YAW.nu, NY_YAW)
         g = yaw_gait()
-        self.pat = kernel.pattern(g.phis())
+        self.pat = pattern(g.phis())
         self.contour = contour
-        self.wk.step[0] = stance
+        self.wk.step[0].stance = stance
         self.s_stance = s_stance
-        self.dat = kernel.bind(self.m, self.d)
+        self.dat = bind(self.m, self.d)
 
     def __call__(self, qpos, qvel, hint=0.0):
         self.d.qpos[:], self.d.qvel[:] = qpos, qvel
         mujoco.mj_forward(self.m, self.d)
-        kernel.kinematics(self.dat, self.rb, self.wk)
         track = np.array([hint, hint, self.s_stance])
-        curved_outputs(self.dat, self.rb, self.pat, np.zeros(3), self.wk, self.contour.segments, track,
-                       np.zeros(cg.LOCATE), np.zeros(cg.LOCATE), np.zeros(YAW.nv))
+        curved_linearize(self.dat, self.rb, self.pat, np.zeros(3), self.wk, self.contour.segments, track,
+                         np.zeros(cg.LOCATE), np.zeros(cg.LOCATE), np.zeros(YAW.nv))
         return self.wk.y.copy(), self.wk.A[6:].copy(), self.wk.drift.copy(), self.wk.ydot.copy()
 
 
@@ -177,8 +178,8 @@ def test_outputs_on_the_line_are_the_papers_exactly():
     q0, qd = walking_state(rng)
     y, J, drift, ydot = ev(q0, qd)
     wk = ev.wk
-    wk.step[1] = -0.15  # x_st: the kernel's theta = x_h - x_st
-    kernel.outputs(ev.dat, ev.rb, ev.pat, np.zeros(3), wk)
+    wk.step[0].x_st = -0.15  # the kernel's theta = x_h - x_st
+    evaluate(ev.dat, ev.rb, ev.pat, np.zeros(3), wk)  # (at the points and frames curved_linearize left)
     n = 11
     assert np.array_equal(wk.y[:n], y[:n]) and np.array_equal(wk.A[6:6 + n], J[:n])
     assert np.array_equal(wk.drift[:n], drift[:n]) and np.array_equal(wk.ydot[:n], ydot[:n])

@@ -13,8 +13,8 @@ logged sample nearest to it (see :func:`frame_indices`).  The video plays in rea
 
 from __future__ import annotations
 
-import math
 import itertools
+import math
 import os
 import shutil
 import signal

@@ -24,7 +24,14 @@ import numpy as np
 from numba import njit
 
 from contourwalk.control import contour as cg
-from contourwalk.control.kernel import HIP, HIP_SIDE, PELVIS, SOLE, TRUNK_TOP, _matvec, _set, bezier
+from contourwalk.control.bezier import bezier
+from contourwalk.control.dynamics import solve_for
+from contourwalk.control.kernel import pd
+from contourwalk.model.kinematics import HIP_SIDE, SOLE, Frame, Point, kinematics
+from contourwalk.model.linalg import combine as _set
+from contourwalk.model.linalg import matvec as _matvec
+
+HIP, TRUNK_TOP, PELVIS = Point.HIP, Point.TRUNK_TOP, Frame.PELVIS
 
 NY_YAW = 13
 OUTPUT_NAMES_YAW = ("r_m - s_d", "r_c", "q9", "theta_rh", "theta_ph", "x_h2sw", "y_h2sw", "z_sw", "z_h",
@@ -56,12 +63,15 @@ def heading(R, Jr, dr, om, J):
 
 @njit(cache=True)
 def curved_outputs(dat, rb, pat, s_d, wk, segments, track, loc_hip, loc_sw, scratch):
-    """y, J (into A's last rows), drift and ẏ of the 13 outputs above; theta and its rate into wk.out.
+    """y, J (into A's last rows), drift and ẏ of the 13 outputs above at the points and frames in
+    wk.kinematics; theta, its rate and the phase fraction into wk.step.
     ``track`` (3,): the closest points' hints and the stance foot's r_m; loc_*: (contour.LOCATE,)
     scratch for the hip's and the swing sole's closest points; scratch: (nv,)."""
-    st = int(wk.step[0])
+    step = wk.step[0]
+    st = step.stance
     sw = 1 - st
-    p, Jp, dp, vp, y, J, drift = wk.p, wk.Jp, wk.dp, wk.vp, wk.y, wk.A[6:], wk.drift
+    kin = wk.kinematics
+    p, Jp, dp, vp, y, J, drift = kin.position, kin.jacobian, kin.drift, kin.velocity, wk.y, wk.A[6:], wk.drift
     so = SOLE[sw]
     cg.locate(segments, p[HIP, 0], p[HIP, 1], track[HINT_HIP], loc_hip)
     cg.locate(segments, p[so, 0], p[so, 1], track[HINT_SWING], loc_sw)
@@ -76,7 +86,8 @@ def curved_outputs(dat, rb, pat, s_d, wk, segments, track, loc_hip, loc_sw, scra
     drift[0] = d_s - s_d[2]
     theta = lh[cg.S] - track[S_STANCE]
     thd = lh[cg.S_X] * vh0 + lh[cg.S_Y] * vh1
-    wk.out[0], wk.out[1] = theta, thd
+    step.theta, step.theta_dot = theta, thd
+    step.phase_fraction = (theta - pat.theta0) / (pat.theta_end - pat.theta0)
     ph, dph, ddph = wk.pattern[0], wk.pattern[1], wk.pattern[2]
     bezier(pat.a[st], pat.theta0, pat.theta_end, theta, ph, dph, ddph, pat.basis)
     # r_c of the hip (row 1)
@@ -140,7 +151,8 @@ def curved_outputs(dat, rb, pat, s_d, wk, segments, track, loc_hip, loc_sw, scra
     # the swing foot level: n = R e_z (as the kernel)
     R = dat.xmat[rb.feet[sw]]
     n0, n1, n2 = R[2], R[5], R[8]
-    Jr, al, om = wk.Jr[sw], wk.dr[sw], wk.wr[sw]
+    frame = Frame.FOOT_L.value + sw
+    Jr, al, om = kin.rotation_jacobian[frame], kin.rotation_drift[frame], kin.angular_velocity[frame]
     wn = om[0] * n0 + om[1] * n1 + om[2] * n2
     ww = om[0] * om[0] + om[1] * om[1] + om[2] * om[2]
     y[9], drift[9] = n0, (al[1] * n2 - al[2] * n1) + om[0] * wn - n0 * ww
@@ -148,7 +160,8 @@ def curved_outputs(dat, rb, pat, s_d, wk, segments, track, loc_hip, loc_sw, scra
     y[10], drift[10] = n1, (al[2] * n0 - al[0] * n2) + om[1] * wn - n1 * ww
     _set(J[10], n0, Jr[2], -n2, Jr[0])
     # the pelvis's heading against the tangent at the hip's closest point: psi = psi_0 + kappa (r_m - s_0)
-    v11, d11 = heading(dat.xmat[rb.bodies[HIP]], wk.Jr[PELVIS], wk.dr[PELVIS], wk.wr[PELVIS], J[11])
+    v11, d11 = heading(dat.xmat[rb.bodies[HIP]], kin.rotation_jacobian[PELVIS], kin.rotation_drift[PELVIS],
+                       kin.angular_velocity[PELVIS], J[11])
     y[11] = _wrap(v11 - lh[cg.PSI])
     drift[11] = d11 - kap * d_s
     for j in range(rb.nv):
@@ -169,3 +182,19 @@ def curved_outputs(dat, rb, pat, s_d, wk, segments, track, loc_hip, loc_sw, scra
         drift[r_] -= dph[i] * d_s + ddph[i] * thd * thd
     _matvec(J, dat.qvel, wk.ydot)
     wk.ydot[0] -= s_d[1]
+
+
+@njit(cache=True)
+def curved_linearize(dat, rb, pat, s_d, wk, segments, track, loc_hip, loc_sw, scratch):
+    """The points and frames (contourwalk.model.kinematics), then the 13 outputs."""
+    kinematics(dat, rb, wk.kinematics)
+    curved_outputs(dat, rb, pat, s_d, wk, segments, track, loc_hip, loc_sw, scratch)
+
+
+@njit(cache=True)
+def curved_control(dat, rb, pat, cmd, s_d, wk, segments, track, loc_hip, loc_sw, scratch):
+    """The contouring controller along the contour: the outputs, the PD law (eq. 13), the stance solve
+    (eq. 12); the torques in wk.u.  False where [J_st; J_y] is singular."""
+    curved_linearize(dat, rb, pat, s_d, wk, segments, track, loc_hip, loc_sw, scratch)
+    pd(cmd, wk)
+    return solve_for(dat, rb, wk)

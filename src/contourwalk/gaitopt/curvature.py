@@ -12,12 +12,13 @@ import mujoco
 import numpy as np
 
 from contourwalk.control import contour as cg
-from contourwalk.control import kernel
-from contourwalk.control.contour_outputs import NY_YAW, OUTPUT_NAMES_YAW, S_STANCE, curved_outputs
+from contourwalk.control.contour_outputs import NY_YAW, OUTPUT_NAMES_YAW, S_STANCE, curved_linearize
 from contourwalk.control.gait import Gait
 from contourwalk.control.manifold import ManifoldEvaluator
+from contourwalk.control.outputs import pattern, work
 from contourwalk.model.biped import Biped, ModelParams, yaw_state
 from contourwalk.model.impact import rigid_impact
+from contourwalk.model.kinematics import bind, robot
 
 
 class CurvedManifold:
@@ -26,16 +27,16 @@ class CurvedManifold:
     def __init__(self, yaw: Biped, gait: Gait, contour: cg.Contour):
         self.yaw, self.gait, self.contour = yaw, gait, contour
         self.m, self.d = yaw.model, mujoco.MjData(yaw.model)
-        self.rb, self.wk = kernel.robot(yaw), kernel.work(yaw.nv)
-        self.pat = kernel.pattern(gait.phis(), gait.sigmas() if gait.has_sway else None)
-        self.dat = kernel.bind(self.m, self.d)
+        self.rb, self.wk = robot(yaw), work(yaw.nv, yaw.nu, NY_YAW)
+        self.pat = pattern(gait.phis(), gait.sigmas() if gait.has_sway else None)
+        self.dat = bind(self.m, self.d)
         self.track = np.zeros(3)
         self._loc = np.zeros((3, cg.LOCATE))
 
     def stance(self, side: str, qpos: np.ndarray) -> None:
         """A step of stance leg ``side``: theta's origin at that sole's closest point."""
         self.side = side
-        self.wk.step[0] = 0 if side == "L" else 1
+        self.wk.step[0].stance = 0 if side == "L" else 1
         self.d.qpos[:] = qpos
         mujoco.mj_forward(self.m, self.d)
         p = self.d.site_xpos[self.yaw.sole[side]]
@@ -49,11 +50,10 @@ class CurvedManifold:
         d = self.d
         d.qpos[:], d.qvel[:] = qpos, qvel
         mujoco.mj_forward(self.m, d)
-        kernel.kinematics(self.dat, self.rb, self.wk)
         hint = self.track[S_STANCE]
         tr = np.array([hint, hint, self.track[S_STANCE]])
-        curved_outputs(self.dat, self.rb, self.pat, np.asarray(s_d, float), self.wk, self.contour.segments, tr,
-                       self._loc[0], self._loc[1], np.zeros(self.yaw.nv))
+        curved_linearize(self.dat, self.rb, self.pat, np.asarray(s_d, float), self.wk, self.contour.segments, tr,
+                         self._loc[0], self._loc[1], np.zeros(self.yaw.nv))
         return self.wk.y.copy(), self.wk.ydot.copy(), self.wk.A[6:].copy()
 
     def stance_residual(self, qpos) -> tuple[np.ndarray, np.ndarray]:

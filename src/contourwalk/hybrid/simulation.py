@@ -89,7 +89,8 @@ class Simulation:
         self._dat = bind(self.m, d)
         self._cdat = bind(ctrl_model, self._sensor) if self._sensor is not None else self._dat
         self._robot = robot(plant)
-        self._work = work(self.m.nv, self.m.nu)  # the diagnostics of a controller that runs in Python
+        self._work = work(self.m.nv, self.m.nu, self.m.nu)  # the diagnostics of a controller that runs in Python
+        # (full actuation: as many outputs as hinges, 11, or 13 for the hip-yaw biped)
         self._no_contact_qp = wrench_qp.disabled(self.m.nv)  # (the compiled loop's argument without one)
         self._loop = self._make_loop()
         sole = d.site_xpos[plant.sole[stance]]
