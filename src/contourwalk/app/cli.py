@@ -39,14 +39,10 @@ def _shipped() -> str:
 
 
 def _duration(value: float | None) -> float | None:
-    """--duration: positive and capped like the file's ``duration``."""
-    from contourwalk.config.errors import ConfigError
-    from contourwalk.config.schema import MAX_DURATION
+    """--duration: positive and capped like the file's ``duration`` (ConfigError)."""
+    from contourwalk.config.scenario_schema import check_duration
 
-    if value is not None and not 0 < value <= MAX_DURATION:
-        what = "a positive number of seconds" if not value > 0 else f"at most {MAX_DURATION:g} s"
-        raise ConfigError(None, "--duration", f"expected {what}, got {value}")
-    return value
+    return check_duration(value)
 
 
 def _writable_dir(path, option: str) -> None:

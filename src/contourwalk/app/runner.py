@@ -17,6 +17,7 @@ from contourwalk.analysis.metrics import summarize
 from contourwalk.app.scenario import Scenario
 from contourwalk.config.atomic import write_json
 from contourwalk.config.errors import ConfigError
+from contourwalk.config.scenario_schema import check_duration
 from contourwalk.control.gait import Gait, GaitFamily, load_gait_or_family, resolve_gait_path
 from contourwalk.control.manifold import ManifoldEvaluator
 from contourwalk.hybrid.simulation import SimOptions, Simulation
@@ -300,12 +301,7 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
     an object of the caller's, instead of the scenario's.
     The controller is ``sim.ctrl``.  Raises ConfigError for what the files cannot give.
     """
-    if duration is not None:
-        from contourwalk.config.schema import MAX_DURATION
-
-        if not 0 < duration <= MAX_DURATION:
-            raise ConfigError(None, "--duration", f"expected a positive number of seconds up to {MAX_DURATION:g}, "
-                                                  f"got {duration}")
+    if check_duration(duration) is not None:
         scn = dataclasses.replace(scn, duration=float(duration))
         scn.s_d.check(scn.duration, scn.source, "s_d")
     plant = Biped(scn.model, support=scn.support)

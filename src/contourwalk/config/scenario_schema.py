@@ -14,6 +14,7 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import BaseModel, Discriminator, Field, Tag, create_model, field_validator, model_validator
 
+from contourwalk.config.errors import ConfigError
 from contourwalk.config.gains import gain_vectors, hurwitz_margin, parse_gains
 from contourwalk.config.model_params import ModelParams
 from contourwalk.config.names import ERROR_KEYS, OUTPUT_NAMES, OUTPUT_UNITS
@@ -22,6 +23,15 @@ from contourwalk.config.validation import PlainName, Section, _field_at, fail
 MAX_DURATION = 3600.0  # s
 MAX_PUSH = 1e4  # N: a push beyond this is a typo, not an experiment
 CONTROLLER_TYPES = ("contouring", "baseline")
+
+
+def check_duration(value: float | None, key: str = "--duration") -> float | None:
+    """A duration given beside a scenario (``--duration``, ``run(duration=)``), in s: positive and capped like a
+    file's ``duration``; ConfigError ``--duration: expected ...``."""
+    if value is not None and not 0 < value <= MAX_DURATION:
+        what = "a positive number of seconds" if not value > 0 else f"at most {MAX_DURATION:g} s"
+        raise ConfigError(None, key, f"expected {what}, got {value}")
+    return value
 
 
 class WrenchConstraintSection(Section):
