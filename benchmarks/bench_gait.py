@@ -19,14 +19,14 @@ TARGET_SECONDS = 60.0
 
 def main(argv=None) -> int:
     from contourwalk.gaitopt.check import check
-    from contourwalk.gaitopt.settings import DEFAULT_CONFIG, OptimizerConfig
+    from contourwalk.gaitopt.settings import DEFAULT_CONFIG, load_settings
     from contourwalk.gaitopt.solve import optimize
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3, help="optimizations to time (default: %(default)s)")
     ap.add_argument("--config", default=str(DEFAULT_CONFIG), help="optimizer settings (default: the shipped ones)")
     a = ap.parse_args(argv)
-    cfg = OptimizerConfig.load(a.config)
+    cfg = load_settings(a.config)
     print(f"gait optimize, {a.config}: order {cfg.order}, grid {cfg.grid}, {os.cpu_count()} CPUs, "
           f"load average {os.getloadavg()[0]:.2f}")
     times, gaits = [], []

@@ -95,12 +95,18 @@ def test_keyword_overrides():
         scenario_from_dict({"name": "x"}, controller__kpp=1)
 
 
-def test_optimizer_defaults_are_the_schemas():
-    from contourwalk.gaitopt.settings import OptimizerConfig
+def test_the_optimizer_settings_are_the_schemas():
+    """gait optimize works on the validated OptimizerFile itself; a changed copy (a family member, a
+    continuation step) is validated like a file."""
+    from contourwalk.gaitopt.settings import load_settings, member_config, with_settings
 
-    cfg, f = OptimizerConfig(), schema.OptimizerFile()
-    assert cfg.clearance == f.constraints.clearance and cfg.theta_end == tuple(f.bounds.theta_end)
-    assert cfg.init_z_h == f.initial.z_h and cfg.maxiter == f.solver.maxiter
+    cfg = load_settings(None)
+    assert type(cfg) is schema.OptimizerFile and cfg.constraints.clearance == schema.OptimizerFile().constraints.clearance
+    member = member_config(cfg, 0.3, cfg.bounds.step_length[0])
+    assert member.nominal_speed == 0.3 and member.bounds.step_length == [0.97 * 0.09, 1.03 * 0.09]
+    assert member.initial.theta_end == 0.583 * 0.09 and cfg.nominal_speed == 0.6  # (a copy)
+    with pytest.raises(ConfigError, match="bounds.step_length: expected \\[low, high\\] with low <= high"):
+        with_settings(cfg, bounds__step_length=[0.3, 0.2])
 
 
 def test_the_model_section_is_the_model_parameters():

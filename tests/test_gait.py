@@ -7,14 +7,14 @@ A3 is bounded rather than zero.
 
 from __future__ import annotations
 
-import dataclasses
-
 import mujoco
 import numpy as np
 import pytest
 
 from contourwalk.app import cli
 from contourwalk.config.errors import ConfigError
+from contourwalk.config.gait_schema import OptimizerFile
+from contourwalk.config.model_params import ModelParams
 from contourwalk.config.names import OUTPUT_NAMES, TILT_ROWS
 from contourwalk.control.bezier import Bezier
 from contourwalk.control.gait import GAIT_DIR, MIRROR_ROW, Gait
@@ -28,7 +28,8 @@ from contourwalk.gaitopt.settings import (
     BOUNDED_ROWS,
     EXACT_ROWS,
     SAGITTAL_ROWS,
-    OptimizerConfig,
+    load_settings,
+    settings_biped,
 )
 from contourwalk.model.biped import other
 from contourwalk.model.coords import MIRROR_SIGNS, q11_qadr
@@ -56,7 +57,7 @@ def gait():
 
 @pytest.fixture(scope="module")
 def cfg():
-    return OptimizerConfig.load(CONFIG)
+    return load_settings(CONFIG)
 
 
 @pytest.fixture(scope="module")
@@ -93,7 +94,7 @@ def test_shipped_gait_a1_a3_residuals(rows, cfg):
     for i in EXACT_ROWS + ABSORBED_ROWS + SAGITTAL_ROWS:
         assert rows[f"A3[{names[i]}]"].value <= 1e-6, names[i]
     for i in BOUNDED_ROWS:
-        assert rows[f"A3[{names[i]}]"].value <= cfg.bounded_max * (1 + 1e-6)
+        assert rows[f"A3[{names[i]}]"].value <= cfg.constraints.bounded_max * (1 + 1e-6)
     for i in TILT_ROWS:  # MuJoCo's swing-foot tilt outputs, reported separately
         assert rows[f"A3[{names[i]}]"].value < 0.05
     assert rows["eq16.residual"].value <= 1e-8
@@ -104,8 +105,8 @@ def test_shipped_gait_contact_and_limits(rows, cfg):
     assert rows["contact.normal_force_min"].ok and rows["contact.normal_force_min"].value > 0
     assert rows["contact.friction_ratio_max"].value <= 0.8
     assert rows["clearance.mid_step"].value >= 0.03
-    assert rows["knee.min_flexion"].value >= cfg.knee_min
-    assert rows["joint_limits.min_margin"].value >= cfg.joint_margin
+    assert rows["knee.min_flexion"].value >= cfg.constraints.knee_min
+    assert rows["joint_limits.min_margin"].value >= cfg.constraints.joint_margin
     # support: held -> the centre of pressure is reported; with y_h = 0 it sits near the midline,
     # outside the 0.12 m wide foot centred 0.15 m to the side (docs/gait.md)
     assert rows["contact.cop_margin_min"].value < -0.05
@@ -145,7 +146,7 @@ def test_hybrid_invariance_through_the_impact_map(biped, gait, cfg, stance, spee
     assert abs(out.theta - gait.theta0) < 1e-9
     bound = np.full(11, 1e-6 * speed)
     for i in BOUNDED_ROWS:
-        bound[i] = cfg.bounded_max * speed * (1 + 1e-6)
+        bound[i] = cfg.constraints.bounded_max * speed * (1 + 1e-6)
     for i in TILT_ROWS:
         bound[i] = 0.05 * speed
     assert np.all(np.abs(y) <= 1e-9), y
@@ -211,10 +212,8 @@ def test_phi5_is_mirrored_between_stances(gait, biped):
 
 
 def test_config_file_holds_the_defaults(cfg):
-    a = dataclasses.asdict(cfg)
-    b = dataclasses.asdict(OptimizerConfig())
-    a.pop("source"), b.pop("source")
-    assert a == b
+    assert cfg.model_dump(exclude={"model"}) == OptimizerFile().model_dump(exclude={"model"})
+    assert cfg.model in (None, ModelParams())  # (``model: {}``: the default model)
 
 
 def test_short_optimization_run_shows_progress(tmp_path, capsys):
@@ -226,8 +225,8 @@ def test_short_optimization_run_shows_progress(tmp_path, capsys):
     assert "iter" in text and "worst viol." in text and "   3 " in text
     g = Gait.load(out)  # written atomically, loads back
     assert g.name == "quick" and g.order == 6
-    cfg = OptimizerConfig.load(yml)  # the exit status is the verdict of `gait check` on the file written
-    assert rc == (0 if all(r.ok for r in check(g, cfg, cfg.biped())) else 1)
+    cfg = load_settings(yml)  # the exit status is the verdict of `gait check` on the file written
+    assert rc == (0 if all(r.ok for r in check(g, cfg, settings_biped(cfg))) else 1)
     assert g.margins["A1-A3 paper rows, exact (max)"] < 1e-8
     assert not list(tmp_path.glob(".g.yaml.*"))  # no temporary file left behind
 
@@ -273,8 +272,8 @@ def test_the_optimizer_model_is_the_library(name):
     manifold's (coords.inverse_map), its torques and ground wrench (written as u_g + θ̈ u_a + θ̇² u_b)
     equal ManifoldEvaluator.state's (StanceSolver and OutputFunction, sway included), and its affine
     impact map (used to eliminate A2/A3) predicts the rates of impact.rigid_impact."""
-    cfg = OptimizerConfig.load(GAIT_DIR / ("optimize.yaml" if name == "default" else "optimize_ground.yaml"))
-    b = cfg.biped()
+    cfg = load_settings(GAIT_DIR / ("optimize.yaml" if name == "default" else "optimize_ground.yaml"))
+    b = settings_biped(cfg)
     g = Gait.load(GAIT_DIR / ("default.yaml" if name == "default" else "ground_0.40.yaml"))
     ev = Evaluator(cfg, b)
     man = ManifoldEvaluator(b, g)

@@ -17,7 +17,7 @@ from contourwalk.control.manifold import ManifoldEvaluator
 from contourwalk.control.trajectory import ConstantSpeed
 from contourwalk.gaitopt.check import check
 from contourwalk.gaitopt.constraints import Evaluator
-from contourwalk.gaitopt.settings import OptimizerConfig
+from contourwalk.gaitopt.settings import load_settings, settings_biped
 
 GROUND_OPT = GAIT_DIR / "optimize_ground.yaml"
 
@@ -25,8 +25,8 @@ GROUND_OPT = GAIT_DIR / "optimize_ground.yaml"
 @pytest.fixture(scope="module")
 def ground():
     """(plant, gait, optimizer settings) of the shipped ground gait, on the contact model."""
-    cfg = OptimizerConfig.load(GROUND_OPT)
-    return cfg.biped(), Gait.load(GAIT_DIR / "ground_0.40.yaml"), cfg
+    cfg = load_settings(GROUND_OPT)
+    return settings_biped(cfg), Gait.load(GAIT_DIR / "ground_0.40.yaml"), cfg
 
 
 def controller_at(plant, gait, errors, speed=0.4):

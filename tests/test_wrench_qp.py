@@ -25,7 +25,7 @@ from contourwalk.app.runner import build_simulation
 from contourwalk.app.scenario import SCENARIO_DIR, load_scenario
 from contourwalk.control import daqp_solver, wrench_qp
 from contourwalk.control.gait import GAIT_DIR, Gait
-from contourwalk.gaitopt.settings import OptimizerConfig
+from contourwalk.gaitopt.settings import load_settings, settings_biped
 
 
 def random_qp(rng, n, m_rows, ms):
@@ -85,8 +85,8 @@ def test_the_binding_runs_through_ctypes_with_numba_disabled():
 
 @pytest.fixture(scope="module")
 def ground():
-    cfg = OptimizerConfig.load(GAIT_DIR / "optimize_ground.yaml")
-    return cfg.biped(), Gait.load(GAIT_DIR / "ground_0.40.yaml")
+    cfg = load_settings(GAIT_DIR / "optimize_ground.yaml")
+    return settings_biped(cfg), Gait.load(GAIT_DIR / "ground_0.40.yaml")
 
 
 def test_the_compiled_qp_equals_the_python_qp_on_seeded_states(ground):

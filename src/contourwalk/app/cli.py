@@ -199,10 +199,10 @@ def cmd_gait_optimize(a) -> int:
 
     from contourwalk.gaitopt.check import format_table
     from contourwalk.gaitopt.family import optimize_family, write_family
-    from contourwalk.gaitopt.settings import DEFAULT_OUT, OptimizerConfig
+    from contourwalk.gaitopt.settings import DEFAULT_OUT, load_settings
     from contourwalk.gaitopt.solve import optimize
 
-    cfg = OptimizerConfig.load(a.config)
+    cfg = load_settings(a.config)
     out = Path(a.out) if a.out else DEFAULT_OUT
     if cfg.family:  # members <out stem>_<speed>.yaml beside the family file ``out``
         results = optimize_family(cfg, progress=None if a.quiet else print)

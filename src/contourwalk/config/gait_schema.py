@@ -63,6 +63,10 @@ class SmoothnessSection(Section):
     z_sw: float = Field(0.0, ge=0)
     z_h: float = Field(10.0, ge=0)
 
+    def weights(self) -> tuple[float, float, float, float]:
+        """The weights in the order of the rows x_h2sw, y_h2sw, z_sw, z_h."""
+        return (self.x_h2sw, self.y_h2sw, self.z_sw, self.z_h)
+
 
 class GuessSection(Section):
     """The optimizer's initial guess."""

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from contourwalk.config.errors import ConfigError
+from contourwalk.config.gait_schema import OptimizerFile
 from contourwalk.config.names import OUTPUT_NAMES, TILT_ROWS
 from contourwalk.control.gait import Gait, GaitFamily, load_gait_or_family, resolve_gait_path
 from contourwalk.gaitopt.constraints import Evaluator, clearance_profile, speed_acceleration_corners
@@ -21,8 +22,9 @@ from contourwalk.gaitopt.settings import (
     PHI_SWING,
     SAGITTAL_ROWS,
     SMOOTH_ROWS,
-    OptimizerConfig,
+    load_settings,
     member_config,
+    settings_biped,
 )
 from contourwalk.model.biped import HINGES, PAPER, Biped
 from contourwalk.model.impact import cop_margin
@@ -63,11 +65,11 @@ def sway_smoothness(gait: Gait) -> float:
     return float(0.5 * np.sum(w * dd**2))
 
 
-def check(gait: Gait, cfg: OptimizerConfig, biped: Biped | None = None, fine: int = 41) -> list[Residual]:
+def check(gait: Gait, cfg: OptimizerFile, biped: Biped | None = None, fine: int = 41) -> list[Residual]:
     """Every residual and margin of a gait, named, each with its bound and whether it holds."""
     ev = Evaluator(cfg, biped)
     b = ev.biped
-    tol = cfg.equality_tol
+    tol = cfg.constraints.equality_tol
     out: list[Residual] = []
 
     def add(name, value, bound, ok, unit="", note=""):
@@ -89,7 +91,7 @@ def check(gait: Gait, cfg: OptimizerConfig, biped: Biped | None = None, fine: in
         v = abs(imp["A3"][i])
         unit = "rad/m" if nm in ("q9", "theta_rh", "theta_ph") else ("1/m" if i in TILT_ROWS else "m/m")
         if i in BOUNDED_ROWS or (i in SAGITTAL_ROWS and not sagittal):
-            add(f"A3[{nm}]", v, f"<= {cfg.bounded_max:g}", v <= cfg.bounded_max, unit,
+            add(f"A3[{nm}]", v, f"<= {cfg.constraints.bounded_max:g}", v <= cfg.constraints.bounded_max, unit,
                 "bounded: not exactly reachable with v_z < 0 (docs/gait.md)")
         elif i in TILT_ROWS:
             add(f"A3[{nm}]", v, "report", True, unit, "tilt, MuJoCo's addition; not reachable")
@@ -102,17 +104,17 @@ def check(gait: Gait, cfg: OptimizerConfig, biped: Biped | None = None, fine: in
     # eq. (16)
     add("eq16.residual", float(np.max(imp["eq16"])), f"<= {tol:g}", float(np.max(imp["eq16"])) <= tol, "m, rad")
     kmin = float(np.min(imp["knees"]))
-    add("eq16.knee_branch", kmin, f">= {cfg.knee_min:g}", kmin >= cfg.knee_min, "rad",
+    add("eq16.knee_branch", kmin, f">= {cfg.constraints.knee_min:g}", kmin >= cfg.constraints.knee_min, "rad",
         "knee flexion at q*: the positive IK branch is the unique solution in Q")
     # touchdown (eq. 3)
     add("touchdown.z_sw(theta*)", abs(imp["z_end"]), f"<= {tol:g}", abs(imp["z_end"]) <= tol, "m")
-    add("touchdown.dz_sw/dtheta(theta*)", imp["dz_end"], f"<= {cfg.touchdown_slope[1]:g}",
-        imp["dz_end"] <= cfg.touchdown_slope[1] + 1e-12, "m/m")
+    add("touchdown.dz_sw/dtheta(theta*)", imp["dz_end"], f"<= {cfg.bounds.touchdown_slope[1]:g}",
+        imp["dz_end"] <= cfg.bounds.touchdown_slope[1] + 1e-12, "m/m")
     add("liftoff.dz_sw/dtheta(theta0)", imp["dz_start"], ">= 0", imp["dz_start"] >= -1e-12, "m/m")
     res = imp["result"]
     add("impact.normal_impulse", res.normal_impulse, "> 0", res.normal_impulse > 0, "N s per m/s")
-    add("impact.friction_ratio", res.friction_ratio, f"<= {b.params.friction - cfg.mu_margin:g}",
-        res.friction_ratio <= b.params.friction - cfg.mu_margin + 1e-9)
+    add("impact.friction_ratio", res.friction_ratio, f"<= {b.params.friction - cfg.constraints.mu_margin:g}",
+        res.friction_ratio <= b.params.friction - cfg.constraints.mu_margin + 1e-9)
     add("impact.cop_margin", res.cop_margin, ">= 0", res.cop_margin >= 0, "m")
     add("impact.old_stance_vz_min", res.old_stance_vz_min, f">= {-cfg.lift_tol:g}",
         res.old_stance_vz_min >= -cfg.lift_tol - 1e-9, "m/s per m/s")
@@ -123,19 +125,19 @@ def check(gait: Gait, cfg: OptimizerConfig, biped: Biped | None = None, fine: in
     st = ev.step(gait, grid=fine)
     sm = ev.step_measures(gait, st)
     z = sm["z_sw"]
-    add("clearance.mid_step", sm["mid"], f">= {cfg.clearance:g}", sm["mid"] >= cfg.clearance - 1e-9, "m")
+    add("clearance.mid_step", sm["mid"], f">= {cfg.constraints.clearance:g}", sm["mid"] >= cfg.constraints.clearance - 1e-9, "m")
     zin = float(np.min(z[1:-1]))
     add("clearance.z_sw_inside", zin, "> 0", zin > 0, "m")
-    prof = float(np.min(z[1:-1] - cfg.clearance * clearance_profile(sm["s_fine"][1:-1])))
+    prof = float(np.min(z[1:-1] - cfg.constraints.clearance * clearance_profile(sm["s_fine"][1:-1])))
     add("clearance.profile", prof, ">= 0", prof >= -1e-9, "m", "z_sw - clearance (4 s (1-s))^2, min over the step")
     knees = np.array([p["qpos"][ev.gm.knee_adr] for p in st["points"]])
-    add("knee.min_flexion", float(knees.min()), f">= {cfg.knee_min:g}", knees.min() >= cfg.knee_min - 1e-9, "rad")
+    add("knee.min_flexion", float(knees.min()), f">= {cfg.constraints.knee_min:g}", knees.min() >= cfg.constraints.knee_min - 1e-9, "rad")
     q = np.array([p["qpos"][ev.gm._hinge_adr] for p in st["points"]])
     lo = q - ev.gm.ranges[:, 0]
     hi = ev.gm.ranges[:, 1] - q
     marg = np.minimum(lo, hi).min(axis=0)
     j = int(np.argmin(marg))
-    add("joint_limits.min_margin", float(marg[j]), f">= {cfg.joint_margin:g}", marg[j] >= cfg.joint_margin - 1e-9,
+    add("joint_limits.min_margin", float(marg[j]), f">= {cfg.constraints.joint_margin:g}", marg[j] >= cfg.constraints.joint_margin - 1e-9,
         "rad", f"closest: {HINGES[j]}")
     conds = []
     for p in st["points"]:
@@ -143,10 +145,10 @@ def check(gait: Gait, cfg: OptimizerConfig, biped: Biped | None = None, fine: in
         dphi = gait.phi("L").d(p["theta"])
         A[6 + 2:6 + 9] -= np.outer(dphi, A[6])
         conds.append(np.linalg.cond(A))
-    add("decoupling.cond_max", float(max(conds)), f"<= {cfg.condition_max:g}", max(conds) <= cfg.condition_max,
+    add("decoupling.cond_max", float(max(conds)), f"<= {cfg.constraints.condition_max:g}", max(conds) <= cfg.constraints.condition_max,
         "", "cond([J_st; J_y]) over the step")
     # contact at the corners of the speed x acceleration box
-    fmin = cfg.normal_force_min * ev.gm.weight
+    fmin = cfg.constraints.normal_force_min * ev.gm.weight
     W = []
     for p in st["points"]:
         for v2c, acc in speed_acceleration_corners(cfg):
@@ -155,13 +157,13 @@ def check(gait: Gait, cfg: OptimizerConfig, biped: Biped | None = None, fine: in
     add("contact.normal_force_min", float(W[:, 2].min()), f">= {fmin:.1f}", W[:, 2].min() >= fmin - 1e-9, "N",
         f"speeds {list(cfg.speeds)} m/s, accelerations {list(cfg.accelerations)} m/s^2")
     frs = np.hypot(W[:, 0], W[:, 1]) / W[:, 2]
-    add("contact.friction_ratio_max", float(frs.max()), f"<= {b.params.friction - cfg.mu_margin:g}",
-        frs.max() <= b.params.friction - cfg.mu_margin + 1e-9)
+    add("contact.friction_ratio_max", float(frs.max()), f"<= {b.params.friction - cfg.constraints.mu_margin:g}",
+        frs.max() <= b.params.friction - cfg.constraints.mu_margin + 1e-9)
     cops = np.array([cop_margin(b, "L", np.array([-w[4] / w[2], w[3] / w[2]])) for w in W])
-    cop_ok = True if cfg.support == "held" else cops.min() >= cfg.cop_min - 1e-9
+    cop_ok = True if cfg.support == "held" else cops.min() >= cfg.constraints.cop_min - 1e-9
     k = int(np.argmin(cops))
     add("contact.cop_margin_min", float(cops.min()), "report (support: held)" if cfg.support == "held"
-        else f">= {cfg.cop_min:g}", cop_ok, "m",
+        else f">= {cfg.constraints.cop_min:g}", cop_ok, "m",
         f"CoP at ({-W[k, 4] / W[k, 2]:+.3f}, {W[k, 3] / W[k, 2]:+.3f}) m from the sole site")
     # foot-to-foot lateral gap while the swing foot passes the stance foot
     ygap = float(sm["gap"].min())
@@ -174,8 +176,8 @@ def check(gait: Gait, cfg: OptimizerConfig, biped: Biped | None = None, fine: in
         add(f"smoothness.{r}", smoothness(gait, wt), "report", True, "m^2", "∫(d²phi/ds²)² ds")
     add("torque.max_abs", float(np.abs(sm["U"]).max()), "report", True, "N m", f"at {cfg.nominal_speed} m/s")
     L = gait.step_length
-    add("step_length", L, f"in [{cfg.step_length[0]:g}, {cfg.step_length[1]:g}]",
-        cfg.step_length[0] - 1e-9 <= L <= cfg.step_length[1] + 1e-9, "m")
+    add("step_length", L, f"in [{cfg.bounds.step_length[0]:g}, {cfg.bounds.step_length[1]:g}]",
+        cfg.bounds.step_length[0] - 1e-9 <= L <= cfg.bounds.step_length[1] + 1e-9, "m")
     return out
 
 
@@ -204,14 +206,14 @@ def check_gait_file(file: str | Path, config: str | Path | None = None) -> Itera
     settings ``config`` (default controllers/gaits/optimize.yaml): one report per gait, in the file's order,
     each as it is checked; a family's members each against its own settings (:func:`member_config`: its
     speed window, step, bounds).  ConfigError for a gait that cannot be evaluated on the model."""
-    cfg = OptimizerConfig.load(config)
+    cfg = load_settings(config)
     path = resolve_gait_path(file)
     loaded = load_gait_or_family(path)  # (the schema holds the order to >= 2)
-    b = cfg.biped()
+    b = settings_biped(cfg)
     members = loaded.members if isinstance(loaded, GaitFamily) else [loaded]
     for gait in members:
         mc = cfg if len(members) == 1 or gait.speed == cfg.nominal_speed else \
-            member_config(cfg, gait.speed, cfg.step_length[0])
+            member_config(cfg, gait.speed, cfg.bounds.step_length[0])
         try:
             with np.errstate(all="ignore"):
                 rows = check(gait, mc, b)

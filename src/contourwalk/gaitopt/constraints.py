@@ -6,10 +6,11 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from contourwalk.config.gait_schema import OptimizerFile
 from contourwalk.config.names import TILT_ROWS, Output
 from contourwalk.control.gait import Gait
 from contourwalk.gaitopt.evaluation import GaitModel
-from contourwalk.gaitopt.settings import BOUNDED_ROWS, FINE_GRID, PAPER_ROWS, SAGITTAL_ROWS, OptimizerConfig
+from contourwalk.gaitopt.settings import BOUNDED_ROWS, FINE_GRID, PAPER_ROWS, SAGITTAL_ROWS, settings_biped
 from contourwalk.model import foot
 from contourwalk.model.biped import PAPER, Biped
 from contourwalk.model.impact import rigid_impact, sole_corners
@@ -42,7 +43,7 @@ def clearance_profile(s: np.ndarray) -> np.ndarray:
     return (4.0 * s * (1.0 - s)) ** 2
 
 
-def speed_acceleration_corners(cfg: OptimizerConfig) -> list[tuple[float, float]]:
+def speed_acceleration_corners(cfg: OptimizerFile) -> list[tuple[float, float]]:
     """(θ̇², θ̈) at the corners of the speed x acceleration box: the contact constraints are affine
     (normal force, centre of pressure) or convex (friction cone) in these, so corners suffice."""
     return [(v * v, a) for v in cfg.speeds for a in cfg.accelerations]
@@ -51,9 +52,9 @@ def speed_acceleration_corners(cfg: OptimizerConfig) -> list[tuple[float, float]
 class Evaluator:
     """Residuals, margins and cost of a gait (any gait, not only the optimizer's)."""
 
-    def __init__(self, cfg: OptimizerConfig, biped: Biped | None = None):
+    def __init__(self, cfg: OptimizerFile, biped: Biped | None = None):
         self.cfg = cfg
-        self.biped = biped if biped is not None else cfg.biped()
+        self.biped = biped if biped is not None else settings_biped(cfg)
         self.gm = GaitModel(self.biped)
         self._core_cache: dict = {}
 
@@ -80,7 +81,7 @@ class Evaluator:
         cfg, b, gm = self.cfg, self.biped, self.gm
         pts = st["points"]
         l1, l2 = PAPER["l1"], PAPER["l2"]
-        D_max = np.sqrt(l1**2 + l2**2 + 2 * l1 * l2 * np.cos(cfg.knee_min))
+        D_max = np.sqrt(l1**2 + l2**2 + 2 * l1 * l2 * np.cos(cfg.constraints.knee_min))
         v2 = cfg.nominal_speed**2
         U = np.array([p["u"][0] + v2 * p["u"][2] for p in pts])  # (n, 11) torques at the nominal speed
         usq = np.sum(U * U, axis=1)
@@ -94,10 +95,10 @@ class Evaluator:
                               sigma=B @ gait.sway)
         knee_margin = (D_max - ext).ravel()  # leg extension below the knee_min extension
         q = np.array([p["qpos"][gm._hinge_adr] for p in pts])
-        lim = np.concatenate([(q - gm.ranges[:, 0] - cfg.joint_margin).ravel(),
-                              (gm.ranges[:, 1] - cfg.joint_margin - q).ravel()])
-        mu = b.params.friction - cfg.mu_margin
-        fmin = cfg.normal_force_min * gm.weight
+        lim = np.concatenate([(q - gm.ranges[:, 0] - cfg.constraints.joint_margin).ravel(),
+                              (gm.ranges[:, 1] - cfg.constraints.joint_margin - q).ravel()])
+        mu = b.params.friction - cfg.constraints.mu_margin
+        fmin = cfg.constraints.normal_force_min * gm.weight
         nf, fr, cop = [], [], []
         for p in pts:
             W = p["wrench"]
@@ -197,7 +198,7 @@ class Evaluator:
         res = imp["result"]
         lam = res.impulse
         F, T = lam[:3], lam[3:]  # landing foot flat and facing +X: sole frame = world
-        mu = b.params.friction - cfg.mu_margin
+        mu = b.params.friction - cfg.constraints.mu_margin
         Fz = np.r_[F[:2], F[2] if abs(F[2]) > 1e-12 else 1e-12]
         return {"normal": np.array([F[2]]), "friction": np.array([mu * F[2] - np.hypot(F[0], F[1])]),
                 "cop": foot.edge_distances(b.params, "R", foot.cop_from_wrench(Fz, T)),
@@ -213,9 +214,9 @@ class Evaluator:
         im = self.impact_margins(imp)
         A3 = imp["A3"]
         parts = {
-            "step_length": np.array([gait.step_length - cfg.step_length[0], cfg.step_length[1] - gait.step_length]),
-            "clearance.mid": np.array([sm["mid"] - cfg.clearance]),
-            "clearance.profile": sm["z_sw"][1:-1] - cfg.clearance * clearance_profile(sm["s_fine"][1:-1]),
+            "step_length": np.array([gait.step_length - cfg.bounds.step_length[0], cfg.bounds.step_length[1] - gait.step_length]),
+            "clearance.mid": np.array([sm["mid"] - cfg.constraints.clearance]),
+            "clearance.profile": sm["z_sw"][1:-1] - cfg.constraints.clearance * clearance_profile(sm["s_fine"][1:-1]),
             "clearance.coefficients": gait.a[5, 2:-2] - 1e-3,
             "knee": sm["knee"],
             "joint_limits": sm["limits"],
@@ -226,11 +227,11 @@ class Evaluator:
             "impact.cop": im["cop"],
             "impact.old_stance_lift": im["lift"] + cfg.lift_tol,
             "liftoff.slope": np.array([imp["dz_start"]]),
-            "A3.bounded": np.r_[cfg.bounded_max - A3[list(BOUNDED_ROWS + SAGITTAL_ROWS)],
-                                cfg.bounded_max + A3[list(BOUNDED_ROWS + SAGITTAL_ROWS)]],
+            "A3.bounded": np.r_[cfg.constraints.bounded_max - A3[list(BOUNDED_ROWS + SAGITTAL_ROWS)],
+                                cfg.constraints.bounded_max + A3[list(BOUNDED_ROWS + SAGITTAL_ROWS)]],
         }
         if cfg.support == "contact":
-            parts["contact.cop"] = sm["cop"] - cfg.cop_min
+            parts["contact.cop"] = sm["cop"] - cfg.constraints.cop_min
         if cfg.feet_gap_min > -1:
             parts["feet.lateral_gap"] = sm["gap"] - cfg.feet_gap_min
         g = np.concatenate(list(parts.values()))

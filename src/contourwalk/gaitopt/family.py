@@ -3,17 +3,17 @@ made so far nearest in speed, stretched to its step length."""
 
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 
 import numpy as np
 
 from contourwalk.config.atomic import atomic_write
-from contourwalk.gaitopt.settings import OptimizerConfig, member_config
+from contourwalk.config.gait_schema import OptimizerFile
+from contourwalk.gaitopt.settings import member_config, with_settings
 from contourwalk.gaitopt.solve import OptimizationResult, optimize
 
 
-def scaled_start(x: np.ndarray, cfg: OptimizerConfig, f: float) -> np.ndarray:
+def scaled_start(x: np.ndarray, cfg: OptimizerFile, f: float) -> np.ndarray:
     """The decision vector x of a gait stretched by f along the phase: the phase values and x_h2sw's
     interior coefficients times f, the slopes d/dtheta (touchdown, hip, sway) divided by f."""
     n = cfg.order - 3
@@ -26,20 +26,20 @@ def scaled_start(x: np.ndarray, cfg: OptimizerConfig, f: float) -> np.ndarray:
     return x
 
 
-def optimize_family(cfg: OptimizerConfig, progress=None) -> list[OptimizationResult]:
+def optimize_family(cfg: OptimizerFile, progress=None) -> list[OptimizationResult]:
     """A gait family: the gait at ``nominal_speed`` (after the continuation), then one member per speed of
     ``cfg.family`` in that order, each started from the member made so far nearest in speed, stretched
     to its step length (:func:`member_config`)."""
-    first = optimize(dataclasses.replace(cfg, family=()), progress)
+    first = optimize(with_settings(cfg, family=[]), progress)
     first.gait.speed = cfg.nominal_speed
     results = [first]
-    L_ref = cfg.step_length[0]
+    L_ref = cfg.bounds.step_length[0]
     for v in cfg.family:
         if progress:
             progress(f"gait optimize: family member at {v} m/s")
         near = min(results, key=lambda r: abs(r.gait.speed - v))
         mc = member_config(cfg, v, L_ref)
-        L = 0.5 * (mc.step_length[0] + mc.step_length[1])
+        L = 0.5 * (mc.bounds.step_length[0] + mc.bounds.step_length[1])
         res = optimize(mc, progress, scaled_start(near.x, mc, L / near.gait.step_length))
         res.gait.speed = v
         results.append(res)

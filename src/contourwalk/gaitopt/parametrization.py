@@ -33,9 +33,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from contourwalk.config.gait_schema import OptimizerFile
 from contourwalk.control.gait import MIRROR_ROW, Gait
 from contourwalk.gaitopt.evaluation import GaitModel
-from contourwalk.gaitopt.settings import ABSORBED_ROWS, PHI_ABSORBED, OptimizerConfig
+from contourwalk.gaitopt.settings import ABSORBED_ROWS, PHI_ABSORBED
 
 
 class Parametrization:
@@ -50,7 +51,7 @@ class Parametrization:
 
     ROWS = PHI_ABSORBED  # rows of phi (3..6: x_h2sw, y_h2sw, z_sw, z_h)
 
-    def __init__(self, cfg: OptimizerConfig, gm: GaitModel):
+    def __init__(self, cfg: OptimizerFile, gm: GaitModel):
         self.cfg, self.gm = cfg, gm
         self.M = cfg.order
         self.n_int = self.M - 3  # a_2 .. a_{M-2}
@@ -59,8 +60,8 @@ class Parametrization:
 
     def bounds(self) -> list[tuple[float | None, float | None]]:
         c = self.cfg
-        bnd = [c.theta_end, c.theta0, c.z_h, c.touchdown_slope, c.hip_slope]
-        lim = {3: (-0.5, 0.5), 4: (-0.4, 0.0), 5: (0.0, 0.3), 6: (c.z_h[0] - 0.1, c.z_h[1] + 0.1)}
+        bnd = [c.bounds.theta_end, c.bounds.theta0, c.bounds.z_h, c.bounds.touchdown_slope, c.bounds.hip_slope]
+        lim = {3: (-0.5, 0.5), 4: (-0.4, 0.0), 5: (0.0, 0.3), 6: (c.bounds.z_h[0] - 0.1, c.bounds.z_h[1] + 0.1)}
         for r in self.ROWS:
             bnd += [lim[r]] * self.n_int
         if c.sway:
@@ -73,17 +74,17 @@ class Parametrization:
         with a sway, sigma = 0 at both ends and a bump of 2 cm towards the stance foot."""
         c, M = self.cfg, self.M
         ks = np.arange(2, M - 1) / M
-        x_int = -c.init_theta_end + ks * (c.init_theta_end - c.init_theta0)
+        x_int = -c.initial.theta_end + ks * (c.initial.theta_end - c.initial.theta0)
         y_int = np.full(self.n_int, c.y_land if c.sway else c.y_std)
         # a symmetric bump: a_k = h * 4 s_k (1 - s_k) / peak factor so phi_6(0.5) ~ init_clearance
         z_int = 4 * ks * (1 - ks)
         from contourwalk.control.bezier import bernstein
 
         full = np.r_[0.0, 0.0, z_int, 0.0, 0.0]
-        scale = c.init_clearance / float(full @ bernstein(M, 0.5))
+        scale = c.initial.clearance / float(full @ bernstein(M, 0.5))
         z_int = z_int * scale
-        h_int = np.full(self.n_int, c.init_z_h)
-        x = np.r_[c.init_theta_end, c.init_theta0, c.init_z_h, c.init_touchdown_slope, 0.0,
+        h_int = np.full(self.n_int, c.initial.z_h)
+        x = np.r_[c.initial.theta_end, c.initial.theta0, c.initial.z_h, c.initial.touchdown_slope, 0.0,
                   x_int, y_int, z_int, h_int]
         if c.sway:
             x = np.r_[x, 0.0, 0.0, 0.02 * z_int / max(float(z_int.max()), 1e-12)]

@@ -6,7 +6,6 @@ weighted curvature of the pattern."""
 
 from __future__ import annotations
 
-import dataclasses
 import time
 import warnings
 from dataclasses import dataclass
@@ -14,11 +13,12 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize
 
+from contourwalk.config.gait_schema import OptimizerFile
 from contourwalk.control.gait import Gait
 from contourwalk.gaitopt.check import Residual, check, smoothness, sway_smoothness
 from contourwalk.gaitopt.constraints import Evaluator
 from contourwalk.gaitopt.parametrization import Parametrization
-from contourwalk.gaitopt.settings import OptimizerConfig
+from contourwalk.gaitopt.settings import with_settings
 
 
 @dataclass
@@ -38,7 +38,7 @@ class OptimizationResult:
 class _Problem:
     """Cost and constraints of x, with finite-difference gradients computed in one pass and cached."""
 
-    def __init__(self, cfg: OptimizerConfig, ev: Evaluator):
+    def __init__(self, cfg: OptimizerFile, ev: Evaluator):
         self.cfg, self.ev = cfg, ev
         self.par = Parametrization(cfg, ev.gm)
         self.nevals = 0
@@ -55,7 +55,7 @@ class _Problem:
             cost, g, parts = self.ev.constraint_vector(gait)
         self.nevals += 1
         self.last_cost = cost
-        f = cost / self.cost_scale + smoothness(gait, self.cfg.smoothness)
+        f = cost / self.cost_scale + smoothness(gait, self.cfg.smoothness.weights())
         if self.cfg.sway:
             f += self.cfg.sway_smoothness * sway_smoothness(gait)
         if not (np.isfinite(f) and np.all(np.isfinite(g))):  # a singular pose met by a line search
@@ -75,7 +75,7 @@ class _Problem:
         self._at(x)
         if self._gx is None:
             f0, g0, _ = self._val
-            h = self.cfg.fd_step
+            h = self.cfg.solver.fd_step
             n = len(x)
             gf = np.zeros(n)
             gg = np.zeros((len(g0), n))
@@ -101,7 +101,7 @@ class _Problem:
         return self._grad(x)[1]
 
 
-def optimize(cfg: OptimizerConfig, progress=None, x0: np.ndarray | None = None) -> OptimizationResult:
+def optimize(cfg: OptimizerFile, progress=None, x0: np.ndarray | None = None) -> OptimizationResult:
     """SLSQP from the documented initial guess (or ``x0``); ``progress`` gets one line per iteration.
     With ``cfg.continuation`` the speeds listed there come first, each started from the last result
     (the contact constraints' speed window keeps its width)."""
@@ -110,11 +110,11 @@ def optimize(cfg: OptimizerConfig, progress=None, x0: np.ndarray | None = None) 
         for v in cfg.continuation:
             if progress:
                 progress(f"gait optimize: continuation at {v} m/s")
-            step = dataclasses.replace(cfg, continuation=(), nominal_speed=v, speeds=(max(v - half, 0.0), v + half))
+            step = with_settings(cfg, continuation=[], nominal_speed=v, speeds=[max(v - half, 0.0), v + half])
             x0 = optimize(step, progress, x0).x
         if progress:
             progress(f"gait optimize: the final speed {cfg.nominal_speed} m/s")
-        cfg = dataclasses.replace(cfg, continuation=())
+        cfg = with_settings(cfg, continuation=[])
     t0 = time.perf_counter()
     ev = Evaluator(cfg)
     prob = _Problem(cfg, ev)
@@ -131,7 +131,7 @@ def optimize(cfg: OptimizerConfig, progress=None, x0: np.ndarray | None = None) 
     if progress:
         progress(f"gait optimize: {prob.par.n} variables, {len(g0)} inequality constraints, order {cfg.order}, "
                  f"support {cfg.support}")
-        progress(f"cost = J_u / J_u(x0) + S (smoothness weights {list(cfg.smoothness)}), J_u(x0) = {prob.cost_scale:.5g} N^2 m^2 s/m")
+        progress(f"cost = J_u / J_u(x0) + S (smoothness weights {list(cfg.smoothness.weights())}), J_u(x0) = {prob.cost_scale:.5g} N^2 m^2 s/m")
         progress(f"{'iter':>4} {'cost':>12} {'J_u':>12} {'worst viol.':>12} {'evals':>6} {'time s':>7}")
         progress(f"{0:>4} {c0:>12.6g} {prob.last_cost:>12.5g} {worst(g0):>12.3g} {prob.nevals:>6} "
                  f"{time.perf_counter() - t0:>7.1f}")
@@ -145,7 +145,7 @@ def optimize(cfg: OptimizerConfig, progress=None, x0: np.ndarray | None = None) 
 
     sol = minimize(prob.f, x0, jac=prob.df, method="SLSQP", bounds=prob.par.bounds(),
                    constraints=[{"type": "ineq", "fun": prob.g, "jac": prob.dg}],
-                   options={"maxiter": cfg.maxiter, "ftol": cfg.ftol}, callback=callback)
+                   options={"maxiter": cfg.solver.maxiter, "ftol": cfg.solver.ftol}, callback=callback)
     x = sol.x
     gait = prob.par.gait(x)
     f, g, _ = prob.evaluate(x)
@@ -161,7 +161,7 @@ def optimize(cfg: OptimizerConfig, progress=None, x0: np.ndarray | None = None) 
     gait.notes = (f"gait optimize: SLSQP, {it[0]} iterations, {prob.nevals} evaluations, "
                   f"{time.perf_counter() - t0:.1f} s; cost = integral of |u|^2 per metre at "
                   f"{cfg.nominal_speed} m/s. A1, A2 and A3 are exact but for the theta_rh row, bounded by "
-                  f"{cfg.bounded_max:g} rad/m (not exactly reachable with a downward touchdown velocity, "
+                  f"{cfg.constraints.bounded_max:g} rad/m (not exactly reachable with a downward touchdown velocity, "
                   "docs/gait.md); the swing-tilt rows are reported.")
     secs = time.perf_counter() - t0
     if progress:
