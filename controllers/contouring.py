@@ -88,6 +88,7 @@ class ContouringController(Controller):
         # a subclass's own law or computation runs in Python (the loop calls compute at its callback point)
         self._own_command = type(self).command is not ContouringController.command
         self._own_compute = type(self).compute is not ContouringController.compute
+        self._own_phase = type(self).phase_fraction is not ContouringController.phase_fraction
         self.diagnostics = WorkDiagnostics(self.work)
         self.set_condition_check(check_condition_every)
         self._bound = (None, None)
@@ -159,8 +160,9 @@ class ContouringController(Controller):
 
     def compiled(self) -> kernel.Compiled | None:
         """The compiled parts (the contact QP's with them), unless something in Python computes: a
-        subclass's own ``command`` or ``compute``, or double support (contourwalk.control.double_support)."""
-        if self._own_command or self._own_compute or self.double_support is not None:
+        subclass's own ``command``, ``compute`` or ``phase_fraction``, or double support
+        (contourwalk.control.double_support)."""
+        if self._own_command or self._own_compute or self._own_phase or self.double_support is not None:
             return None
         wc = self.wrench_constraint
         return kernel.Compiled(self.robot, self.pattern, self.terms, self.work, self.s_d,

@@ -106,7 +106,7 @@ def test_the_loop_runs_this_guard(biped):
     log = sim.log.arrays()
     assert len(sim.impacts) >= 2
     g, found, surface = guard(), [], []
-    g.settings[:] = sim.guard.settings
+    g.record.settings[0] = sim.guard.record.settings[0]
     gait = sim.ctrl.gait
     for i in range(sim.log.n):
         frac = (log["theta"][i] - gait.theta0) / gait.step_length

@@ -18,8 +18,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from contourwalk.control.double_support import NAMES as DOUBLE_SUPPORT_OUTPUTS
 from contourwalk.config.names import OUTPUT_NAMES
+from contourwalk.control.double_support import NAMES as DOUBLE_SUPPORT_OUTPUTS
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from math import acos, isfinite
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -34,18 +35,37 @@ class FaultOptions:
     condition_every: int = 50  # check the condition number every N control calls, every call above 10 % of max
 
 
-def checks(plant: Biped, o: FaultOptions) -> tuple:
-    """What :func:`fault` tests: (settings [fall_height, fall_tilt, hip_height, max_speed], ids
-    [pelvis body, trunk body, hip site L, hip site R], the warnings' ids, the robot's capsule geoms,
-    their half lengths)."""
+LIMITS = np.dtype([("fall_height", np.float64),  # m: the pelvis below this is a fall
+                   ("fall_tilt", np.float64),  # rad
+                   ("hip_height", np.float64),  # m
+                   ("max_speed", np.float64)])  # rad/s or m/s
+IDS = np.dtype([("pelvis", np.int64), ("trunk", np.int64),  # bodies
+                ("hip_L", np.int64), ("hip_R", np.int64)])  # sites
+
+
+class FaultChecks(NamedTuple):
+    """What :func:`fault` tests: the limits and ids (one record each), the warnings' ids, the robot's
+    capsule geoms (its links) and their half lengths (m)."""
+
+    limits: np.recarray
+    ids: np.recarray
+    warnings: np.ndarray
+    capsules: np.ndarray
+    half_lengths: np.ndarray
+
+
+def checks(plant: Biped, o: FaultOptions) -> FaultChecks:
+    """The :class:`FaultChecks` of ``plant`` with the thresholds of ``o``."""
     m = plant.model
     feet = set(plant.foot_geom.values()) | {plant.floor_geom}
     caps = np.array([g for g in range(m.ngeom) if g not in feet and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE
                      and m.geom_bodyid[g] != 0], dtype=np.int64)  # the robot's links
-    ids = np.array([plant.pelvis, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk"),
-                    plant.hip_site["L"], plant.hip_site["R"]], dtype=np.int64)
-    return (np.array([o.fall_height, o.fall_tilt, o.hip_height, o.max_speed]), ids,
-            np.array([int(w) for w in FAULT_WARNINGS], dtype=np.int64), caps, m.geom_size[caps, 1].copy())
+    limits, ids = np.zeros(1, LIMITS).view(np.recarray), np.zeros(1, IDS).view(np.recarray)
+    limits[0] = (o.fall_height, o.fall_tilt, o.hip_height, o.max_speed)
+    ids[0] = (plant.pelvis, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk"), plant.hip_site["L"],
+              plant.hip_site["R"])
+    return FaultChecks(limits, ids, np.array([int(w) for w in FAULT_WARNINGS], dtype=np.int64), caps,
+                       m.geom_size[caps, 1].copy())
 
 
 @njit(cache=True, inline="always")
@@ -53,7 +73,7 @@ def fault(dat, checks):
     """(code, index) of the first fault in the state of ``dat`` (FaultCode.OK: none): non-finite state,
     a speed beyond max_speed, a MuJoCo warning, the pelvis below fall_height, the trunk tilted beyond
     fall_tilt, a hip below hip_height, a link's lowest point below the floor (index: the lowest)."""
-    settings, ids, warnings, caps, half = checks
+    limits, ids, caps, half = checks.limits[0], checks.ids[0], checks.capsules, checks.half_lengths
     total = 0.0
     for x in (dat.qpos, dat.qvel, dat.qacc):
         for i in range(x.shape[0]):
@@ -63,18 +83,18 @@ def fault(dat, checks):
     if not isfinite(total):
         return FaultCode.NOT_FINITE.value, 0
     for i in range(dat.qvel.shape[0]):
-        if abs(dat.qvel[i]) > settings[3]:
+        if abs(dat.qvel[i]) > limits.max_speed:
             return FaultCode.TOO_FAST.value, i
-    for w in warnings:
+    for w in checks.warnings:
         if dat.warnings[w] > 0:
             return FaultCode.WARNING.value, w
-    if dat.xpos[ids[0], 2] < settings[0]:
+    if dat.xpos[ids.pelvis, 2] < limits.fall_height:
         return FaultCode.PELVIS_LOW.value, 0
-    if acos(min(1.0, max(-1.0, dat.xmat[ids[1], 8]))) > settings[1]:
+    if acos(min(1.0, max(-1.0, dat.xmat[ids.trunk, 8]))) > limits.fall_tilt:
         return FaultCode.TILTED.value, 0
-    for k in (2, 3):
-        if dat.site_xpos[ids[k], 2] < settings[2]:
-            return FaultCode.HIP_LOW.value, k - 2
+    for side, site in enumerate((ids.hip_L, ids.hip_R)):
+        if dat.site_xpos[site, 2] < limits.hip_height:
+            return FaultCode.HIP_LOW.value, side
     low, lowest = 0.0, -1
     for k in range(caps.shape[0]):  # a capsule's axis ends: centre ± half-length along its z
         z = dat.geom_xpos[caps[k], 2] - abs(dat.geom_xmat[caps[k], 8]) * half[k]
@@ -112,11 +132,11 @@ class FaultMonitor:
         if code == FaultCode.PELVIS_LOW:
             return SimulationFault("fell", f"pelvis height {d.xpos[self.plant.pelvis][2]:.3f} m < {o.fall_height}")
         if code == FaultCode.TILTED:
-            z = float(d.xmat[self.checks[1][1], 8])
+            z = float(d.xmat[self.checks.ids[0].trunk, 8])
             return SimulationFault("fell", f"trunk tilt {np.degrees(acos(max(-1.0, min(1.0, z)))):.0f} deg")
         if code == FaultCode.HIP_LOW:
             return SimulationFault("fell", "a hip reached the ground")
-        body = mujoco.mj_id2name(self.m, mujoco.mjtObj.mjOBJ_BODY, int(self.m.geom_bodyid[self.checks[3][index]]))
+        body = mujoco.mj_id2name(self.m, mujoco.mjtObj.mjOBJ_BODY, int(self.m.geom_bodyid[self.checks.capsules[index]]))
         return SimulationFault("fell", f"the {body} touched the ground (a contact other than the feet)")
 
     def condition_interval(self, condition: float) -> int:

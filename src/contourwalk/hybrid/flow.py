@@ -1,10 +1,20 @@
 """The flow of the hybrid loop (eq. 4), compiled: physics steps with the controller, each logged,
-tested for a fault and against the guard.
+tested for a fault and against the guard.  One step function for every controller.
 
-:func:`advance` runs steps until an event (touchdown, fault, the end, or ``n`` steps); it is
-:func:`step_begin`, the controller (:func:`kernel.control`, at the control rate), and
-:func:`step_end`.  A controller that is not compiled runs between ``step_begin`` and ``step_end``
-from Python (contourwalk.hybrid.simulation).  The loop's settings and the log's arrays are one :class:`Loop`.
+:func:`advance` runs steps until an event (:class:`contourwalk.hybrid.events.Event`: a touchdown, a
+fault, the end, or ``n`` steps): :func:`step_begin` (mj_step1), the controller at the control rate
+(:func:`step_control`: the compiled controller, contourwalk.control.kernel, and the contact QP), and
+:func:`step_end` (the pushes, the log's row, mj_step2, the contacts, the fault monitor's test and the
+guard).  A controller that runs in Python (a subclass's own ``compute`` or ``command``, a controller
+class of the user's own) is called at the callback point: with ``settings.python_control`` set,
+``advance`` returns ``Event.CONTROL`` where the compiled controller would run; Python computes the
+torques into the plant's ``ctrl`` and the controller's results into the work record, and the next call
+of ``advance`` finishes that step (the condition watch, then :func:`step_end`).  The loop's settings,
+state and the log's arrays are one :class:`Loop` of named records; the controller's compiled parts one
+:class:`ControllerParts`.
+
+For the contact QP compiled into the step: :func:`step_control` calls the controller's command stage
+(``kernel.control``), then ``wrench_qp.project`` where ``controller.contact.enabled``.
 """
 
 from __future__ import annotations
@@ -20,6 +30,7 @@ from contourwalk.control.dynamics import stance_solve
 from contourwalk.hybrid.events import Event, FaultCode
 from contourwalk.hybrid.faults import fault
 from contourwalk.hybrid.guard import sole_zdot, touchdown
+from contourwalk.hybrid.log import FOOT_FIELDS
 from contourwalk.model.kinematics import SOLE
 from contourwalk.model.linalg import copy
 from contourwalk.model.mjapi import (
@@ -37,35 +48,49 @@ from contourwalk.model.mjapi import (
 
 # the codes as plain ints in compiled code (a boxed IntEnum member returned to Python runs Python code,
 # which a Ctrl-C could interrupt half-way)
-END, FAULT, RUNNING, SINGULAR, SINGULAR_MATRIX, TOUCHDOWN, CONTACT_QP_FAILED = (int(e) for e in (
+END, FAULT, RUNNING, SINGULAR, SINGULAR_MATRIX, TOUCHDOWN, CONTACT_QP_FAILED, CONTROL = (int(e) for e in (
     Event.END, Event.FAULT, Event.RUNNING, Event.SINGULAR, Event.SINGULAR_MATRIX, Event.TOUCHDOWN,
-    Event.CONTACT_QP_FAILED))
+    Event.CONTACT_QP_FAILED, Event.CONTROL))
 OK = int(FaultCode.OK)
 LOG_STATE = int(mujoco.mjtState.mjSTATE_TIME | mujoco.mjtState.mjSTATE_QPOS | mujoco.mjtState.mjSTATE_QVEL
                 | mujoco.mjtState.mjSTATE_CTRL)
 STATE_TIME = int(mujoco.mjtState.mjSTATE_TIME)
-# per foot, the log's raw columns (log.FOOT_FIELDS, in this order): sole point (3), position (3),
-# quaternion (4), rotation (9), cfrc_ext (6), its root's subtree com (3), cvel (6)
-FOOT_COLUMNS = 34
+# the feet's numbers _copy_feet writes into the log's raw row, in log.FOOT_FIELDS' order
+FOOT_SOURCES = ("sole", "pos", "quat", "mat", "cfrc", "com", "cvel")
+if tuple(name for name, _ in FOOT_FIELDS) != FOOT_SOURCES:
+    raise ImportError(f"contourwalk.hybrid.flow copies the feet's {FOOT_SOURCES}, log.FOOT_FIELDS names "
+                      f"{tuple(name for name, _ in FOOT_FIELDS)}")
+FOOT_COLUMNS = sum(width for _, width in FOOT_FIELDS)  # per foot
+
+SETTINGS = np.dtype([("n_steps", np.int64),  # rows of the log
+                     ("control_every", np.int64),  # physics steps per control update (zero-order hold)
+                     ("trunk", np.int64),  # the pushes' body
+                     ("noise_q", np.float64),  # std of the sensor noise on q (rad, m)
+                     ("noise_qd", np.float64),  # and on q̇
+                     ("condition_max", np.float64),  # cond([J_st; J_y]) beyond this: Event.SINGULAR
+                     ("condition_every", np.int64),  # the normal check interval (control updates)
+                     ("has_sensor", np.int64),  # 1: the controller reads its own MjData (noise, its own model)
+                     ("python_control", np.int64)])  # 1: the controller runs in Python (Event.CONTROL)
+STATE = np.dtype([("rows", np.int64),  # rows logged
+                  ("control_now", np.int64),  # 1: the next step updates the control (event-triggered)
+                  ("noise_rows", np.int64),  # rows of noise used
+                  ("condition", np.float64),  # the last cond([J_st; J_y]) seen
+                  ("step_time", np.float64),  # s: when the current step began
+                  ("awaiting_control", np.int64)])  # 1: advance returned CONTROL; the next call ends that step
 
 
-class Loop(NamedTuple):
-    """The loop's settings, state and the log's arrays (views of contourwalk.hybrid.log.Log's blocks)."""
+def record(dtype: np.dtype, **values) -> np.recarray:
+    """One record of ``dtype`` (a numpy record array of length 1) with the given fields set."""
+    rec = np.zeros(1, dtype).view(np.recarray)
+    for name, value in values.items():
+        rec[0][name] = value
+    return rec
 
-    n_steps: int  # rows of the log
-    ctrl_every: int  # physics steps per control update (zero-order hold between)
-    pushes: np.ndarray  # (k, 5): [start s, end s, force N (3)] on the trunk
-    trunk: int
-    s_d: np.ndarray  # (n_steps, 3) s_d, ṡ_d, s̈_d at each row's time, for the controller
-    noise: np.ndarray  # (k, nq - 7 + nv - 6) standard normal draws, used in order
-    noise_std: np.ndarray  # [q (rad, m), q̇]
-    guard_settings: np.ndarray
-    guard_state: np.ndarray
-    counters: np.ndarray  # [rows logged, control now (0/1), noise rows used]
-    condition: np.ndarray  # [the last cond([J_st; J_y]) seen, its maximum, the normal check interval]
-    time: np.ndarray  # scratch (1,)
-    # the log
-    state: np.ndarray
+
+class LogArrays(NamedTuple):
+    """The log's arrays that the loop writes (views of contourwalk.hybrid.log.Log's blocks)."""
+
+    state: np.ndarray  # [t, qpos, qvel, ctrl] at each step's start
     y: np.ndarray
     ydot: np.ndarray
     v: np.ndarray
@@ -75,32 +100,56 @@ class Loop(NamedTuple):
     wrench: np.ndarray
     theta: np.ndarray
     swing_force: np.ndarray
-    raw: np.ndarray
+    raw: np.ndarray  # the feet's numbers (FOOT_COLUMNS per foot)
+
+
+class Loop(NamedTuple):
+    """The loop's settings and state (one record each), its inputs and the log's arrays."""
+
+    settings: np.recarray
+    state: np.recarray
+    pushes: np.ndarray  # (k, 5): [start s, end s, force N (3)] on the trunk
+    s_d: np.ndarray  # (n_steps, 3) s_d, ṡ_d, s̈_d at each row's time, for the controller
+    noise: np.ndarray  # (k, nq - 7 + nv - 6) standard normal draws, used in order
+    log: LogArrays
+    time: np.ndarray  # scratch (1,)
+
+
+class ControllerParts(NamedTuple):
+    """The controller as the compiled step reads it (kernel.Compiled without s_d): the model's ids,
+    the walking pattern, eq. (13)'s command, the work record (its results), the contact QP (or a
+    disabled one).  A controller in Python gets the simulation's own parts of the same types."""
+
+    robot: object
+    pattern: object
+    command: object
+    work: object
+    contact: object
 
 
 # ---------------------------------------------------------------------- contacts
 @njit(cache=True, inline="always")
-def foot_contacts(dat, rb, stance, wrench):
+def foot_contacts(data, robot, stance, wrench):
     """The ground contacts' wrench on the stance foot [F (N); τ (N·m) about its sole point], world
     axes, into ``wrench``; returns the swing foot's total normal contact force (N)."""
-    base = contact_base(dat.d, dat.layout, dat.scratch)
-    ncon = contact_count(dat.d, dat.layout, dat.scratch)
-    g_st, g_sw = rb.geoms[stance], rb.geoms[1 - stance]
-    sole = dat.site_xpos[rb.sites[SOLE[stance]]]
+    base = contact_base(data.d, data.layout, data.scratch)
+    ncon = contact_count(data.d, data.layout, data.scratch)
+    g_st, g_sw = robot.geoms[stance], robot.geoms[1 - stance]
+    sole = data.site_xpos[robot.sites[SOLE[stance]]]
     for k in range(6):
         wrench[k] = 0.0
     normal = 0.0
     f = np.zeros(6)
     for i in range(ncon):
-        rec = contact_record(base, i, dat.layout, dat.scratch)
-        g = rec.view(np.int32)[dat.layout[4] // 4:dat.layout[4] // 4 + 2]
+        rec = contact_record(base, i, data.layout, data.scratch)
+        g = rec.view(np.int32)[data.layout[4] // 4:data.layout[4] // 4 + 2]
         if g[0] != g_st and g[1] != g_st and g[0] != g_sw and g[1] != g_sw:
             continue
-        frame = rec[dat.layout[2] // 8:dat.layout[2] // 8 + 9]  # rows: normal, t1, t2 (world)
-        pos = rec[dat.layout[3] // 8:dat.layout[3] // 8 + 3]
+        frame = rec[data.layout[2] // 8:data.layout[2] // 8 + 9]  # rows: normal, t1, t2 (world)
+        pos = rec[data.layout[3] // 8:data.layout[3] // 8 + 3]
         on_stance = g[0] == g_st or g[1] == g_st
         s = 1.0 if g[1] == g_st or g[1] == g_sw else -1.0  # the force acts on geom2, its opposite on geom1
-        mj_contactForce(dat.m, dat.d, i, f.ctypes.data)  # [normal, t1, t2; torques], contact frame
+        mj_contactForce(data.m, data.d, i, f.ctypes.data)  # [normal, t1, t2; torques], contact frame
         if not on_stance:
             normal += f[0]
             continue
@@ -118,143 +167,165 @@ def foot_contacts(dat, rb, stance, wrench):
 
 # ---------------------------------------------------------------------- one step
 @njit(cache=True, inline="always")
-def _copy_feet(dat, rb, row):
-    """The feet's numbers the log's derived columns need, into one raw row (FOOT_COLUMNS per foot)."""
+def _copy_feet(data, robot, row):
+    """The feet's numbers the log's derived columns need, into one raw row (FOOT_SOURCES per foot)."""
     c = 0
     for side in range(2):
-        fb, site, root = rb.feet[side], rb.sites[SOLE[side]], rb.roots[side]
-        for src in (dat.site_xpos[site], dat.xpos[fb], dat.xquat[fb], dat.xmat[fb], dat.cfrc_ext[fb],
-                    dat.subtree_com[root], dat.cvel[fb]):
+        foot, site, root = robot.feet[side], robot.sites[SOLE[side]], robot.roots[side]
+        for src in (data.site_xpos[site], data.xpos[foot], data.xquat[foot], data.xmat[foot], data.cfrc_ext[foot],
+                    data.subtree_com[root], data.cvel[foot]):
             for k in range(src.shape[0]):
                 row[c] = src[k]
                 c += 1
 
 
 @njit(cache=True, inline="always")
-def step_begin(dat, lp):
-    """mj_step1 (position and velocity stages); the step's start time (s)."""
-    mj_getState(dat.m, dat.d, lp.time.ctypes.data, STATE_TIME)
-    mj_step1(dat.m, dat.d)
-    return lp.time[0]
+def step_begin(plant, loop):
+    """mj_step1 (position and velocity stages); the step's start time (s) into loop.state.step_time."""
+    mj_getState(plant.m, plant.d, loop.time.ctypes.data, STATE_TIME)
+    mj_step1(plant.m, plant.d)
+    loop.state[0].step_time = loop.time[0]
 
 
 @njit(cache=True, inline="always")
-def control_due(lp):
-    i = lp.counters[0]
-    return lp.counters[1] != 0 or i % lp.ctrl_every == 0
+def control_due(loop):
+    state = loop.state[0]
+    return state.control_now != 0 or state.rows % loop.settings[0].control_every == 0
 
 
 @njit(cache=True, inline="always")
-def sense(dat, cdat, lp):
+def sense(plant, sensor, loop):
     """The controller's own data (sensor noise, or its own model): the plant's state, with the next
     row of noise, through the controller's model's position and velocity stages."""
-    copy(cdat.qpos, dat.qpos)
-    copy(cdat.qvel, dat.qvel)
-    nq, nv = cdat.qpos.shape[0] - 7, cdat.qvel.shape[0] - 6
-    sq, sqd = lp.noise_std[0], lp.noise_std[1]
+    copy(sensor.qpos, plant.qpos)
+    copy(sensor.qvel, plant.qvel)
+    nq, nv = sensor.qpos.shape[0] - 7, sensor.qvel.shape[0] - 6
+    settings, state = loop.settings[0], loop.state[0]
+    sq, sqd = settings.noise_q, settings.noise_qd
     if sq > 0.0 or sqd > 0.0:
-        k = lp.counters[2]
-        lp.counters[2] = k + 1
+        k = state.noise_rows
+        state.noise_rows = k + 1
         col = 0
         if sq > 0.0:  # (columns: q's draws, then q̇'s, each only where its noise is on)
             for j in range(nq):
-                cdat.qpos[7 + j] += sq * lp.noise[k, j]
+                sensor.qpos[7 + j] += sq * loop.noise[k, j]
             col = nq
         if sqd > 0.0:
             for j in range(nv):
-                cdat.qvel[6 + j] += sqd * lp.noise[k, col + j]
-    mj_fwdPosition(cdat.m, cdat.d)
-    mj_fwdVelocity(cdat.m, cdat.d)
+                sensor.qvel[6 + j] += sqd * loop.noise[k, col + j]
+    mj_fwdPosition(sensor.m, sensor.d)
+    mj_fwdVelocity(sensor.m, sensor.d)
 
 
 @njit(cache=True, inline="always")
-def step_control(dat, cdat, sensor, rb, pat, cmd, wk, wq, lp):
-    """The controller's update at this step; RUNNING, or SINGULAR_MATRIX, or SINGULAR (cond([J_st; J_y])
-    beyond its maximum), or CONTACT_QP_FAILED.  With the contact QP on (wq.enabled), v is the feasible
-    command nearest the PD law's (contourwalk.control.wrench_qp) and the torques are solved for it."""
-    lp.counters[1] = 0
-    if sensor:
-        sense(dat, cdat, lp)
-    if not kernel.control(cdat, rb, pat, cmd, lp.s_d[lp.counters[0]], wk):
+def step_control(plant, sensor, controller, loop):
+    """The compiled controller's update at this step (the controller reads ``sensor``: the plant's
+    data, or its own); RUNNING, or SINGULAR_MATRIX, or SINGULAR (cond([J_st; J_y]) beyond its
+    maximum), or CONTACT_QP_FAILED.  With the contact QP on (controller.contact.enabled), v is the
+    feasible command nearest the PD law's (contourwalk.control.wrench_qp) and the torques are solved
+    for it."""
+    robot, work, contact = controller.robot, controller.work, controller.contact
+    if not kernel.control(sensor, robot, controller.pattern, controller.command, loop.s_d[loop.state[0].rows], work):
         return SINGULAR_MATRIX
-    if wq.enabled[0] != 0.0:
-        st = wk.step[0].stance
-        status = wrench_qp.project(cdat.m, cdat.d, st, cdat.xmat[rb.feet[st]], wk.wrench, wk.v, wk.A, wq)
+    if contact.enabled[0] != 0.0:
+        stance = work.step[0].stance
+        status = wrench_qp.project(sensor.m, sensor.d, stance, sensor.xmat[robot.feet[stance]], work.wrench, work.v,
+                                   work.A, contact)
         if status == wrench_qp.FAILED:
             return CONTACT_QP_FAILED
-        if status == wrench_qp.REPLACED and not stance_solve(cdat, rb, wk):  # (A and its condition: unchanged)
+        if status == wrench_qp.REPLACED and not stance_solve(sensor, robot, work):  # (A and its condition: unchanged)
             return SINGULAR_MATRIX
-    copy(dat.ctrl, wk.u)
-    return watch_condition(wk, lp)
+    copy(plant.ctrl, work.u)
+    return watch_condition(work, loop)
 
 
 @njit(cache=True, inline="always")
-def watch_condition(wk, lp):
+def watch_condition(work, loop):
     """The fault monitor's look at cond([J_st; J_y]) after a control update: SINGULAR beyond its
     maximum, else the controller's check interval renewed when it changed (work.step.condition_every)."""
-    cond = wk.step[0].condition
-    if cond != lp.condition[0]:
-        every = kernel.condition_interval(cond, lp.condition[1], int(lp.condition[2]))
+    step, settings, state = work.step[0], loop.settings[0], loop.state[0]
+    condition = step.condition
+    if condition != state.condition:
+        every = kernel.condition_interval(condition, settings.condition_max, settings.condition_every)
         if every < 0:
             return SINGULAR
-        wk.step[0].condition_every = every
-        lp.condition[0] = cond
+        step.condition_every = every
+        state.condition = condition
     return RUNNING
 
 
 @njit(cache=True, inline="always")
-def step_end(dat, rb, wk, checks, lp, t, fraction, stance):
-    """The rest of the step that began at time t: the pushes, the log's state row, mj_step2, the
-    row's other columns, the fault test and the guard.  Returns (event, fault code, index)."""
-    i = lp.counters[0]
-    if lp.pushes.shape[0]:
+def step_end(plant, robot, work, faults, guard, loop):
+    """The rest of the step that began at loop.state.step_time: the pushes, the log's state row,
+    mj_step2, the row's other columns, the fault test and the guard.  Returns (event, fault code,
+    index)."""
+    state, log = loop.state[0], loop.log
+    i, t, trunk = state.rows, state.step_time, loop.settings[0].trunk
+    if loop.pushes.shape[0]:
         for k in range(3):
-            dat.xfrc_applied[lp.trunk, k] = 0.0
-        for p in range(lp.pushes.shape[0]):
-            if lp.pushes[p, 0] <= t < lp.pushes[p, 1]:
+            plant.xfrc_applied[trunk, k] = 0.0
+        for p in range(loop.pushes.shape[0]):
+            if loop.pushes[p, 0] <= t < loop.pushes[p, 1]:
                 for k in range(3):
-                    dat.xfrc_applied[lp.trunk, k] += lp.pushes[p, 2 + k]
-    mj_getState(dat.m, dat.d, lp.state[i].ctypes.data, LOG_STATE)  # [t, qpos, qvel, ctrl] at the step's start
-    mj_step2(dat.m, dat.d)
+                    plant.xfrc_applied[trunk, k] += loop.pushes[p, 2 + k]
+    mj_getState(plant.m, plant.d, log.state[i].ctypes.data, LOG_STATE)  # [t, qpos, qvel, ctrl] at the step's start
+    mj_step2(plant.m, plant.d)
     # MjData still holds the step's starting kinematics and velocities, and this step's forces
-    mj_rnePostConstraint(dat.m, dat.d)  # cfrc_ext: contacts + weld on the stance foot
-    for dst, src in ((lp.y, wk.y), (lp.ydot, wk.ydot), (lp.v, wk.v), (lp.wrench_needed, wk.wrench)):
+    mj_rnePostConstraint(plant.m, plant.d)  # cfrc_ext: contacts + weld on the stance foot
+    for dst, src in ((log.y, work.y), (log.ydot, work.ydot), (log.v, work.v), (log.wrench_needed, work.wrench)):
         copy(dst[i], src)
-    copy(lp.qacc[i], dat.qacc)
-    J = wk.A[6:]
-    for r in range(wk.y.shape[0]):  # ÿ from MuJoCo's q̈: J q̈ + drift
-        s = wk.drift[r]
-        for j in range(dat.qacc.shape[0]):
-            s += J[r, j] * dat.qacc[j]
-        lp.ydd[i, r] = s
-    lp.theta[i] = wk.step[0].theta
-    _copy_feet(dat, rb, lp.raw[i])
-    force = foot_contacts(dat, rb, stance, lp.wrench[i])
-    lp.swing_force[i] = force
-    lp.counters[0] = i + 1
-    code, index = fault(dat, checks)
+    copy(log.qacc[i], plant.qacc)
+    J = work.A[6:]
+    for r in range(work.y.shape[0]):  # ÿ from MuJoCo's q̈: J q̈ + drift
+        s = work.drift[r]
+        for j in range(plant.qacc.shape[0]):
+            s += J[r, j] * plant.qacc[j]
+        log.ydd[i, r] = s
+    step = work.step[0]
+    log.theta[i] = step.theta
+    _copy_feet(plant, robot, log.raw[i])
+    stance = step.stance
+    force = foot_contacts(plant, robot, stance, log.wrench[i])
+    log.swing_force[i] = force
+    state.rows = i + 1
+    code, index = fault(plant, faults)
     if code != OK:
         return FAULT, code, index
-    sw = 1 - stance
-    sole, foot = rb.sites[SOLE[sw]], rb.feet[sw]
-    zdot = sole_zdot(dat.cvel[foot], dat.site_xpos[sole], dat.subtree_com[rb.roots[sw]])
-    if touchdown(lp.guard_state, lp.guard_settings, t, dat.site_xpos[sole, 2], zdot, force, fraction):
+    swing = 1 - stance
+    sole, foot = robot.sites[SOLE[swing]], robot.feet[swing]
+    zdot = sole_zdot(plant.cvel[foot], plant.site_xpos[sole], plant.subtree_com[robot.roots[swing]])
+    if touchdown(guard, t, plant.site_xpos[sole, 2], zdot, force, step.phase_fraction):
         return TOUCHDOWN, OK, 0
     return RUNNING, OK, 0
 
 
 @njit(cache=True)
-def advance(dat, cdat, sensor, rb, pat, cmd, wk, wq, checks, lp, n):
-    """Up to n steps with the compiled controller; (event, fault code, index) of the last."""
+def advance(plant, sensor, controller, guard, faults, loop, n):
+    """Up to n steps (the plant's data, the controller's, its ControllerParts, the guard's record, the
+    fault monitor's checks, the Loop); (event, fault code, index) of the last.  Returns CONTROL where a
+    controller in Python is due (the step begun, sensed); the next call ends that step."""
+    settings, state = loop.settings[0], loop.state[0]
     for _ in range(n):
-        if lp.counters[0] >= lp.n_steps - 1:
-            return END, OK, 0
-        t = step_begin(dat, lp)
-        if control_due(lp):
-            status = step_control(dat, cdat, sensor, rb, pat, cmd, wk, wq, lp)
+        if state.awaiting_control != 0:  # Python has computed this step's control
+            state.awaiting_control = 0
+            status = watch_condition(controller.work, loop)
             if status != RUNNING:
                 return status, OK, 0
-        event, code, index = step_end(dat, rb, wk, checks, lp, t, wk.step[0].phase_fraction, wk.step[0].stance)
+        else:
+            if state.rows >= settings.n_steps - 1:
+                return END, OK, 0
+            step_begin(plant, loop)
+            if control_due(loop):
+                state.control_now = 0
+                if settings.has_sensor != 0:
+                    sense(plant, sensor, loop)
+                if settings.python_control != 0:
+                    state.awaiting_control = 1
+                    return CONTROL, OK, 0
+                status = step_control(plant, sensor, controller, loop)
+                if status != RUNNING:
+                    return status, OK, 0
+        event, code, index = step_end(plant, controller.robot, controller.work, faults, guard, loop)
         if event != RUNNING:
             return event, code, index
     return RUNNING, OK, 0

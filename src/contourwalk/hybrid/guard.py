@@ -3,17 +3,30 @@
 The paper's switching surface S is z_sw = 0 with ż_sw < 0 (eq. 3).  MuJoCo's soft contacts need a
 rule that reads the contact itself: :func:`touchdown` is the one the loop runs (compiled, inside
 contourwalk.hybrid.flow), and it notes when S was first reached in each step beside it.
-:class:`TouchdownGuard` holds its state and settings for Python callers.
+:class:`TouchdownGuard` owns its settings and state (a :class:`GuardRecord`, which the compiled loop
+is given) and calls the same function for Python callers.
 """
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from numba import njit
 
-# the guard's state: [lifted (0/1), the time S was first reached in this step (NaN: not yet)]
-LIFTED, SURFACE_TIME = 0, 1
-# its settings: [touchdown_force (N), contact_force_min (N), min_step_fraction, lift_height (m)]
+SETTINGS = np.dtype([("touchdown_force", np.float64),  # N, with the sole moving down
+                     ("contact_force_min", np.float64),  # N, once the phase has reached theta*
+                     ("min_step_fraction", np.float64),  # touchdown counts only past this fraction of the step
+                     ("lift_height", np.float64)])  # m: the swing sole this high without contact has lifted off
+STATE = np.dtype([("lifted", np.float64),  # 0/1
+                  ("surface_time", np.float64)])  # s: when S was first reached in this step (NaN: not yet)
+
+
+class GuardRecord(NamedTuple):
+    """The guard's settings and state, one record each (numpy record arrays of length 1)."""
+
+    settings: np.recarray
+    state: np.recarray
 
 
 @njit(cache=True)
@@ -37,21 +50,22 @@ def on_switching_surface(z_sw, zdot_sw, tol=0.0):
 
 
 @njit(cache=True)
-def touchdown(state, settings, t, z_sw, zdot, force, fraction):
+def touchdown(guard, t, z_sw, zdot, force, fraction):
     """Whether the step that began at time t (s) ended in a touchdown, from the swing sole's height
     z_sw (m) and vertical speed ż_sw (m/s), its normal contact force (N) and the phase fraction
     (θ - θ_0) / step length.  Once the foot has lifted off (no contact force, sole above
     lift_height) and the phase has passed min_step_fraction: a force above touchdown_force with the
     sole moving down, or above contact_force_min once the phase has reached θ* (a gentle, late
-    landing).  Lighter touches are scuffs."""
-    if state[LIFTED] == 0.0 and force == 0.0 and z_sw > settings[3]:
-        state[LIFTED] = 1.0
-    if state[LIFTED] == 0.0:
+    landing).  Lighter touches are scuffs.  ``guard``: a GuardRecord."""
+    settings, state = guard.settings[0], guard.state[0]
+    if state.lifted == 0.0 and force == 0.0 and z_sw > settings.lift_height:
+        state.lifted = 1.0
+    if state.lifted == 0.0:
         return False
-    if np.isnan(state[SURFACE_TIME]) and on_switching_surface(z_sw, zdot):
-        state[SURFACE_TIME] = t
-    return fraction > settings[2] and ((force > settings[0] and zdot < 0.0)
-                                       or (force > settings[1] and fraction >= 1.0))
+    if np.isnan(state.surface_time) and on_switching_surface(z_sw, zdot):
+        state.surface_time = t
+    return fraction > settings.min_step_fraction and (
+        (force > settings.touchdown_force and zdot < 0.0) or (force > settings.contact_force_min and fraction >= 1.0))
 
 
 class TouchdownGuard:
@@ -59,22 +73,24 @@ class TouchdownGuard:
 
     def __init__(self, touchdown_force: float, contact_force_min: float, min_step_fraction: float,
                  lift_height: float):
-        self.settings = np.array([touchdown_force, contact_force_min, min_step_fraction, lift_height])
-        self.state = np.zeros(2)
+        settings = np.zeros(1, SETTINGS).view(np.recarray)
+        settings[0] = (touchdown_force, contact_force_min, min_step_fraction, lift_height)
+        self.record = GuardRecord(settings, np.zeros(1, STATE).view(np.recarray))
+        self.settings = self.record.settings[0]
         self.new_step()
 
     def new_step(self) -> None:
-        self.state[:] = (0.0, np.nan)
+        self.record.state[0] = (0.0, np.nan)
 
     @property
     def lifted(self) -> bool:
-        return bool(self.state[LIFTED])
+        return bool(self.record.state[0].lifted)
 
     @property
     def surface_time(self) -> float | None:
         """When S (eq. 3) was first reached in this step (s), or None."""
-        t = self.state[SURFACE_TIME]
+        t = self.record.state[0].surface_time
         return None if np.isnan(t) else float(t)
 
     def __call__(self, t: float, z_sw: float, force: float, fraction: float, zdot: float) -> bool:
-        return bool(touchdown(self.state, self.settings, t, z_sw, zdot, force, fraction))
+        return bool(touchdown(self.record, t, z_sw, zdot, force, fraction))

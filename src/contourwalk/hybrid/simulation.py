@@ -18,10 +18,11 @@ import numpy as np
 
 from contourwalk.config.errors import SimulationFault
 from contourwalk.control import wrench_qp
-from contourwalk.control.outputs import work
+from contourwalk.control.kernel import Command
+from contourwalk.control.outputs import work, zero_pattern
 from contourwalk.hybrid import flow
 from contourwalk.hybrid.domains import DOUBLE_SUPPORT, SINGLE_SUPPORT, LiftOffGuard, TrailingFoot
-from contourwalk.hybrid.events import Event, FaultCode
+from contourwalk.hybrid.events import Event
 from contourwalk.hybrid.faults import FaultMonitor, FaultOptions
 from contourwalk.hybrid.guard import TouchdownGuard
 from contourwalk.hybrid.log import STANCE_CODE, Log
@@ -86,12 +87,17 @@ class Simulation:
         own = controller_model is not None and controller_model is not self.m
         ctrl_model = controller_model if own else self.m
         self._sensor = mujoco.MjData(ctrl_model) if (own or opts.noise_q or opts.noise_qd) else None
-        self._dat = bind(self.m, d)
-        self._cdat = bind(ctrl_model, self._sensor) if self._sensor is not None else self._dat
+        self._plant_data = bind(self.m, d)
+        self._sensor_data = bind(ctrl_model, self._sensor) if self._sensor is not None else self._plant_data
         self._robot = robot(plant)
         self._work = work(self.m.nv, self.m.nu, self.m.nu)  # the diagnostics of a controller that runs in Python
         # (full actuation: as many outputs as hinges, 11, or 13 for the hip-yaw biped)
         self._no_contact_qp = wrench_qp.disabled(self.m.nv)  # (the compiled loop's argument without one)
+        # a controller in Python: the compiled step's parts of the same types, its results copied in
+        self._python_parts = flow.ControllerParts(self._robot, zero_pattern(), Command(*(np.zeros(self._work.y.shape[0])
+                                                                                      for _ in range(4))),
+                                                  self._work, self._no_contact_qp)
+        self._condition_every_sent = 0
         self._loop = self._make_loop()
         sole = d.site_xpos[plant.sole[stance]]
         self.x_st, self.y_st = float(sole[0]), float(sole[1])
@@ -115,13 +121,15 @@ class Simulation:
             self.times[i] = self.times[i - 1] + m.opt.timestep
         width = (m.nq - 7) * (o.noise_q > 0) + (m.nv - 6) * (o.noise_qd > 0)  # one row per control update
         noise = self.rng.standard_normal((self.n_steps + 2000, width)) if width else np.zeros((0, 0))
-        return flow.Loop(self.n_steps, 1 if not o.control_dt else max(1, round(o.control_dt / m.opt.timestep)),
-                         push, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk"), np.zeros((self.n_steps, 3)), noise,
-                         np.array([o.noise_q, o.noise_qd], float), self.guard.settings, self.guard.state,
-                         np.array([0, 1, 0], dtype=np.int64),
-                         np.array([np.nan, o.faults.condition_max, o.faults.condition_every]), np.zeros(1),
-                         log.state, log.y, log.ydot, log.v, log.qacc, log.wrench_needed, log.ydd, log.wrench,
-                         log.theta, log.swing_force, log.raw)
+        settings = flow.record(
+            flow.SETTINGS, n_steps=self.n_steps, control_every=1 if not o.control_dt else max(1, round(o.control_dt / m.opt.timestep)),
+            trunk=mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk"), noise_q=o.noise_q, noise_qd=o.noise_qd,
+            condition_max=o.faults.condition_max, condition_every=o.faults.condition_every,
+            has_sensor=int(self._sensor is not None))
+        state = flow.record(flow.STATE, control_now=1, condition=np.nan)
+        log_arrays = flow.LogArrays(log.state, log.y, log.ydot, log.v, log.qacc, log.wrench_needed, log.ydd, log.wrench,
+                                    log.theta, log.swing_force, log.raw)
+        return flow.Loop(settings, state, push, np.zeros((self.n_steps, 3)), noise, log_arrays, np.zeros(1))
 
     # ------------------------------------------------------------------ the hybrid loop, eq. (4)
     def run(self, progress=None, probe=None) -> Simulation:
@@ -189,9 +197,12 @@ class Simulation:
             one = probe is not None or self._landing is not None  # Python looks at every step
             before = self.log.n
             event, code, index = self._steps(1 if one else min(self.CHUNK, until - before))
-            i = self.log.n = int(self._loop.counters[0])
+            i = self.log.n = int(self._loop.state[0].rows)
             if probe is not None and i > before:
                 probe(self, i - 1)
+            if event == Event.CONTROL:  # a controller in Python: compute, then the next call ends the step
+                self._control_from_python()
+                continue
             if event == Event.FAULT:
                 raise self.faults.fault(self.d, code, index)
             if event == Event.SINGULAR:
@@ -216,32 +227,33 @@ class Simulation:
                 progress(self.d.time, self.opts.duration, len(self.impacts))
 
     def _steps(self, n: int):
-        """Up to n physics steps (compiled, or one with a controller that runs in Python)."""
+        """Up to n physics steps through the compiled step, flow.advance, with the controller's compiled
+        parts, or (a controller that runs in Python) the simulation's own parts of the same types and
+        Event.CONTROL at each control update."""
         c = self.ctrl.compiled()
+        self._loop.settings[0].python_control = int(c is None)
         if c is not None:
-            return flow.advance(self._dat, self._cdat, self._sensor is not None, c.robot, c.pattern, c.command,
-                                c.work, c.contact if c.contact is not None else self._no_contact_qp,
-                                self.faults.checks, self._loop, n)
-        lp, wk = self._loop, self._work
-        if lp.counters[0] >= lp.n_steps - 1:
-            return Event.END, FaultCode.OK, 0
-        t = flow.step_begin(self._dat, lp)
-        if flow.control_due(lp):
-            lp.counters[1] = 0
-            if self._sensor is not None:
-                flow.sense(self._dat, self._cdat, lp)
-            self.d.ctrl[:] = self.ctrl.compute(t, self._sensor if self._sensor is not None else self.d)
-            dg = self.ctrl.diagnostics
-            wk.y[:], wk.ydot[:], wk.v[:], wk.drift[:], wk.wrench[:] = dg.y, dg.ydot, dg.v, dg.drift, dg.wrench
-            wk.A[6:] = dg.J if dg.J is not None else 0.0
-            step = wk.step[0]
-            step.theta, step.theta_dot, step.condition = dg.theta, dg.theta_dot, dg.condition
-            step.condition_every = self.ctrl.check_condition_every
-            if flow.watch_condition(wk, lp) != Event.RUNNING:
-                return Event.SINGULAR, FaultCode.OK, 0
-            self.ctrl.set_condition_check(int(wk.step[0].condition_every))
-        return flow.step_end(self._dat, self._robot, wk, self.faults.checks, lp, t, self.ctrl.phase_fraction(),
-                             STANCE_CODE[self.stance])
+            parts = flow.ControllerParts(c.robot, c.pattern, c.command, c.work,
+                                         c.contact if c.contact is not None else self._no_contact_qp)
+        else:
+            parts = self._python_parts
+        return flow.advance(self._plant_data, self._sensor_data, parts, self.guard.record, self.faults.checks, self._loop, n)
+
+    def _control_from_python(self) -> None:
+        """The callback point of the compiled step (Event.CONTROL): the controller's compute() at the
+        step's start, its torques into the plant's ctrl, its diagnostics into the work record that the
+        step logs and watches."""
+        ctrl, step = self.ctrl, self._work.step[0]
+        if step.condition_every != self._condition_every_sent:  # the fault monitor renewed the interval
+            ctrl.set_condition_check(int(step.condition_every))
+        self.d.ctrl[:] = ctrl.compute(float(self._loop.state[0].step_time),
+                                      self._sensor if self._sensor is not None else self.d)
+        dg, wk = ctrl.diagnostics, self._work
+        wk.y[:], wk.ydot[:], wk.v[:], wk.drift[:], wk.wrench[:] = dg.y, dg.ydot, dg.v, dg.drift, dg.wrench
+        wk.A[6:] = dg.J if dg.J is not None else 0.0
+        step.theta, step.theta_dot, step.condition = dg.theta, dg.theta_dot, dg.condition
+        step.phase_fraction = ctrl.phase_fraction()
+        step.condition_every = self._condition_every_sent = ctrl.check_condition_every
 
     def _compiled_s_d(self) -> None:
         """The compiled controller's s_d at each row's time into the loop (when the controller is compiled)."""
@@ -253,7 +265,7 @@ class Simulation:
     def _lifts_off(self, i: int) -> bool:
         """Double support, the step of row i: the lift-off guard on the trailing foot's normal contact force
         (the loop's swing_force column), else the trailing foot's measures of the row."""
-        if self.lift_off(self.d.time, float(self._loop.swing_force[i])):
+        if self.lift_off(self.d.time, float(self._loop.log.swing_force[i])):
             return True
         self.trailing.add(self.support.measure(self.d, other(self.stance)))
         return False
@@ -267,7 +279,7 @@ class Simulation:
             self.domain, self.lift_off_time = SINGLE_SUPPORT, d.time
             self.ctrl.lift_off(d.time)
             self._compiled_s_d()  # (single support may run compiled, double support does not)
-            self._loop.counters[1] = 1  # single support's control now
+            self._loop.state[0].control_now = 1  # single support's control now
             self.guard.new_step()
             return
         imp = self.reset(self.log.t[i], self.log.qpos[i], self.log.qvel[i], self.stance, self.guard.surface_time)
@@ -283,7 +295,7 @@ class Simulation:
             sup.hold(d, new)
         else:
             self._landing = LandingTransient(imp, self.opts.settle_max)
-        self._loop.counters[1] = 1  # recompute the control now (event-triggered)
+        self._loop.state[0].control_now = 1  # recompute the control now (event-triggered)
         self.guard.new_step()
         self._new_segment(i + 1)
 
@@ -295,12 +307,13 @@ class Simulation:
         if self._landing(self.log.t[i], speed, self.log.qvel[i], self.d.time):
             self.support.hold(self.d, self.stance)  # (contacts alone: the landing pose is noted)
             self._landing = None
-            self._loop.counters[1] = 1
+            self._loop.state[0].control_now = 1
             self._new_segment(i + 1)
 
     # ------------------------------------------------------------------ helpers
     def _new_segment(self, row: int) -> None:
         sup, st = self.support, self.stance
+        self._work.step[0].stance = STANCE_CODE[st]  # (the step logs a controller in Python's stance)
         self.log.segment(row, st, sup.landing_pos[st], sup.landing_quat[st], self.x_st, self.y_st)
 
     def push_at(self, t: float) -> np.ndarray:
