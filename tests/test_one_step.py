@@ -17,6 +17,7 @@ from contourwalk.controllers.contouring import ContouringController
 
 import contourwalk as cw
 from contourwalk.app.runner import build_simulation
+from contourwalk.control import wrench_qp
 from contourwalk.hybrid import flow
 
 
@@ -188,11 +189,13 @@ def test_held_and_ground_runs_go_through_the_one_step(monkeypatch, support):
         rows["calls"] += 1
         return out
 
-    scn = cw.load("ground" if support == "contact" else "paper", duration=0.4)
+    # (the ground scenario starts standing: double support in Python, lift-off at ≈ 1.25 s, then the
+    # compiled contact QP)
+    scn = cw.load("ground", duration=1.6) if support == "contact" else cw.load("paper", duration=0.4)
     sim = build_simulation(scn)
     assert sim.opts.support == support
     if support == "contact":
-        assert sim.ctrl.wrench_constraint is not None and sim.ctrl.compiled().contact is not None
+        assert sim.ctrl.wrench_constraint is not None
     for name in ("mj_step", "mj_step1", "mj_step2"):
         monkeypatch.setattr(mujoco, name, forbidden)
     for name in ("step_begin", "step_end", "step_control"):
@@ -201,3 +204,6 @@ def test_held_and_ground_runs_go_through_the_one_step(monkeypatch, support):
     sim.run()
     assert sim.stop_reason == "completed", sim.stop_message
     assert rows["advanced"] == sim.log.n == sim.n_steps - 1 and rows["calls"] >= 1
+    if support == "contact":  # both domains ran: the controller in Python, then compiled with its contact QP
+        assert sim.lift_off_time is not None and sim.ctrl.compiled() is not None
+        assert sim.ctrl.wrench_constraint.compiled.stats[wrench_qp.CALLS] > 0

@@ -194,7 +194,9 @@ class Simulation:
         """Physics steps with the controller until the guard fires (True), or the run ends or the log
         has ``until`` rows (False)."""
         while True:
-            one = probe is not None or self._landing is not None  # Python looks at every step
+            # Python looks at every step (each call then ends at most one step, and a controller in Python
+            # is called at the next step's begin, after these looks: the order of the former Python step)
+            one = probe is not None or self._landing is not None or self.domain is DOUBLE_SUPPORT
             before = self.log.n
             event, code, index = self._steps(1 if one else min(self.CHUNK, until - before))
             i = self.log.n = int(self._loop.state[0].rows)
