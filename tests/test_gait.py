@@ -157,7 +157,7 @@ def test_hybrid_invariance_through_the_impact_map(biped, gait, cfg, stance, spee
 def test_parametrization_makes_the_exact_rows_exact_from_any_point(cfg):
     """The eliminations hold at the initial guess and at a perturbed one, before any optimization."""
     ev = Evaluator(cfg)
-    par = Parametrization(cfg, ev.gm)
+    par = Parametrization(cfg, ev.gait_model)
     x0 = par.initial()
     rng = np.random.default_rng(0)
     for x in (x0, x0 + rng.normal(0.0, 0.005, x0.shape)):
@@ -282,9 +282,9 @@ def test_the_optimizer_model_is_the_library(name):
         th = g.theta0 + s * g.step_length
         p, dp, ddp = g.phi("L").all(th)
         sg, dsg, ddsg = (float(x[0]) for x in g.sigma("L").all(th))
-        q = ev.gm.configuration(th, -g.y_land, p, "L", sigma=sg)
+        q = ev.gait_model.configuration(th, -g.y_land, p, "L", sigma=sg)
         np.testing.assert_allclose(q, man.configuration("L", th, 0.0), atol=1e-12)
-        pt = ev.gm.step_point(q, dp, ddp, "L", dsig=dsg, ddsig=ddsg)
+        pt = ev.gait_model.step_point(q, dp, ddp, "L", dsig=dsg, ddsig=ddsg)
         ref = man.state("L", th, thd, thdd, x_st=0.0)
         u = pt["u"][0] + thdd * pt["u"][1] + thd**2 * pt["u"][2]
         w = pt["wrench"][0] + thdd * pt["wrench"][1] + thd**2 * pt["wrench"][2]
@@ -292,6 +292,6 @@ def test_the_optimizer_model_is_the_library(name):
         np.testing.assert_allclose(w, ref.wrench, rtol=1e-8, atol=1e-8)
     core = ev._impact_core(g)
     p, dp, _ = g.phi("L").all(g.theta_end)
-    imp = ev.gm.impact_map(core["qstar"], "L")
+    imp = ev.gait_model.impact_map(core["qstar"], "L")
     dpe = np.r_[dp[3:7], float(g.sigma("L").d(g.theta_end)[0])]
     np.testing.assert_allclose(imp["r0"] + imp["R"] @ dpe, core["rates"], rtol=1e-9, atol=1e-10)

@@ -55,63 +55,63 @@ class Evaluator:
     def __init__(self, cfg: OptimizerFile, biped: Biped | None = None):
         self.cfg = cfg
         self.biped = biped if biped is not None else settings_biped(cfg)
-        self.gm = GaitModel(self.biped)
+        self.gait_model = GaitModel(self.biped)
         self._core_cache: dict = {}
 
     # -------------------------------------------------------------- along the step
     def step(self, gait: Gait, grid: int | None = None) -> dict:
-        cfg, gm = self.cfg, self.gm
+        cfg, gait_model = self.cfg, self.gait_model
         n = grid or cfg.grid
         phi, sig = gait.phi("L"), gait.sigma("L")
         y_st = -gait.y_land
         s = np.linspace(0.0, 1.0, n)
         thetas = gait.theta0 + s * gait.step_length
-        pts = []
+        points = []
         for th in thetas:
             p, dp, ddp = phi.all(th)
             sg, dsg, ddsg = (float(v[0]) for v in sig.all(th))
-            qpos = gm.configuration(th, y_st, p, "L", sigma=sg)
-            pt = gm.step_point(qpos, dp, ddp, "L", dsig=dsg, ddsig=ddsg)
-            pt["theta"], pt["phi"], pt["sigma"] = th, p, sg
-            pts.append(pt)
-        return {"s": s, "theta": thetas, "points": pts}
+            qpos = gait_model.configuration(th, y_st, p, "L", sigma=sg)
+            point = gait_model.step_point(qpos, dp, ddp, "L", dsig=dsg, ddsig=ddsg)
+            point["theta"], point["phi"], point["sigma"] = th, p, sg
+            points.append(point)
+        return {"s": s, "theta": thetas, "points": points}
 
-    def step_measures(self, gait: Gait, st: dict) -> dict:
+    def step_measures(self, gait: Gait, samples: dict) -> dict:
         """Vectors of constraint margins (>= 0 is satisfied) and the cost from step()."""
-        cfg, b, gm = self.cfg, self.biped, self.gm
-        pts = st["points"]
+        cfg, biped, gait_model = self.cfg, self.biped, self.gait_model
+        points = samples["points"]
         l1, l2 = PAPER["l1"], PAPER["l2"]
         D_max = np.sqrt(l1**2 + l2**2 + 2 * l1 * l2 * np.cos(cfg.constraints.knee_min))
         v2 = cfg.nominal_speed**2
-        U = np.array([p["u"][0] + v2 * p["u"][2] for p in pts])  # (n, 11) torques at the nominal speed
+        U = np.array([p["u"][0] + v2 * p["u"][2] for p in points])  # (n, 11) torques at the nominal speed
         usq = np.sum(U * U, axis=1)
         # ∫|u|² dt over a step / step length = mean over the phase of |u|² / θ̇ (trapezoid in theta)
-        cost = float(np.trapezoid(usq, st["theta"]) / gait.step_length / cfg.nominal_speed)
+        cost = float(np.trapezoid(usq, samples["theta"]) / gait.step_length / cfg.nominal_speed)
         # clearance and leg extension are cheap (no dynamics): on a fine phase grid
         sf, B = _fine_basis(gait.order)
         phi = gait.phi("L")
         pf = B @ gait.a.T  # (FINE_GRID, 7): phi on the fine grid
-        ext = _leg_extensions(gait.theta0 + sf * gait.step_length, -gait.y_land, pf, b.params.foot_thickness,
+        ext = _leg_extensions(gait.theta0 + sf * gait.step_length, -gait.y_land, pf, biped.params.foot_thickness,
                               sigma=B @ gait.sway)
         knee_margin = (D_max - ext).ravel()  # leg extension below the knee_min extension
-        q = np.array([p["qpos"][gm._hinge_adr] for p in pts])
-        lim = np.concatenate([(q - gm.ranges[:, 0] - cfg.constraints.joint_margin).ravel(),
-                              (gm.ranges[:, 1] - cfg.constraints.joint_margin - q).ravel()])
-        mu = b.params.friction - cfg.constraints.mu_margin
-        fmin = cfg.constraints.normal_force_min * gm.weight
+        q = np.array([p["qpos"][gait_model._hinge_adr] for p in points])
+        lim = np.concatenate([(q - gait_model.ranges[:, 0] - cfg.constraints.joint_margin).ravel(),
+                              (gait_model.ranges[:, 1] - cfg.constraints.joint_margin - q).ravel()])
+        mu = biped.params.friction - cfg.constraints.mu_margin
+        fmin = cfg.constraints.normal_force_min * gait_model.weight
         nf, fr, cop = [], [], []
-        for p in pts:
+        for p in points:
             W = p["wrench"]
             for v2c, acc in speed_acceleration_corners(cfg):
                 w = W[0] + acc * W[1] + v2c * W[2]
                 F, T = w[:3], w[3:]
                 nf.append(F[2] - fmin)
                 fr.append(mu * F[2] - np.hypot(F[0], F[1]))
-                cop += list(foot.edge_distances(b.params, "L", foot.cop_from_wrench(F, T)))
+                cop += list(foot.edge_distances(biped.params, "L", foot.cop_from_wrench(F, T)))
         z = pf[:, 5]
         mid = float(phi(gait.theta0 + 0.5 * gait.step_length)[5])
         # lateral gap between the soles' edges (left stance at y_st = -y_land, the swing sole at sigma + phi_5)
-        gap = (-gait.y_land - (B @ gait.sway) - pf[:, 4] - 2 * b.params.foot_inset - b.params.foot_width)
+        gap = (-gait.y_land - (B @ gait.sway) - pf[:, 4] - 2 * biped.params.foot_inset - biped.params.foot_width)
         return {"cost": cost, "U": U, "knee": knee_margin, "limits": lim, "normal": np.array(nf),
                 "friction": np.array(fr), "cop": np.array(cop), "z_sw": z, "s_fine": sf, "mid": mid, "gap": gap}
 
@@ -151,88 +151,90 @@ class Evaluator:
 
     def _impact_core(self, gait: Gait) -> dict:
         """The part of :meth:`impact` that depends only on phi(theta*) and phi'(theta*)."""
-        gm, b = self.gm, self.biped
+        gait_model, biped = self.gait_model, self.biped
         th_end = gait.theta_end
         p, dp, _ = gait.phi("L").all(th_end)
         sg, dsg = float(gait.sway[-1]), float(gait.sigma("L").d(th_end)[0])
         y_st = -gait.y_land
-        qstar = gm.configuration(th_end, y_st, p, "L", sigma=sg)
-        imp = gm.impact_map(qstar, "L")
+        qstar = gait_model.configuration(th_end, y_st, p, "L", sigma=sg)
+        impact = gait_model.impact_map(qstar, "L")
         dpe = np.r_[dp[3:7], dsg]
-        qd_pre = imp["v0"] + imp["V"] @ dpe
-        d = gm.data
+        qd_pre = impact["v0"] + impact["V"] @ dpe
+        d = gait_model.data
         d.qpos[:] = qstar
         d.qvel[:] = qd_pre
-        mujoco.mj_forward(b.model, d)
-        kin = gm.kin.update(d)
+        mujoco.mj_forward(biped.model, d)
+        kin = gait_model.kin.update(d)
         # eq. (16): the left-stance quantities at q* against their targets
-        valsL, _, _ = gm.rows["L"].jac(kin)
+        valsL, _, _ = gait_model.rows["L"].jac(kin)
         target16 = np.r_[th_end, sg - y_st, p]
         got16 = valsL[list(PAPER_ROWS)].copy()
         got16[Output.Y_H] -= y_st  # ȳ_h = y_h - y_st
         eq16 = np.abs(got16 - target16)
-        res = rigid_impact(b, d, "R", kin=kin)
+        res = rigid_impact(biped, d, "R", kin=kin)
         # swap: right stance with (x_st, y_st) = the landing sole's position
-        sole = d.site_xpos[b.sole["R"]].copy()
-        knees = d.qpos[gm.knee_adr].copy()  # knee flexion at q*: the IK branch of D is unique in Q
+        sole = d.site_xpos[biped.sole["R"]].copy()
+        knees = d.qpos[gait_model.knee_adr].copy()  # knee flexion at q*: the IK branch of D is unique in Q
         d.qvel[:] = res.qvel_post
-        mujoco.mj_forward(b.model, d)
-        kin = gm.kin.update(d)
-        vals, J, _ = gm.rows["R"].jac(kin)
+        mujoco.mj_forward(biped.model, d)
+        kin = gait_model.kin.update(d)
+        vals, J, _ = gait_model.rows["R"].jac(kin)
         vals = vals.copy()
         rates = J @ res.qvel_post
         # the old stance foot's sole corners after the impact (lift-off: none driven into the ground)
-        Jp, Jr = np.zeros((3, b.nv)), np.zeros((3, b.nv))
-        mujoco.mj_jacBody(b.model, d, Jp, Jr, b.foot["L"])
+        Jp, Jr = np.zeros((3, biped.nv)), np.zeros((3, biped.nv))
+        mujoco.mj_jacBody(biped.model, d, Jp, Jr, biped.foot["L"])
         vb, wb = Jp @ d.qvel, Jr @ d.qvel
-        R = d.xmat[b.foot["L"]].reshape(3, 3)
-        corner_vz = np.array([(vb + np.cross(wb, R @ c))[2] for c in sole_corners(b, "L")])
+        R = d.xmat[biped.foot["L"]].reshape(3, 3)
+        corner_vz = np.array([(vb + np.cross(wb, R @ c))[2] for c in sole_corners(biped, "L")])
         return {"qstar": qstar, "qvel_pre": qd_pre, "result": res, "theta_plus": vals[0] - sole[0],
                 "vals": vals, "rates": rates, "eq16": eq16, "knees": knees, "corner_vz": corner_vz,
                 "dz_end": float(dp[5]), "z_end": float(p[5]),
-                "foot_v": imp["foot_v"][:, 0] + imp["foot_v"][:, 1:] @ dpe}
+                "foot_v": impact["foot_v"][:, 0] + impact["foot_v"][:, 1:] @ dpe}
 
-    def impact_margins(self, imp: dict) -> dict:
+    def impact_margins(self, impact: dict) -> dict:
         """Margins (>= 0 satisfied) of the impact map's own assumptions."""
-        cfg, b = self.cfg, self.biped
-        res = imp["result"]
+        cfg, biped = self.cfg, self.biped
+        res = impact["result"]
         lam = res.impulse
         F, T = lam[:3], lam[3:]  # landing foot flat and facing +X: sole frame = world
-        mu = b.params.friction - cfg.constraints.mu_margin
+        mu = biped.params.friction - cfg.constraints.mu_margin
         Fz = np.r_[F[:2], F[2] if abs(F[2]) > 1e-12 else 1e-12]
         return {"normal": np.array([F[2]]), "friction": np.array([mu * F[2] - np.hypot(F[0], F[1])]),
-                "cop": foot.edge_distances(b.params, "R", foot.cop_from_wrench(Fz, T)),
-                "lift": imp["corner_vz"]}
+                "cop": foot.edge_distances(biped.params, "R", foot.cop_from_wrench(Fz, T)),
+                "lift": impact["corner_vz"]}
 
     # -------------------------------------------------------------- the optimizer's vector
     def constraint_vector(self, gait: Gait, imp_map: dict | None = None) -> tuple[float, np.ndarray, dict]:
         """(cost, g >= 0, parts) for the optimizer: everything but the exact rows (eliminated)."""
         cfg = self.cfg
-        st = self.step(gait)
-        sm = self.step_measures(gait, st)
-        imp = self.impact(gait)
-        im = self.impact_margins(imp)
-        A3 = imp["A3"]
+        samples = self.step(gait)
+        measures = self.step_measures(gait, samples)
+        impact = self.impact(gait)
+        impact_checks = self.impact_margins(impact)
+        A3 = impact["A3"]
         parts = {
-            "step_length": np.array([gait.step_length - cfg.bounds.step_length[0], cfg.bounds.step_length[1] - gait.step_length]),
-            "clearance.mid": np.array([sm["mid"] - cfg.constraints.clearance]),
-            "clearance.profile": sm["z_sw"][1:-1] - cfg.constraints.clearance * clearance_profile(sm["s_fine"][1:-1]),
+            "step_length": np.array([gait.step_length - cfg.bounds.step_length[0],
+                                     cfg.bounds.step_length[1] - gait.step_length]),
+            "clearance.mid": np.array([measures["mid"] - cfg.constraints.clearance]),
+            "clearance.profile": (measures["z_sw"][1:-1]
+                                  - cfg.constraints.clearance * clearance_profile(measures["s_fine"][1:-1])),
             "clearance.coefficients": gait.a[5, 2:-2] - 1e-3,
-            "knee": sm["knee"],
-            "joint_limits": sm["limits"],
-            "contact.normal_force": sm["normal"] / self.gm.weight,  # (scaled by the weight: SLSQP
-            "contact.friction": sm["friction"] / self.gm.weight,  # needs constraints of one size)
-            "impact.normal_impulse": im["normal"] - 1e-3,
-            "impact.friction": im["friction"],
-            "impact.cop": im["cop"],
-            "impact.old_stance_lift": im["lift"] + cfg.lift_tol,
-            "liftoff.slope": np.array([imp["dz_start"]]),
+            "knee": measures["knee"],
+            "joint_limits": measures["limits"],
+            "contact.normal_force": measures["normal"] / self.gait_model.weight,  # (scaled by the weight: SLSQP
+            "contact.friction": measures["friction"] / self.gait_model.weight,  # needs constraints of one size)
+            "impact.normal_impulse": impact_checks["normal"] - 1e-3,
+            "impact.friction": impact_checks["friction"],
+            "impact.cop": impact_checks["cop"],
+            "impact.old_stance_lift": impact_checks["lift"] + cfg.lift_tol,
+            "liftoff.slope": np.array([impact["dz_start"]]),
             "A3.bounded": np.r_[cfg.constraints.bounded_max - A3[list(BOUNDED_ROWS + SAGITTAL_ROWS)],
                                 cfg.constraints.bounded_max + A3[list(BOUNDED_ROWS + SAGITTAL_ROWS)]],
         }
         if cfg.support == "contact":
-            parts["contact.cop"] = sm["cop"] - cfg.constraints.cop_min
+            parts["contact.cop"] = measures["cop"] - cfg.constraints.cop_min
         if cfg.feet_gap_min > -1:
-            parts["feet.lateral_gap"] = sm["gap"] - cfg.feet_gap_min
+            parts["feet.lateral_gap"] = measures["gap"] - cfg.feet_gap_min
         g = np.concatenate(list(parts.values()))
-        return sm["cost"], g, parts
+        return measures["cost"], g, parts

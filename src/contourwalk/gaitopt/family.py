@@ -38,9 +38,9 @@ def optimize_family(cfg: OptimizerFile, progress=None) -> list[OptimizationResul
         if progress:
             progress(f"gait optimize: family member at {v} m/s")
         near = min(results, key=lambda r: abs(r.gait.speed - v))
-        mc = member_config(cfg, v, L_ref)
-        L = 0.5 * (mc.bounds.step_length[0] + mc.bounds.step_length[1])
-        res = optimize(mc, progress, scaled_start(near.x, mc, L / near.gait.step_length))
+        member = member_config(cfg, v, L_ref)
+        L = 0.5 * (member.bounds.step_length[0] + member.bounds.step_length[1])
+        res = optimize(member, progress, scaled_start(near.x, member, L / near.gait.step_length))
         res.gait.speed = v
         results.append(res)
     return results

@@ -51,70 +51,71 @@ class Parametrization:
 
     ROWS = PHI_ABSORBED  # rows of phi (3..6: x_h2sw, y_h2sw, z_sw, z_h)
 
-    def __init__(self, cfg: OptimizerFile, gm: GaitModel):
-        self.cfg, self.gm = cfg, gm
+    def __init__(self, cfg: OptimizerFile, gait_model: GaitModel):
+        self.cfg, self.gait_model = cfg, gait_model
         self.M = cfg.order
         self.n_int = self.M - 3  # a_2 .. a_{M-2}
         self.n = 5 + 4 * self.n_int + ((2 + self.n_int) if cfg.sway else 0)
         self._cache: dict = {}
 
     def bounds(self) -> list[tuple[float | None, float | None]]:
-        c = self.cfg
-        bnd = [c.bounds.theta_end, c.bounds.theta0, c.bounds.z_h, c.bounds.touchdown_slope, c.bounds.hip_slope]
-        lim = {3: (-0.5, 0.5), 4: (-0.4, 0.0), 5: (0.0, 0.3), 6: (c.bounds.z_h[0] - 0.1, c.bounds.z_h[1] + 0.1)}
+        cfg = self.cfg
+        bounds = cfg.bounds
+        bnd = [bounds.theta_end, bounds.theta0, bounds.z_h, bounds.touchdown_slope, bounds.hip_slope]
+        lim = {3: (-0.5, 0.5), 4: (-0.4, 0.0), 5: (0.0, 0.3), 6: (cfg.bounds.z_h[0] - 0.1, cfg.bounds.z_h[1] + 0.1)}
         for r in self.ROWS:
             bnd += [lim[r]] * self.n_int
-        if c.sway:
-            bnd += [tuple(c.sway_end), (-3.0, 3.0)] + [(-c.sway_max, c.sway_max)] * self.n_int
+        if cfg.sway:
+            bnd += [tuple(cfg.sway_end), (-3.0, 3.0)] + [(-cfg.sway_max, cfg.sway_max)] * self.n_int
         return bnd
 
     def initial(self) -> np.ndarray:
         """The documented initial guess: x_h2sw linear from -theta* to -theta_0, the swing foot under its
         hip (y_h2sw = y_std), z_h constant, and a z_sw bump whose Bezier peak is ``init_clearance``;
         with a sway, sigma = 0 at both ends and a bump of 2 cm towards the stance foot."""
-        c, M = self.cfg, self.M
+        cfg, M = self.cfg, self.M
         ks = np.arange(2, M - 1) / M
-        x_int = -c.initial.theta_end + ks * (c.initial.theta_end - c.initial.theta0)
-        y_int = np.full(self.n_int, c.y_land if c.sway else c.y_std)
+        x_int = -cfg.initial.theta_end + ks * (cfg.initial.theta_end - cfg.initial.theta0)
+        y_int = np.full(self.n_int, cfg.y_land if cfg.sway else cfg.y_std)
         # a symmetric bump: a_k = h * 4 s_k (1 - s_k) / peak factor so phi_6(0.5) ~ init_clearance
         z_int = 4 * ks * (1 - ks)
         from contourwalk.control.bezier import bernstein
 
         full = np.r_[0.0, 0.0, z_int, 0.0, 0.0]
-        scale = c.initial.clearance / float(full @ bernstein(M, 0.5))
+        scale = cfg.initial.clearance / float(full @ bernstein(M, 0.5))
         z_int = z_int * scale
-        h_int = np.full(self.n_int, c.initial.z_h)
-        x = np.r_[c.initial.theta_end, c.initial.theta0, c.initial.z_h, c.initial.touchdown_slope, 0.0,
+        h_int = np.full(self.n_int, cfg.initial.z_h)
+        x = np.r_[cfg.initial.theta_end, cfg.initial.theta0, cfg.initial.z_h, cfg.initial.touchdown_slope, 0.0,
                   x_int, y_int, z_int, h_int]
-        if c.sway:
+        if cfg.sway:
             x = np.r_[x, 0.0, 0.0, 0.02 * z_int / max(float(z_int.max()), 1e-12)]
         return x
 
     def gait(self, x: np.ndarray) -> Gait:
-        c, M, gm = self.cfg, self.M, self.gm
+        cfg, M, gait_model = self.cfg, self.M, self.gait_model
         th_end, th0, zh, sz, sh = x[:5]
         span = th_end - th0
         a = np.zeros((7, M + 1))
         sway = np.zeros(M + 1)
         k = 5 + 4 * self.n_int
-        if c.sway:
+        if cfg.sway:
             sig_end, dsig_end = x[k], x[k + 1]
-            y5 = c.y_land - sig_end  # phi_5(theta*): the landing foot at y_land
-            y5_0 = c.y_land + sig_end  # phi_5(theta_0): the old stance foot (at -y_land) from the hip (A1)
+            y5 = cfg.y_land - sig_end  # phi_5(theta*): the landing foot at y_land
+            y5_0 = cfg.y_land + sig_end  # phi_5(theta_0): the old stance foot (at -y_land) from the hip (A1)
         else:
             sig_end = dsig_end = 0.0
-            y5 = y5_0 = c.y_std
+            y5 = y5_0 = cfg.y_std
         aM = np.array([0, 0, 0, -th0, y5, 0.0, zh])
         a0 = np.array([0, 0, 0, -th_end, y5_0, 0.0, zh])  # A1
         key = (th_end, th0, zh, sig_end)
-        imp = self._cache.get(key)
-        if imp is None:
-            qstar = gm.configuration(th_end, -(y5 + sig_end), aM, "L", sigma=sig_end)
-            imp = gm.impact_map(qstar, "L")
-            self._cache = {key: imp}  # the finite-difference sweeps reuse the last one
-        r0, R = imp["r0"], imp["R"]
+        impact = self._cache.get(key)
+        if impact is None:
+            qstar = gait_model.configuration(th_end, -(y5 + sig_end), aM, "L", sigma=sig_end)
+            impact = gait_model.impact_map(qstar, "L")
+            self._cache = {key: impact}  # the finite-difference sweeps reuse the last one
+        r0, R = impact["r0"], impact["R"]
         fixed = np.array([sz, sh])
-        if c.sway:
+        if cfg.sway:
             # A2 exact with phi_4'(theta*); the landing foot's lateral velocity zero: phi_5' = -sigma'
             d5 = -dsig_end
             rest = R[0, 1] * d5 + R[0, 2:4] @ fixed + R[0, 4] * dsig_end
@@ -135,11 +136,11 @@ class Parametrization:
         for r in self.ROWS:
             a[r, 2:M - 1] = x[j:j + self.n_int]
             j += self.n_int
-        if c.sway:
+        if cfg.sway:
             # A1, A3 of the contour row: sigma_R(theta_0) = y_h at q* and sigma_R'(theta_0) = ẏ_h⁺ / θ̇⁺,
             # sigma_L = -sigma_R
             sway[M], sway[M - 1] = sig_end, sig_end - dsig_end * span / M
             sway[0] = -sig_end
             sway[1] = sway[0] - (rates[1] / rates[0]) * span / M
             sway[2:M - 1] = x[k + 2:k + 2 + self.n_int]
-        return Gait(a, th0, th_end, name=c.name, sway=sway, support=c.support)
+        return Gait(a, th0, th_end, name=cfg.name, sway=sway, support=cfg.support)

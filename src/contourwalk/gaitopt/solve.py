@@ -38,9 +38,9 @@ class OptimizationResult:
 class _Problem:
     """Cost and constraints of x, with finite-difference gradients computed in one pass and cached."""
 
-    def __init__(self, cfg: OptimizerFile, ev: Evaluator):
-        self.cfg, self.ev = cfg, ev
-        self.par = Parametrization(cfg, ev.gm)
+    def __init__(self, cfg: OptimizerFile, evaluator: Evaluator):
+        self.cfg, self.evaluator = cfg, evaluator
+        self.parametrization = Parametrization(cfg, evaluator.gait_model)
         self.nevals = 0
         self._x = None
         self._gx = None
@@ -51,8 +51,8 @@ class _Problem:
     def evaluate(self, x: np.ndarray):
         with np.errstate(all="ignore"), warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            gait = self.par.gait(x)
-            cost, g, parts = self.ev.constraint_vector(gait)
+            gait = self.parametrization.gait(x)
+            cost, g, parts = self.evaluator.constraint_vector(gait)
         self.nevals += 1
         self.last_cost = cost
         f = cost / self.cost_scale + smoothness(gait, self.cfg.smoothness.weights())
@@ -116,56 +116,57 @@ def optimize(cfg: OptimizerFile, progress=None, x0: np.ndarray | None = None) ->
             progress(f"gait optimize: the final speed {cfg.nominal_speed} m/s")
         cfg = with_settings(cfg, continuation=[])
     t0 = time.perf_counter()
-    ev = Evaluator(cfg)
-    prob = _Problem(cfg, ev)
-    x0 = prob.par.initial() if x0 is None else np.asarray(x0, dtype=float)
-    prob.evaluate(x0)
-    prob.cost_scale = max(prob.last_cost, 1e-12)
-    c0, g0, _ = prob.evaluate(x0)
-    prob._x = None
-    it = [0]
+    evaluator = Evaluator(cfg)
+    problem = _Problem(cfg, evaluator)
+    x0 = problem.parametrization.initial() if x0 is None else np.asarray(x0, dtype=float)
+    problem.evaluate(x0)
+    problem.cost_scale = max(problem.last_cost, 1e-12)
+    c0, g0, _ = problem.evaluate(x0)
+    problem._x = None
+    iterations = [0]
 
     def worst(g):
         return float(max(0.0, -np.min(g)))
 
     if progress:
-        progress(f"gait optimize: {prob.par.n} variables, {len(g0)} inequality constraints, order {cfg.order}, "
-                 f"support {cfg.support}")
-        progress(f"cost = J_u / J_u(x0) + S (smoothness weights {list(cfg.smoothness.weights())}), J_u(x0) = {prob.cost_scale:.5g} N^2 m^2 s/m")
+        progress(f"gait optimize: {problem.parametrization.n} variables, {len(g0)} inequality constraints, "
+                 f"order {cfg.order}, support {cfg.support}")
+        progress(f"cost = J_u / J_u(x0) + S (smoothness weights {list(cfg.smoothness.weights())}), "
+                 f"J_u(x0) = {problem.cost_scale:.5g} N^2 m^2 s/m")
         progress(f"{'iter':>4} {'cost':>12} {'J_u':>12} {'worst viol.':>12} {'evals':>6} {'time s':>7}")
-        progress(f"{0:>4} {c0:>12.6g} {prob.last_cost:>12.5g} {worst(g0):>12.3g} {prob.nevals:>6} "
+        progress(f"{0:>4} {c0:>12.6g} {problem.last_cost:>12.5g} {worst(g0):>12.3g} {problem.nevals:>6} "
                  f"{time.perf_counter() - t0:>7.1f}")
 
     def callback(xk):
-        it[0] += 1
-        f, g, _ = prob._at(xk)
+        iterations[0] += 1
+        f, g, _ = problem._at(xk)
         if progress:
-            progress(f"{it[0]:>4} {f:>12.6g} {prob._val_cost:>12.5g} {worst(g + prob.SLACK):>12.3g} "
-                     f"{prob.nevals:>6} {time.perf_counter() - t0:>7.1f}")
+            progress(f"{iterations[0]:>4} {f:>12.6g} {problem._val_cost:>12.5g} {worst(g + problem.SLACK):>12.3g} "
+                     f"{problem.nevals:>6} {time.perf_counter() - t0:>7.1f}")
 
-    sol = minimize(prob.f, x0, jac=prob.df, method="SLSQP", bounds=prob.par.bounds(),
-                   constraints=[{"type": "ineq", "fun": prob.g, "jac": prob.dg}],
+    solution = minimize(problem.f, x0, jac=problem.df, method="SLSQP", bounds=problem.parametrization.bounds(),
+                   constraints=[{"type": "ineq", "fun": problem.g, "jac": problem.dg}],
                    options={"maxiter": cfg.solver.maxiter, "ftol": cfg.solver.ftol}, callback=callback)
-    x = sol.x
-    gait = prob.par.gait(x)
-    f, g, _ = prob.evaluate(x)
-    g = g + prob.SLACK
-    b = ev.biped
-    gait.robot = b.params.as_dict()
-    gait.model_hash = b.hash()
+    x = solution.x
+    gait = problem.parametrization.gait(x)
+    f, g, _ = problem.evaluate(x)
+    g = g + problem.SLACK
+    biped = evaluator.biped
+    gait.robot = biped.params.as_dict()
+    gait.model_hash = biped.hash()
     gait.name = cfg.name
     if cfg.support == "contact":
         gait.speed = cfg.nominal_speed  # (a gait family's member says the speed it was made for)
-    rows = check(gait, cfg, b)
+    rows = check(gait, cfg, biped)
     gait.margins = {r.name: r.value for r in rows if np.isfinite(r.value)}
-    gait.notes = (f"gait optimize: SLSQP, {it[0]} iterations, {prob.nevals} evaluations, "
+    gait.notes = (f"gait optimize: SLSQP, {iterations[0]} iterations, {problem.nevals} evaluations, "
                   f"{time.perf_counter() - t0:.1f} s; cost = integral of |u|^2 per metre at "
                   f"{cfg.nominal_speed} m/s. A1, A2 and A3 are exact but for the theta_rh row, bounded by "
                   f"{cfg.constraints.bounded_max:g} rad/m (not exactly reachable with a downward touchdown velocity, "
                   "docs/gait.md); the swing-tilt rows are reported.")
     secs = time.perf_counter() - t0
     if progress:
-        progress(f"done: {sol.message} ({it[0]} iterations, {prob.nevals} evaluations, {secs:.1f} s); "
-                 f"cost {f:.6g}, J_u {prob.last_cost:.5g}, worst violation {worst(g):.3g}")
-    return OptimizationResult(gait, x, f, worst(g), it[0], prob.nevals, secs,
-                              bool(sol.success), str(sol.message), rows)
+        progress(f"done: {solution.message} ({iterations[0]} iterations, {problem.nevals} evaluations, {secs:.1f} s); "
+                 f"cost {f:.6g}, J_u {problem.last_cost:.5g}, worst violation {worst(g):.3g}")
+    return OptimizationResult(gait, x, f, worst(g), iterations[0], problem.nevals, secs,
+                              bool(solution.success), str(solution.message), rows)
