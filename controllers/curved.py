@@ -54,8 +54,9 @@ class CurvedContouringController(Controller):
         self.biped, self.s_d = biped, s_d
         self.contour = contour if contour is not None else cg.line()
         self.family = gait if isinstance(gait, GaitFamily) else None
-        if self.family is not None:
-            gait = self.family.at(s_d(0.0)[1])
+        if self.family is not None:  # the first step's member: for the speed at the start, or the curvature there
+            gait = self.family.at(s_d(0.0)[1] if self.family.key == "speed" else
+                                  cg.curvature_at(self.contour, s_d(0.0)[0]))
         self.kp, self.kd = yaw_gains(kp), yaw_gains(kd)
         # the contact QP (contourwalk.control.contact_qp) or None; its 11 paper weights get the two heading
         # rows' (the pelvis's as the trunk's, 30; the swing foot's as its other pattern rows, 100)
@@ -94,7 +95,9 @@ class CurvedContouringController(Controller):
     def set_stance(self, stance: str, x_st: float, y_st: float, t: float) -> None:
         """A new step: the stance foot's closest point on the contour gives theta's origin r_m,st."""
         self._new_step(stance, x_st, y_st)
-        if self.family is not None:
+        if self.family is not None and self.family.key == "curvature":  # the curvature where this step lands
+            self.set_gait(self.family.at(cg.curvature_at(self.contour, self.track[S_STANCE] + self.gait.step_length)))
+        elif self.family is not None:
             from .contouring import ContouringController
 
             speed = ContouringController.touchdown_speed(self, t, self.gait.step_length)

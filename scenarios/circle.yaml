@@ -7,7 +7,7 @@ description: >
   from a 2 cm contour error the hip must converge onto the circle and to s_d(t) along it.
 duration: 25.0
 support: held
-gait: default
+gait: curve            # the family over curvature (docs/contours.md), blended at each touchdown
 controller:
   type: contouring
   kp: 841.0

@@ -7,7 +7,7 @@ description: >
   and initial errors, the stance foot held.
 duration: 15.0
 support: held
-gait: default
+gait: curve            # the family over curvature (docs/contours.md), blended at each touchdown
 controller:
   type: contouring
   kp: 841.0

@@ -295,3 +295,40 @@ def test_gait_check_along_circles_keeps_A1_exact_and_names_the_failing_curvature
     assert cli.main(["gait", "check", "default", "--curvature", "0.25", "0.5"]) == 1
     cap = capsys.readouterr()
     assert "| A3[r_c] per unit θ̇⁻ |" in cap.out and "gait check: violated: curvature 0.5" in cap.err
+
+
+def test_a_curvature_member_meets_theorem_2_on_its_circle():
+    """gait optimize --curvature: on its circle A2, A3[r_c] and the absorbed rows' A3 vanish at both
+    touchdowns (the straight gait's are 7e-4, 7e-3, ...), the impact's assumptions hold, and the two
+    stances' patterns differ (the inner and the outer foot)."""
+    from contourwalk.gaitopt.curvature import CONDITION_ROWS, curved_member, impact_rows
+
+    g = yaw_gait()
+    m = curved_member(g, 0.5)
+    assert m.curvature == 0.5 and m.a_right is not None
+    assert not np.allclose(m.a_for("R"), g.a_for("R"))  # its own right stance
+    for stance in "LR":
+        r = impact_rows(m, 0.5, stance=stance)
+        assert np.abs(r["A1"]).max() < 1e-12 and r["assumptions_hold"]
+        assert np.abs(r["A3"][list(CONDITION_ROWS)]).max() < 1e-10
+        assert abs(r["A3"][3]) < 5e-3  # theta_rh at the line's bounded level (docs/gait.md)
+    straight = impact_rows(g, 0.5)
+    assert abs(straight["A3"][1]) > 5e-3 and not straight["assumptions_hold"]
+
+
+def test_the_shipped_family_over_curvature(tmp_path):
+    """controllers/gaits/curve.yaml: members for -0.5 .. 0.5 1/m, blended by curvature (both stances'
+    coefficients), each file round-trips its own right stance."""
+    from contourwalk.control.gait import GaitFamily, load_gait_or_family
+
+    fam = load_gait_or_family(GAIT_DIR / "curve.yaml")
+    assert isinstance(fam, GaitFamily) and fam.key == "curvature"
+    assert list(fam.values) == [-0.5, -0.25, 0.0, 0.25, 0.5]
+    a, b = fam.members[3], fam.members[4]
+    mid = fam.at(0.375)
+    assert mid.curvature == 0.375 and np.allclose(mid.a_for("R"), 0.5 * (a.a_for("R") + b.a_for("R")))
+    assert np.allclose(mid.a_for("L"), 0.5 * (a.a_for("L") + b.a_for("L")))
+    assert fam.at(2.0) is fam.members[-1]
+    b.save(tmp_path / "m.yaml")
+    back = Gait.load(tmp_path / "m.yaml")
+    assert back.curvature == b.curvature and np.array_equal(back.a_for("R"), b.a_for("R"))

@@ -6,11 +6,12 @@ from contourwalk.app.scenario import load_scenario
 from contourwalk.app.runner import run_scenario
 from contourwalk.control.contour_outputs import OUTPUT_NAMES_YAW
 
+GAIT = sys.argv[1] if len(sys.argv) > 1 else "default"  # the straight gait (docs/contours.md), or: curve
 cases = [("line", {"contour": {"type": "line"}, "model.robot": "yaw"})] + [
     (f"R={R}", {"contour": {"type": "circle", "radius": R, "turn": "left"}}) for R in (4.0, 2.0, 1.0)]
 res = {}
 for name, ov in cases:
-    scn = load_scenario("circle", **{k.replace(".", "__"): v for k, v in ov.items()})
+    scn = load_scenario("circle", gait=GAIT, **{k.replace(".", "__"): v for k, v in ov.items()})
     r = run_scenario(scn, duration=12.0, write=False, video=False, progress=False)
     log = r.log
     t, yd = log["time"], log["ydot"]

@@ -202,6 +202,25 @@ def cmd_gait_optimize(a) -> int:
     from contourwalk.gaitopt.settings import DEFAULT_OUT, load_settings
     from contourwalk.gaitopt.solve import optimize
 
+    if a.curvature:  # a family over curvature from a straight gait (docs/contours.md)
+        from contourwalk.control.gait import Gait, resolve_gait_path
+        from contourwalk.gaitopt.curvature import curvature_table, curved_member, write_curvature_family
+
+        base = Gait.load(resolve_gait_path(a.base))
+        out = Path(a.out) if a.out else resolve_gait_path("curve")
+        members = [curved_member(base, k, progress=None if a.quiet else print) for k in a.curvature]
+        names = write_curvature_family(members, out, out.stem)
+        bad = []
+        for g in members:
+            text, failing = curvature_table(g, [g.curvature])
+            print(f"member {g.name} (curvature {g.curvature:g} 1/m):")
+            print(text)
+            bad += [f"curvature {k}" for k in failing]
+        print(f"wrote {out} and {len(names)} members")
+        if bad:
+            print("gait optimize: violated: " + ", ".join(bad), file=sys.stderr)
+            return 1
+        return 0
     cfg = load_settings(a.config)
     out = Path(a.out) if a.out else DEFAULT_OUT
     if cfg.family:  # members <out stem>_<speed>.yaml beside the family file ``out``
@@ -236,12 +255,20 @@ def cmd_gait_check(a) -> int:
         print(f"gait {gait.name} ({report.path}{speed}): order {gait.order}, theta0 {gait.theta0:.4f} m, "
               f"theta* {gait.theta_end:.4f} m, y_std {gait.y_std:.4f} m")
         print(format_table(report.rows))
-        tag = f" ({gait.speed:g} m/s)" if report.of_family else ""
-        bad += [r.name + tag for r in report.rows if not r.ok]
-        if a.curvature:  # the same gait walked along circles by the hip-yaw biped (docs/contours.md)
+        tag = (f" ({gait.speed:g} m/s)" if gait.speed is not None else f" ({gait.curvature:g} 1/m)") \
+            if report.of_family else ""
+        # a member made for a circle meets Theorem 2 there (its table below), not on the line above
+        curved = gait.curvature is not None
+        if curved:
+            print("(a member for a curvature: the rows A1-A3 and impact.* above are the 9-joint biped's on the line, "
+                  "reported; its own, the hip-yaw biped's on its circle, are below)")
+        bad += [r.name + tag for r in report.rows
+                if not r.ok and not (curved and r.name.startswith(("A1", "A2", "A3", "impact.")))]
+        kappas = a.curvature or ([gait.curvature] if gait.curvature is not None else None)
+        if kappas:  # the gait walked along circles by the hip-yaw biped (docs/contours.md); a curved member: its own
             from contourwalk.gaitopt.curvature import curvature_table
 
-            text, failing = curvature_table(gait, a.curvature)
+            text, failing = curvature_table(gait, kappas)
             print("along circles (hip-yaw biped, the gait in the path's frame, left stance landing the right foot):")
             print(text)
             bad += [f"curvature {k}{tag}" for k in failing]
@@ -335,6 +362,12 @@ def build_parser() -> argparse.ArgumentParser:
     go.add_argument("--out", metavar="FILE", help="gait file to write (default: controllers/gaits/default.yaml)")
     go.add_argument("--config", metavar="FILE", help="optimizer settings (default: controllers/gaits/optimize.yaml)")
     go.add_argument("--quiet", action="store_true", help="no progress lines")
+    go.add_argument("--curvature", metavar="K", type=float, nargs="+",
+                    help="instead: a gait family over curvature (1/m, > 0 turning left) from the gait --from, each "
+                         "member re-solved on its circle for the hip-yaw biped (docs/contours.md); --out: the family "
+                         "file (default controllers/gaits/curve.yaml)")
+    go.add_argument("--from", dest="base", metavar="GAIT", default="default",
+                    help="the straight gait a family over curvature starts from (default: default)")
     go.set_defaults(func=cmd_gait_optimize)
     gc = gsub.add_parser("check", help="every residual and margin of a gait",
                          description="Print every residual and margin of a gait; exit 1 naming a violated one.")

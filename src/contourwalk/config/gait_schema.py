@@ -167,6 +167,10 @@ class GaitFile(Section):
                                                        "absent: sigma = 0, the paper's y_h")
     support: Literal["held", "contact"] = Field("held", description="the support the gait was made for")
     speed: float | None = Field(None, gt=0, description="the hip speed (m/s) it was made for (a gait family member)")
+    curvature: float | None = Field(None, description="the curvature (1/m, > 0 turning left) of the circle it was made "
+                                                      "for (a member of a family over curvature, docs/contours.md)")
+    coefficients_right: GaitCoefficients | None = Field(None, description="the right stance's own coefficients "
+                                                                          "(absent: the left's mirrored, eq. 10)")
 
     @model_validator(mode="after")
     def _shape(self):
@@ -174,12 +178,16 @@ class GaitFile(Section):
             fail(f"expected theta_end > theta0 ({self.theta0}), got {self.theta_end}", "theta_end")
         if self.sway is not None and len(self.sway) != self.order + 1:
             fail(f"expected {self.order + 1} numbers, got {len(self.sway)}", "sway")
-        for i, k in enumerate(OUTPUT_NAMES[2:9]):
-            row = getattr(self.coefficients, k)
-            if len(row) != self.order + 1:
-                fail(f"expected {self.order + 1} numbers, got {len(row)}", f"coefficients.{k}")
-            if i < 3 and any(abs(x) > 1e-12 for x in row):
-                fail("expected all zeros (phi_1 = phi_2 = phi_3 = 0, Sec. V)", f"coefficients.{k}")
+        for key in ("coefficients", "coefficients_right"):
+            rows = getattr(self, key)
+            for i, k in enumerate(OUTPUT_NAMES[2:9]):
+                if rows is None:
+                    break
+                row = getattr(rows, k)
+                if len(row) != self.order + 1:
+                    fail(f"expected {self.order + 1} numbers, got {len(row)}", f"{key}.{k}")
+                if i < 3 and any(abs(x) > 1e-12 for x in row):
+                    fail("expected all zeros (phi_1 = phi_2 = phi_3 = 0, Sec. V)", f"{key}.{k}")
         return self
 
 

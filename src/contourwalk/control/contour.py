@@ -153,6 +153,13 @@ def pose(contour: Contour, s) -> tuple[np.ndarray, np.ndarray]:
     return xy, psi
 
 
+def curvature_at(contour: Contour, s: float) -> float:
+    """The contour's curvature (1/m, > 0 turning left) at arc length s (m)."""
+    seg = contour.segments
+    k = int(np.clip(np.searchsorted(seg[:, S0], s, side="right") - 1, 0, len(seg) - 1))
+    return float(seg[k, KAPPA])
+
+
 def points(contour: Contour, s_from: float, s_to: float, step: float = 0.01) -> np.ndarray:
     """Points (n, 2) of the contour from arc length s_from to s_to (m), every ``step`` m (figures, the video)."""
     return pose(contour, np.arange(s_from, s_to + step / 2, step))[0]

@@ -44,6 +44,8 @@ class Gait:
     sway: np.ndarray | None = None  # (M+1,) coefficients of sigma(theta), m, left stance; None: zero
     support: str = "held"  # the support it was made for: held | contact
     speed: float | None = None  # m/s, the hip speed it was made for (a member of a gait family)
+    a_right: np.ndarray | None = None  # (7, M+1) the right stance's own coefficients; None: mirrored (eq. 10)
+    curvature: float | None = None  # 1/m, the circle it was made for (a member of a family over curvature)
 
     def __post_init__(self) -> None:
         self.a = np.asarray(self.a, dtype=float)
@@ -59,6 +61,8 @@ class Gait:
         return self.theta_end - self.theta0
 
     def a_for(self, stance: str) -> np.ndarray:
+        if stance == "R" and self.a_right is not None:  # a curved member: the inner and outer feet differ
+            return np.array(self.a_right, dtype=float)
         a = self.a.copy()
         if stance == "R":
             a[MIRROR_ROW] *= -1.0
@@ -107,7 +111,10 @@ class Gait:
             "notes": self.notes,
         } | ({"sway": [float(x) for x in self.sway], "support": self.support}
              if self.has_sway or self.support != "held" else {}) | (
-            {"speed": float(self.speed)} if self.speed is not None else {})
+            {"speed": float(self.speed)} if self.speed is not None else {}) | (
+            {"curvature": float(self.curvature)} if self.curvature is not None else {}) | (
+            {"coefficients_right": {k: [float(x) for x in self.a_right[i]] for i, k in enumerate(ROW_KEYS)}}
+            if self.a_right is not None else {})
 
     def save(self, path: str | Path) -> None:
         header = ("# contourwalk gait: Bezier walking pattern phi(theta) of eq. (9), left stance.\n"
@@ -124,8 +131,10 @@ class Gait:
         name, theta0, theta_end, robot, model_hash, margins, notes = (f.name, f.theta0, f.theta_end, f.robot,
                                                                       f.model_hash, f.margins, f.notes)
         sway, support, speed = f.sway, f.support, f.speed
+        right = None if f.coefficients_right is None else np.array([getattr(f.coefficients_right, k) for k in ROW_KEYS])
         return cls(np.array(rows), theta0, theta_end, name=name, robot=robot, model_hash=model_hash,
-                   margins=margins, notes=notes, sway=sway, support=support, speed=speed)
+                   margins=margins, notes=notes, sway=sway, support=support, speed=speed, a_right=right,
+                   curvature=f.curvature)
 
     @classmethod
     def load(cls, path: str | Path, expect_hash: str | None = None, data: dict | None = None) -> Gait:
@@ -165,22 +174,29 @@ class GaitFamily:
     source: str | None = None
 
     def __post_init__(self) -> None:
-        self.members = sorted(self.members, key=lambda g: g.speed)
-        self.speeds = np.array([g.speed for g in self.members])
+        # by speed (m/s), or by curvature (1/m: a family over curvature, docs/contours.md)
+        self.key = "curvature" if self.members[0].curvature is not None else "speed"
+        self.members = sorted(self.members, key=lambda g: getattr(g, self.key))
+        self.values = np.array([getattr(g, self.key) for g in self.members])
+        self.speeds = self.values if self.key == "speed" else None
 
-    def at(self, speed: float) -> Gait:
-        g = self.members
-        if len(g) == 1 or speed <= self.speeds[0]:
+    def at(self, x: float) -> Gait:
+        """The blend for speed x (m/s), or for curvature x (1/m) in a family over curvature."""
+        g, vals = self.members, self.values
+        if len(g) == 1 or x <= vals[0]:
             return g[0]
-        if speed >= self.speeds[-1]:
+        if x >= vals[-1]:
             return g[-1]
-        j = int(np.searchsorted(self.speeds, speed)) - 1
-        w = (speed - self.speeds[j]) / (self.speeds[j + 1] - self.speeds[j])
+        j = int(np.searchsorted(vals, x)) - 1
+        w = (x - vals[j]) / (vals[j + 1] - vals[j])
         a, b = g[j], g[j + 1]
-        mix = lambda x, y: (1.0 - w) * x + w * y
+        mix = lambda u, v: (1.0 - w) * u + w * v
+        curved = self.key == "curvature"
         return Gait(mix(a.a, b.a), mix(a.theta0, b.theta0), mix(a.theta_end, b.theta_end),
-                    name=f"{self.name}@{speed:.3f}", robot=a.robot, model_hash=a.model_hash,
-                    sway=mix(a.sway, b.sway), support=a.support, speed=float(speed))
+                    name=f"{self.name}@{x:.3f}", robot=a.robot, model_hash=a.model_hash,
+                    sway=mix(a.sway, b.sway), support=a.support, speed=None if curved else float(x),
+                    a_right=mix(a.a_for("R"), b.a_for("R")) if curved else None,
+                    curvature=float(x) if curved else None)
 
     @property
     def support(self) -> str:
@@ -205,14 +221,17 @@ class GaitFamily:
             if not p.exists():
                 raise ConfigError(str(path), "members", f"gait file not found: {p}")
             g = Gait.load(p, expect_hash=expect_hash)
-            if g.speed is None:
-                raise ConfigError(str(p), "speed", "a member of a gait family must say the speed it was made for")
+            if g.speed is None and g.curvature is None:
+                raise ConfigError(str(p), "speed", "a member of a gait family must say the speed (or the curvature) "
+                                                   "it was made for")
             members.append(g)
         orders = {g.order for g in members}
         if len(orders) != 1:
             raise ConfigError(str(path), "members", f"members must have one Bezier order, got {sorted(orders)}")
-        if len({g.speed for g in members}) != len(members):
-            raise ConfigError(str(path), "members", "two members were made for the same speed")
+        if len({(g.curvature is None) for g in members}) != 1:
+            raise ConfigError(str(path), "members", "members must all say a speed, or all a curvature")
+        if len({(g.speed, g.curvature) for g in members}) != len(members):
+            raise ConfigError(str(path), "members", "two members were made for the same speed or curvature")
         return cls(members, name=name, source=str(path))
 
 

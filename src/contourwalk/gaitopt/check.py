@@ -216,7 +216,7 @@ def check_gait_file(file: str | Path, config: str | Path | None = None) -> Itera
     biped = settings_biped(cfg)
     members = loaded.members if isinstance(loaded, GaitFamily) else [loaded]
     for gait in members:
-        member = cfg if len(members) == 1 or gait.speed == cfg.nominal_speed else \
+        member = cfg if len(members) == 1 or gait.speed is None or gait.speed == cfg.nominal_speed else \
             member_config(cfg, gait.speed, cfg.bounds.step_length[0])
         try:
             with np.errstate(all="ignore"):
