@@ -212,7 +212,8 @@ def test_view_live_runs_the_loop_at_real_time(monkeypatch):
     monkeypatch.setattr(viewer, "display_problem", lambda: None)
     monkeypatch.setattr(mujoco.viewer, "launch_passive", fake.launch_passive)
     t0 = time.perf_counter()
-    assert viewer.view(config="paper", duration=0.25) == 0
+    res = viewer.view(config="paper", duration=0.25)
+    assert res.exit_status() == 0 and res.how == "completed" and res.seconds == pytest.approx(0.25, abs=2e-3)
     wall = time.perf_counter() - t0
     assert 13 <= fake.syncs <= 17  # 0.25 s at 60 Hz
     assert wall >= 0.2  # real time, not as fast as it can
@@ -232,7 +233,8 @@ def test_view_replay_shows_the_log_until_closed(tmp_path, monkeypatch):
     fake = FakeViewer(frames=8)
     monkeypatch.setattr(viewer, "display_problem", lambda: None)
     monkeypatch.setattr(mujoco.viewer, "launch_passive", fake.launch_passive)
-    assert viewer.view(log=str(tmp_path / "r" / "log.npz")) == 0
+    res = viewer.view(log=str(tmp_path / "r" / "log.npz"))
+    assert res.exit_status() == 0 and res.how == "closed"
     assert fake.syncs == 8 and all(n == 4 for _, _, n in fake.scenes)  # contour + s_d marker every frame
     xs = [x for _, x, _ in fake.scenes]
     assert xs[-1] > xs[0]  # the pelvis moves forward as the replay plays

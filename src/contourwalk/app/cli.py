@@ -110,7 +110,17 @@ def cmd_run(a) -> int:
 def cmd_view(a) -> int:
     from contourwalk.app.viewer import view
 
-    return view(config=a.config, log=a.log, duration=_duration(a.duration))
+    def opened():
+        print("  viewer open: close the window or press Ctrl-C to stop", file=sys.stderr, flush=True)
+
+    try:
+        res = view(config=a.config, log=a.log, duration=_duration(a.duration), on_open=opened)
+    except KeyboardInterrupt:  # (a replay: the window is closed on the way out)
+        print("view: interrupted", flush=True)
+        return 130
+    how = {"completed": "ended", "closed": "window closed", "interrupted": "interrupted"}[res.how]
+    print(f"view: {res.what}: {how} after {res.seconds:.2f} s", flush=True)
+    return res.exit_status()
 
 
 def cmd_sweep(a) -> int:
@@ -333,11 +343,15 @@ def build_parser() -> argparse.ArgumentParser:
 
     v = sub.add_parser("view", help="MuJoCo's interactive viewer: a live run or the replay of a log",
                        description="Open mujoco.viewer: a scenario live at real time (--config), or the replay of "
-                                   "a run's log.npz with the contour and the s_d marker (--log).  Needs a display.")
+                                   "a run's log.npz with the contour and the s_d marker (--log; it loops).  "
+                                   "Closing the window ends it (exit 0), so does Ctrl-C (exit 130).  Needs a "
+                                   "display.")
     g = v.add_mutually_exclusive_group()
     g.add_argument("--config", metavar="FILE|NAME", help=_scenario_help())
     g.add_argument("--log", metavar="runs/X/log.npz", help="replay a log")
-    v.add_argument("--duration", type=float, metavar="S", help="simulated seconds of a live run")
+    v.add_argument("--duration", type=float, metavar="S", help="simulated seconds of a live run, or seconds of "
+                                                               "replay (default: the scenario's; a replay loops "
+                                                               "until the window is closed)")
     v.set_defaults(func=cmd_view)
 
     ic = sub.add_parser("impact-check", help="MuJoCo's touchdowns against the rigid impact map",

@@ -9,9 +9,11 @@ else the default model).  Without a display it says so in one line (exit status 
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import sys
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -100,8 +102,42 @@ def _model_params(log_path: Path):
     return ModelParams()
 
 
-def view(config: str | None = None, log: str | None = None, duration: float | None = None) -> int:
-    """The command: 0 when the window was closed, 130 on Ctrl-C."""
+@contextlib.contextmanager
+def _window(viewer, model, data):
+    """``viewer.launch_passive(model, data)``'s handle; closed on the way out, and its window's thread waited
+    for: the passive viewer runs in a daemon thread, and a process that exits while it still closes its
+    window hung or crashed in glfw.terminate (seen under Xvfb: 1 run in 3)."""
+    before = set(threading.enumerate())
+    handle = viewer.launch_passive(model, data)
+    window_threads = [t for t in threading.enumerate() if t not in before]
+    try:
+        with handle as v:
+            yield v
+    finally:
+        for t in window_threads:
+            t.join(timeout=10.0)
+
+
+@dataclass
+class ViewResult:
+    """How a view ended: ``how`` is "completed" (the live run reached its end, or the replay its
+    ``duration``), "closed" (the window was closed) or "interrupted" (Ctrl-C); ``seconds``: simulated or
+    replayed seconds shown."""
+
+    what: str
+    how: str
+    seconds: float
+
+    def exit_status(self) -> int:
+        return 130 if self.how == "interrupted" else 0
+
+
+def view(config: str | None = None, log: str | None = None, duration: float | None = None,
+         on_open=None) -> ViewResult:
+    """``contourwalk view``: a live run of a scenario at real time (``duration`` overrides its own), or the
+    replay of a log (looping until the window is closed, or ``duration`` s of it).  Closing the window ends
+    it (exit status 0), and so does Ctrl-C (130; a live run's log is not written).  ``on_open()`` is called
+    once the window is open."""
     if log is None:
         from contourwalk.app.scenario import default_scenario_path, load_scenario
 
@@ -114,31 +150,44 @@ def view(config: str | None = None, log: str | None = None, duration: float | No
     import mujoco.viewer
 
     if log is not None:
-        return _replay(replay, mujoco.viewer)
+        return _replay(replay, mujoco.viewer, duration, on_open, str(log))
     from contourwalk.app.runner import build_simulation
 
     sim = build_simulation(scn, duration)
-    with mujoco.viewer.launch_passive(sim.m, sim.d) as v:
+    closed = False
+    with _window(mujoco.viewer, sim.m, sim.d) as v:
+        if on_open is not None:
+            on_open()
         start, every = time.perf_counter(), max(1, round(1.0 / (VIEW_RATE * sim.m.opt.timestep)))
 
         def probe(s, row):
+            nonlocal closed
             if round(s.d.time / s.m.opt.timestep) % every == 0:
                 if not v.is_running():
-                    raise KeyboardInterrupt
+                    closed = True
+                    raise KeyboardInterrupt  # (ends the run as interrupted; told apart by ``closed``)
                 ahead = s.d.time - (time.perf_counter() - start)
                 if ahead > 0:
                     time.sleep(ahead)
                 v.sync()
 
         sim.run(probe=probe)
-    return 0
+    how = "closed" if closed else ("interrupted" if sim.stop_reason == "interrupted" else "completed")
+    what = f"{scn.name} live" + ("" if sim.stop_reason in ("completed", "interrupted") else f" ({sim.stop_reason})")
+    return ViewResult(what, how, float(sim.d.time))
 
 
-def _replay(replay: Replay, viewer) -> int:
-    with viewer.launch_passive(replay.model, replay.data) as v:
-        i, start = 0, time.perf_counter()
+def _replay(replay: Replay, viewer, duration: float | None, on_open, name: str) -> ViewResult:
+    shown = 0.0
+    with _window(viewer, replay.model, replay.data) as v:
+        if on_open is not None:
+            on_open()
+        i, start, begin = 0, time.perf_counter(), time.perf_counter()
         while v.is_running():
             t = time.perf_counter() - start
+            shown = time.perf_counter() - begin
+            if duration is not None and shown >= duration:
+                return ViewResult(f"replay of {name}", "completed", shown)
             i = int(np.searchsorted(replay.time, replay.time[0] + t))
             if i >= len(replay.time):  # loop
                 i, start = 0, time.perf_counter()
@@ -146,4 +195,4 @@ def _replay(replay: Replay, viewer) -> int:
                 replay.show(i, v.user_scn)
             v.sync()
             time.sleep(1.0 / VIEW_RATE)
-    return 0
+    return ViewResult(f"replay of {name}", "closed", shown)
