@@ -126,7 +126,7 @@ def test_the_model_section_is_the_model_parameters():
         scenario_from_dict({"model": {"foot_mass": -1}})
     with pytest.raises(ValidationError, match="foot_mass"):
         ModelParams(foot_mass=-1)
-    with pytest.raises(ValidationError, match="expected at most 0.005 s"):
+    with pytest.raises(ConfigError, match="model.timestep: expected at most 0.005 s"):
         ModelParams().replace(timestep=0.01)
 
 

@@ -175,6 +175,9 @@ def test_impact_check_command_prints_the_table(capsys):
     assert "qvel med" in out and "tc=0.02 z=1" in out and "4 touchdown cases" in out
     assert cli.main(["impact-check", "--cases", "0"]) == 2  # one line, exit 2, like every command
     assert capsys.readouterr().err == "contourwalk: --cases: expected a positive number of cases, got 0\n"
+    assert cli.main(["impact-check", "--timesteps", "0.00001"]) == 2  # below the model's timestep limit
+    assert capsys.readouterr().err == ("contourwalk: --timesteps: expected timesteps of at least 5e-05 s, "
+                                       "got [1e-05]\n")
 
 
 def test_invalid_rows_are_refused_not_run():

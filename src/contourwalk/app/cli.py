@@ -180,12 +180,15 @@ def cmd_impact_check(a) -> int:
     """``contourwalk impact-check``: the table of MuJoCo's touchdowns against the rigid impact map."""
     from contourwalk.analysis import impactcheck
     from contourwalk.config.errors import ConfigError
+    from contourwalk.config.model_params import MIN_TIMESTEP
 
     timesteps = list(a.timesteps or impactcheck.DEFAULT_TIMESTEPS)
     if a.cases < 1:
         raise ConfigError(None, "--cases", f"expected a positive number of cases, got {a.cases}")
     if any(not (0 < t <= 0.005) for t in timesteps):
         raise ConfigError(None, "--timesteps", f"expected timesteps in (0, 0.005] s, got {timesteps}")
+    if any(t < MIN_TIMESTEP for t in timesteps):  # (ModelParams' limit on model.timestep)
+        raise ConfigError(None, "--timesteps", f"expected timesteps of at least {MIN_TIMESTEP:g} s, got {timesteps}")
     rep = impactcheck.impact_table(timesteps, a.cases, a.seed, quick=a.quick, defaults_only=a.defaults_only)
     n_rej = sum(rep.rejected.values())
     print(f"{rep.cases} touchdown cases (seed {a.seed}); {n_rej} sampled states rejected by the rigid map's "

@@ -13,7 +13,7 @@ from typing import Annotated, Literal
 from pydantic import BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
 from contourwalk.config.mjcf import PAPER, mjcf_defaults
-from contourwalk.config.validation import Section, fail
+from contourwalk.config.validation import Section, fail, validate
 
 MIN_TIMESTEP = 5e-5  # s: below this a run of seconds takes hours
 MAX_TIMESTEP = 0.005  # s: above this the contacts and the impacts are not resolved (docs/impact.md)
@@ -46,7 +46,8 @@ class ModelParams(Section):
     """ModelParams: the plant (contourwalk.model.biped).
 
     Validated when made: from a file through :func:`contourwalk.config.validation.validate` (ConfigError
-    ``file: model.<key>: ...``), in Python as ``ModelParams(foot_mass=0.4)`` (pydantic's ValidationError).
+    ``file: model.<key>: ...``) and by :meth:`replace` (ConfigError ``model.<key>: ...``), in Python as
+    ``ModelParams(foot_mass=0.4)`` (pydantic's ValidationError).
     """
 
     model_config = ConfigDict(frozen=True)
@@ -103,8 +104,9 @@ class ModelParams(Section):
         return self
 
     def replace(self, **values) -> ModelParams:
-        """A copy with ``values`` changed, validated (pydantic's ValidationError)."""
-        return type(self)(**{**self.model_dump(), **values})
+        """A copy with ``values`` changed, validated like a file's ``model`` section (ConfigError
+        ``model.<key>: ...``, as a timestep that the contact or weld parameters do not allow)."""
+        return validate(type(self), {**self.model_dump(), **values}, None, "model.")
 
     def as_dict(self) -> dict:
         """The parameters as YAML/JSON values (lists for the tuples); ``robot`` only when it is not the paper's
