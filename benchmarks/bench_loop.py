@@ -11,7 +11,12 @@ the peak memory of ``contourwalk run --no-video`` and the video's rendering rate
   loop exactly (the final-state difference is printed; it is 0).  Repeated ``--reps`` times,
   interleaved; the median cost per step of each and the median of the per-repetition ratios are
   reported, with the controller at every physics step and at the scenario's default control rate.
-* **Real-time factor**: simulated seconds per wall second of the closed loop (no video).
+* **Real-time factor**: simulated seconds per wall second of the closed loop (no video), from the
+  summary's ``wall_time``: the physics steps, the controller, the log, the touchdowns' resets (the
+  rigid map's prediction, the gait family's blend: Python), s_d at every row, and the log's derived
+  columns; not the compilation or the cache load before the run (the summary's ``compile_time``).
+* **Ground**: after each repetition, ``scenarios/ground.yaml`` (no weld; the contact QP in the
+  compiled loop): its real-time factor and its wall time against the paper run's just before it.
 * **Start-up**: a cold start (an empty Numba cache: the kernel compiles) and a cached one, each in
   a child process: the import of contourwalk.hybrid.flow and the first run's extra time, and a whole
   ``contourwalk run --no-video``.
@@ -54,6 +59,7 @@ TARGET_RATIO = 2.0  # closed-loop cost per step <= 2 x physics alone, controller
 TARGET_RTF = 30.0  # simulated s per wall s, no video
 TARGET_COLD = 15.0  # s: the first `contourwalk run` (compiling the kernel)
 TARGET_CACHED = 1.0  # s: what the compiled kernel costs a later start (loading it from the cache)
+TARGET_GROUND_RATIO = 1.5  # the ground run's wall time <= 1.5 x the paper run's (issue 17)
 
 
 def paper_scenario_data() -> tuple[dict, str]:
@@ -133,15 +139,34 @@ def replay(m, d0, u: np.ndarray, events: dict) -> tuple[float, float, mujoco.MjD
     return time.perf_counter() - t0, time.process_time() - c0, d
 
 
-def compare(data: dict, reps: int, duration: float | None, control_dt) -> dict:
-    """Closed loop against physics alone, ``reps`` interleaved repetitions."""
+def ground_run(duration: float | None) -> tuple[float, float, float, str]:
+    """scenarios/ground.yaml (support: contact, the contact QP in the compiled loop): (its summary's
+    wall_time, CPU s, simulated s, stop reason)."""
+    from contourwalk.app.scenario import SCENARIO_DIR, load_scenario
+
+    sim = build_simulation(load_scenario(SCENARIO_DIR / "ground.yaml"), duration=duration)
+    c0 = time.process_time()
+    sim.run()
+    return sim.wall_time, time.process_time() - c0, sim.log.n * sim.m.opt.timestep, sim.stop_reason
+
+
+def compare(data: dict, reps: int, duration: float | None, control_dt, ground: bool = False) -> dict:
+    """Closed loop against physics alone, ``reps`` interleaved repetitions; with ``ground``, the
+    ground scenario's run after each (its wall time against the paper run's just before)."""
     closed, physics, ratios, closed_cpu, physics_cpu, ratios_cpu = [], [], [], [], [], []
+    ground_walls, ground_cpus, ground_ratios, ground_ratios_cpu = [], [], [], []
     info = {}
     for _ in range(reps):
         scn = make_scenario(data, duration, control_dt)
         sim, d0, events, cpu_c = closed_loop(scn)
         n = sim.log.n
         wall_p, cpu_p, dp = replay(sim.m, d0, sim.log.u[:n], events)
+        if ground:
+            wall_g, cpu_g, sim_g, stop_g = ground_run(duration)
+            ground_walls.append(wall_g)
+            ground_cpus.append(cpu_g)
+            ground_ratios.append(wall_g / sim.wall_time)
+            ground_ratios_cpu.append(cpu_g / cpu_c)
         c, p = sim.wall_time / n, wall_p / n
         closed.append(c)
         physics.append(p)
@@ -162,6 +187,11 @@ def compare(data: dict, reps: int, duration: float | None, control_dt) -> dict:
                 closed_cpu_us=med(closed_cpu) * 1e6, physics_cpu_us=med(physics_cpu) * 1e6,
                 ratio_cpu=med(ratios_cpu), rtf_cpu=info["timestep"] / med(closed_cpu),
                 closed_all_us=[x * 1e6 for x in closed], physics_all_us=[x * 1e6 for x in physics])
+    if ground:
+        g = med(ground_walls)
+        info["ground"] = {"wall": g, "rtf": sim_g / g, "rtf_cpu": sim_g / med(ground_cpus), "ratio_to_paper": med(ground_ratios),
+                          "ratio_to_paper_min": min(ground_ratios), "ratio_to_paper_max": max(ground_ratios),
+                          "ratio_to_paper_cpu": med(ground_ratios_cpu), "sim_time": sim_g, "stop_reason": stop_g}
     return info
 
 
@@ -258,13 +288,14 @@ def main(argv=None) -> int:
                     help="simulated s of video to render (default: %(default)s; 0: skip)")
     ap.add_argument("--no-memory", action="store_true", help="skip the peak-memory run")
     ap.add_argument("--no-startup", action="store_true", help="skip the cold and cached start-up runs")
+    ap.add_argument("--no-ground", action="store_true", help="skip the ground scenario's runs")
     ap.add_argument("--json", help="also write the results to this file")
     a = ap.parse_args(argv)
     data, note = paper_scenario_data()
     load0 = os.getloadavg()[0]
     print(f"scenario: {note}; load average {load0:.2f} on {os.cpu_count()} CPUs; " +
           ", ".join(f"{k} {v}" for k, v in versions().items() if k in ("python", "mujoco", "numpy", "scipy")))
-    every = compare(data, a.reps, a.duration, None)
+    every = compare(data, a.reps, a.duration, None, ground=not a.no_ground)
     default_dt = (data.get("controller") or {}).get("control_dt")
     dflt = every if default_dt is None else compare(data, a.reps, a.duration, "default")
     res = {"scenario": note, "versions": versions(), "reps": a.reps}
@@ -284,6 +315,13 @@ def main(argv=None) -> int:
               f"real-time factor {r['rtf']:.1f} (target >= {TARGET_RTF:g})")
         print(f"    in CPU time: closed loop {r['closed_cpu_us']:.1f} µs/step, physics alone {r['physics_cpu_us']:.1f} "
               f"µs/step, ratio {r['ratio_cpu']:.2f}, real-time factor {r['rtf_cpu']:.1f}")
+    if "ground" in every:
+        g = every["ground"]
+        print(f"  ground scenario (support: contact, the contact QP; {g['sim_time']:.2f} s simulated, {g['stop_reason']}): "
+              f"wall_time {g['wall']:.2f} s, real-time factor {g['rtf']:.1f} (target >= {TARGET_RTF:g}; CPU time "
+              f"{g['rtf_cpu']:.1f}); {g['ratio_to_paper']:.2f} x the paper run's wall_time just before it (min "
+              f"{g['ratio_to_paper_min']:.2f}, max {g['ratio_to_paper_max']:.2f}; CPU time {g['ratio_to_paper_cpu']:.2f}; "
+              f"target <= {TARGET_GROUND_RATIO:g})")
     if not a.no_startup:
         st = startup(data)
         res["startup"] = st

@@ -1,6 +1,6 @@
 """All benchmarks, one command (not part of the test suite):
 
-    python benchmarks/run_all.py [--quick] [--skip gait sweep] [--json results.json]
+    python benchmarks/run_all.py [--quick] [--skip gait sweep] [--before DIR] [--json results.json]
 
 Runs, each in its own process, and streams their output:
 
@@ -9,6 +9,10 @@ Runs, each in its own process, and streams their output:
   rendering rate;
 * ``bench_instructions.py`` (if valgrind is installed): instructions per step of the closed loop
   and of physics alone, a count the machine's load does not move (about 1 minute);
+* ``bench_coldstart.py``: a fresh clone's set-up, then its first and second ``contourwalk run --no-video``
+  (about 2 minutes);
+* ``bench_before_after.py --before DIR`` (with ``--before``): the paper run, ground, a sweep and ``gait
+  optimize`` against an older checkout, interleaved;
 * ``bench_gait.py`` (if present): the gait optimizer's time from its initial guess;
 * ``bench_sweep.py`` (if present): sweep throughput on 1 and 2 workers.
 
@@ -55,7 +59,9 @@ def last_matching(lines: list[str], *words: str) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer repetitions")
-    ap.add_argument("--skip", nargs="*", default=[], choices=("loop", "instructions", "gait", "sweep"), help="benchmarks to skip")
+    ap.add_argument("--skip", nargs="*", default=[], choices=("loop", "coldstart", "instructions", "gait", "sweep"),
+                    help="benchmarks to skip")
+    ap.add_argument("--before", metavar="DIR", help="also compare with an older checkout (bench_before_after.py)")
     ap.add_argument("--json", help="write bench_loop's results (and the others' verdicts) to this file")
     a = ap.parse_args(argv)
     started = datetime.datetime.now().astimezone()
@@ -71,7 +77,8 @@ def main(argv=None) -> int:
                 e, dflt = r["every_step"], r["default_rate"]
                 ts, cdt = e["timestep"] * 1e3, dflt["control_dt"] * 1e3
                 rows += [
-                    (f"closed loop / physics alone, controller at every physics step ({ts:g} ms)",
+                    ((f"held: the paper run's `wall_time` per step / a bare `mj_step` of the same model (physics "
+                      f"alone), controller at every physics step ({ts:g} ms)"),
                      (f"{e['closed_us']:.1f} / {e['physics_us']:.1f} µs per step = **{e['ratio']:.2f}** "
                       f"(range {e['ratio_min']:.2f}-{e['ratio_max']:.2f}; CPU time {e['ratio_cpu']:.2f})"),
                      "≤ 2.0", e["ratio"] <= 2.0),
@@ -81,6 +88,14 @@ def main(argv=None) -> int:
                     ("paper scenario's real-time factor, no video (simulated s per wall s)",
                      f"**{e['rtf']:.1f}** (CPU time {e['rtf_cpu']:.1f})", "≥ 30", e["rtf"] >= 30.0),
                 ]
+                if "ground" in e:
+                    g = e["ground"]
+                    rows += [("ground: `scenarios/ground.yaml`'s real-time factor, no video (the contact QP compiled)",
+                              f"**{g['rtf']:.1f}** (CPU time {g['rtf_cpu']:.1f})", "≥ 30", g["rtf"] >= 30.0),
+                             ("ground run's `wall_time` / the paper run's, in the same benchmark run",
+                              (f"**{g['ratio_to_paper']:.2f}** (range {g['ratio_to_paper_min']:.2f}-"
+                               f"{g['ratio_to_paper_max']:.2f}; CPU time {g['ratio_to_paper_cpu']:.2f})"), "≤ 1.5",
+                              g["ratio_to_paper"] <= 1.5)]
                 if "startup" in r:
                     c, w = r["startup"]["cold"], r["startup"]["cached"]
                     rows += [("cold start: first `contourwalk run --no-video` (empty Numba cache: compiling)",
@@ -98,6 +113,30 @@ def main(argv=None) -> int:
                     rows.append(("video rendering", "unavailable: " + v["error"] if "error" in v else
                                  f"{v['render_fps']:.1f} frames/s ({v['width']}x{v['height']}, render + encode, "
                                  f"{v['backend']})", "reported", None))
+        if "coldstart" not in a.skip:
+            out = Path(tmp) / "cold.json"
+            code, _, _ = run("bench_coldstart.py", ["--json", str(out)])
+            codes["coldstart"] = code
+            if code == 0:
+                results["coldstart"] = c = json.loads(out.read_text())
+                rows += [(("cold start on a fresh clone after `bash .ci/setup.sh`: the first `contourwalk run "
+                           "--no-video` less the second"),
+                          (f"**{c['extra']:.1f} s** ({c['first']['wall']:.1f} s against {c['second']['wall']:.1f} s; "
+                           f"the first's compile_time {c['first']['compile_time']:.2f} s)"), "≤ 10 s", c["met"]),
+                         ("what set-up costs (`bash .ci/setup.sh` in the fresh clone: venv, pip, the loop's compile)",
+                          f"{c['setup']:.0f} s, of which compiling the loop {c['setup_compile_step'] or float('nan'):.1f} s",
+                          "reported", None)]
+        if a.before:
+            out = Path(tmp) / "before_after.json"
+            code, _, _ = run("bench_before_after.py", ["--before", a.before, "--json", str(out)]
+                             + (["--reps", "1"] if a.quick else []))
+            codes["before_after"] = code
+            if code == 0:
+                results["before_after"] = ba = json.loads(out.read_text())
+                for what, r in ba["summary"].items():
+                    rows.append((f"before ({ba['heads']['before']}) / after ({ba['heads']['after']}): {what}",
+                                 (f"{r['before']['time']:.2f} s → {r['after']['time']:.2f} s = **{r['ratio']:.2f}** "
+                                  f"(process CPU {r['ratio_cpu']:.2f})"), "≤ 1 (no run slower)", r["ratio"] <= 1.0))
         if "instructions" not in a.skip and shutil.which("valgrind"):
             out = Path(tmp) / "instr.json"
             code, _, _ = run("bench_instructions.py", ["--json", str(out)])

@@ -148,3 +148,26 @@ def test_a_ground_run_with_the_compiled_qp_equals_the_python_qp_run():
         x, y = getattr(a.log, name)[:a.log.n], getattr(b.log, name)[:b.log.n]
         assert np.allclose(x, y, rtol=1e-8, atol=1e-8 * np.max(np.abs(y))), name
     assert len(a.impacts) == len(b.impacts) > 0
+
+
+def test_the_summary_keeps_compiling_out_of_wall_time_and_reports_it(tmp_path, monkeypatch):
+    """compile_time (README: the loop's compilation or cache load before the run) is measured apart:
+    a compile step made 1 s slower shows in compile_time, not in wall_time or real_time_factor."""
+    import json
+    import time
+
+    from contourwalk.app.runner import run_scenario
+    from contourwalk.hybrid.simulation import Simulation
+
+    slow = Simulation._compile
+
+    def _compile(self):
+        time.sleep(1.0)
+        return slow(self) + 1.0
+
+    monkeypatch.setattr(Simulation, "_compile", _compile)
+    scn = load_scenario(SCENARIO_DIR / "paper.yaml")
+    run_scenario(scn, out_dir=tmp_path, video=False, progress=False, duration=0.01)
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["compile_time"] >= 1.0
+    assert s["wall_time"] < 1.0 and s["real_time_factor"] == pytest.approx(s["sim_time"] / s["wall_time"])

@@ -340,6 +340,7 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     summary = summarize(arrays, sim.impacts, scenario=scn.name, support=scn.support, stop_reason=sim.stop_reason,
                         stop_message=sim.stop_message, wall_time=sim.wall_time, kp=kp, kd=kd,
                         timestep=plant.model.opt.timestep)
+    summary["compile_time"] = sim.compile_time  # (s) the compiled loop's compilation or cache load: not in wall_time
     gait = getattr(ctrl, "gait", None)
     summary["source"] = str(Path(scn.source).resolve()) if scn.source else None  # the scenario file
     summary["gait"] = getattr(gait, "name", None)

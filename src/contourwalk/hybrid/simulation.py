@@ -78,6 +78,7 @@ class Simulation:
         self.log = Log(plant, self.n_steps, plant.nv - 6)
         self.impacts: list[Impact] = []
         self.stop_reason, self.stop_message, self.wall_time = "completed", "", 0.0
+        self.compile_time = 0.0  # s: compiling the loop (or loading it from the cache) before the run, not in wall_time
         self.rng = np.random.default_rng(opts.seed)
         self._landing: LandingTransient | None = None
         self._s_d: np.ndarray | None = None  # s_d at each row's time (advance() fills it)
@@ -151,6 +152,8 @@ class Simulation:
         whatever the chunks)."""
         if self._ended:
             return False
+        if self._s_d is None:  # (before the clock starts: wall_time is the run's, compile_time the compiler's)
+            self.compile_time = self._compile()
         t0 = time.perf_counter()
         if self._s_d is None:  # s_d at each row's time: the log's, and the controller's (the same, unless
             self._s_d = np.array([self.s_d(t) for t in self.times.tolist()])  # it has its own)
@@ -172,6 +175,13 @@ class Simulation:
             self._stop("error", f"{type(exc).__name__}: {exc}")
         self.wall_time += time.perf_counter() - t0
         return not self._ended
+
+    def _compile(self) -> float:
+        """Compile the compiled step for this run's arguments (or load it from Numba's cache) without
+        stepping; the seconds it took.  (A controller in Python compiles what it calls when it calls it.)"""
+        t0 = time.perf_counter()
+        self._steps(0)  # (zero steps: nothing changes)
+        return time.perf_counter() - t0
 
     def _stop(self, reason: str, message: str) -> None:
         self.stop_reason, self.stop_message, self._ended = reason, message, True
