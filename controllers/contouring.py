@@ -96,6 +96,12 @@ class ContouringController(Controller):
         step = self.work.step[0]
         step.stance, step.x_st = 0, 0.0
         self.double_support = None  # contourwalk.control.double_support.DoubleSupport while both feet stand
+        self.stepping = None  # contourwalk.control.stepping.CapturePointStepping, or None
+
+    def start_stepping(self, stepping) -> None:
+        """Move the swing foot's landing target from the state (contourwalk.control.stepping)."""
+        self.stepping = stepping
+        stepping.new_step(self.pattern.a)
 
     def start_standing(self, double_support) -> None:
         """A standing start: the run begins in double support (its plan's gait for the first step)."""
@@ -117,6 +123,8 @@ class ContouringController(Controller):
         """Track another walking pattern from now on (a gait family's blend for the coming step)."""
         self.gait = gait
         self.pattern = pattern(gait.phis(), gait.sigmas() if gait.has_sway else None)
+        if getattr(self, "stepping", None) is not None:  # (the new pattern's landing is the gait's)
+            self.stepping.new_step(self.pattern.a)
 
     def reset(self, data, stance: str, x_st: float, y_st: float, t: float) -> None:
         self._new_step(stance, x_st, y_st, t)  # (the first step keeps the initial gait)
@@ -127,6 +135,8 @@ class ContouringController(Controller):
         self._new_step(stance, x_st, y_st, t)
         if self.family is not None:
             self.set_gait(self.family.at(self.touchdown_speed(t, self.gait.step_length)))
+        elif self.stepping is not None:  # the gait's own landing target again
+            self.set_gait(self.gait)
 
     def _new_step(self, stance: str, x_st: float, y_st: float, t: float) -> None:
         Controller.set_stance(self, stance, x_st, y_st, t)
@@ -160,9 +170,10 @@ class ContouringController(Controller):
 
     def compiled(self) -> kernel.Compiled | None:
         """The compiled parts (the contact QP's with them), unless something in Python computes: a
-        subclass's own ``command``, ``compute`` or ``phase_fraction``, or double support
-        (contourwalk.control.double_support)."""
-        if self._own_command or self._own_compute or self._own_phase or self.double_support is not None:
+        subclass's own ``command``, ``compute`` or ``phase_fraction``, double support
+        (contourwalk.control.double_support) or stepping (contourwalk.control.stepping)."""
+        if self._own_command or self._own_compute or self._own_phase or self.double_support is not None \
+                or self.stepping is not None:
             return None
         wc = self.wrench_constraint
         return kernel.Compiled(self.robot, self.pattern, self.terms, self.work, self.s_d,
@@ -177,6 +188,8 @@ class ContouringController(Controller):
         dat, wk = self._data(data), self.work
         if self.double_support is not None:  # both feet on the ground (contourwalk.control.double_support)
             return self.double_support.compute(t, data, dat, wk)
+        if self.stepping is not None:  # the landing target from the last update's outputs
+            self.stepping.update(self.pattern.a, int(wk.step[0].stance), wk.y, wk.ydot, self.phase_fraction())
         if self._own_command:  # a subclass's command(), in Python, between the kernel's parts
             kernel.linearize_entry(dat, self.robot, self.pattern, np.array(self.s_d(t)), wk)
             wk.v[:] = self.command(t, wk.y, wk.ydot)

@@ -125,6 +125,19 @@ def initial_state(scn: Scenario, plant: Biped, gait: Gait):
     return qpos, st.qvel
 
 
+def start_stepping(scn: Scenario, ctrl) -> None:
+    """controller.stepping: the capture-point stepping law given to the contouring controller."""
+    from contourwalk.control.stepping import CapturePointStepping
+
+    if not hasattr(ctrl, "start_stepping"):
+        raise ConfigError(scn.source, "controller.stepping", "stepping needs the contouring controller")
+    st, g = scn.controller["stepping"], ctrl.gait
+    z_h = float(g.phi("L")(g.theta0)[6])  # the hip's height on the gait (m): ω = √(g/z_h)
+    ctrl.start_stepping(CapturePointStepping(omega=float(np.sqrt(ctrl.biped.params.gravity / z_h)), gain=st["gain"],
+                                             deadband=st["deadband"], max_step=(st["max_step"], st["max_step"]),
+                                             freeze=st["freeze"]))
+
+
 def standing_summary(sim: Simulation) -> dict:
     """summary.json's keys of a standing start: the time in double support (s; the whole run where the
     trailing foot never lifted), whether the lift-off guard had to force it, and the trailing foot's
@@ -310,6 +323,8 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         ctrl, cbiped = make_controller(scn, plant, gait, controller)
     else:  # an object of the caller's
         ctrl, cbiped = controller, plant
+    if scn.controller.get("stepping"):  # stepping to recover (contourwalk.control.stepping)
+        start_stepping(scn, ctrl)
     lift_off = None
     if scn.standing is not None:  # both feet on the ground, double support first
         qpos0, lift_off = standing_start(scn, plant, ctrl, gait)
@@ -352,6 +367,10 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
 
         summary.update(settled_motion(plant, arrays))
     summary.update(standing_summary(sim))
+    stepping = getattr(ctrl, "stepping", None)
+    if stepping is not None:  # how often and how far the landing moved
+        summary["stepping_steps"] = stepping.steps
+        summary["stepping_offset_max"] = [float(x) for x in stepping.largest]
     wc = getattr(ctrl, "wrench_constraint", None)
     if wc is not None:  # the contact QP: how often v_PD needed more than the foot can give
         summary["contact_constraint_active_fraction"] = wc.active_calls / wc.calls if wc.calls else 0.0

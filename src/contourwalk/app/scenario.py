@@ -15,6 +15,7 @@ import numpy as np
 
 from contourwalk.config.errors import ConfigError
 from contourwalk.config.paths import SCENARIO_DIR, resolve_scenario_path, shipped_scenarios
+from contourwalk.config.scenario_schema import SteppingSection
 from contourwalk.config.schema import ERROR_KEYS, MIN_TIMESTEP, ScenarioFile, WrenchConstraintSection, validate
 from contourwalk.config.yamlio import load_yaml
 from contourwalk.control.contour import Contour, from_spec, line
@@ -106,6 +107,8 @@ def scenario_from_dict(data: dict, source: str | None = None, **overrides) -> Sc
     if wc is True:
         wc = WrenchConstraintSection()
     controller["wrench_constraint"] = wc.model_dump() if wc else None
+    st = f.controller.stepping
+    controller["stepping"] = (SteppingSection() if st is True else st).model_dump() if st else None
     s_d = trajectory_from_section(f.s_d, f.duration, source)
     errors = np.array([getattr(f.initial.errors, k) for k in ERROR_KEYS], float)
     pushes = [{"force": p.vector(), "start": p.start, "duration": p.duration} for p in f.disturbances.push]

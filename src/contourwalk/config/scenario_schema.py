@@ -43,6 +43,16 @@ class WrenchConstraintSection(Section):
     torsion: float = Field(0.05, ge=0, description="m: |T_z| <= torsion F_z")
 
 
+class SteppingSection(Section):
+    """Stepping to recover (contourwalk.control.stepping): the swing foot's landing point moves with the
+    capture point's error beyond a deadband."""
+
+    gain: float = Field(1.0, gt=0.0, le=3.0, description="landing offset per metre of capture-point error (-)")
+    deadband: float = Field(0.005, ge=0.0, le=0.1, description="capture-point error ignored on each axis (m)")
+    max_step: float = Field(0.08, gt=0.0, le=0.2, description="the largest landing offset on each axis (m)")
+    freeze: float = Field(0.75, gt=0.0, le=1.0, description="the phase fraction from which the offset is held")
+
+
 class ControllerSection(Section):
     """The controller: the paper's contouring controller, the baseline, or your own class."""
 
@@ -59,6 +69,8 @@ class ControllerSection(Section):
     wrench_constraint: bool | WrenchConstraintSection | None = Field(
         None, description="the contact-respecting QP (contourwalk.control.contact_qp): true, false or its settings; "
                           "default: on with support: contact, off with support: held (the paper's law)")
+    stepping: bool | SteppingSection = Field(False, description="stepping to recover: true, false or its settings "
+                                                                "(the contouring controller; docs/ground.md)")
 
     @field_validator("type", mode="after")
     @classmethod

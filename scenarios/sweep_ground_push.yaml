@@ -1,0 +1,24 @@
+# `contourwalk sweep --config scenarios/sweep_ground_push.yaml`: pushes on the trunk while walking on the
+# ground alone (scenarios/ground_push.yaml: contacts alone, a constant 0.45 m/s), with and without
+# stepping to recover (controller.stepping, docs/ground.md).  One 0.1 s push per run, in four directions
+# (0 forward, 90 left, 180 backward, 270 right), at 5 times across one step (0.3 s), of 2-30 N·s
+# (magnitude x 0.1 s).  A run succeeds when it does not fall and its contour and position errors are
+# within 2 mm over [7.25, 7.45] s, i.e. 4.0-4.45 s after the push.  Writes
+# runs/sweeps/ground_push/{results.csv, summary.json, success.png}; the boundary per direction:
+# `python -m contourwalk.analysis.push_boundary runs/sweeps/ground_push/results.csv`.
+name: ground_push
+base: ground_push
+duration: 7.45
+set:
+  disturbances.push: {magnitude: 100, direction_deg: 90, start: 3.0, duration: 0.1}
+sample: grid
+parameters:
+  controller.stepping: {values: [false, true]}
+  disturbances.push.direction_deg: {values: [0, 90, 180, 270]}
+  disturbances.push.start: {linspace: [3.0, 3.24, 5]}                          # s: one step
+  disturbances.push.magnitude: {values: [20, 40, 60, 80, 100, 150, 200, 300]}  # N: 2-30 N·s
+success:
+  contour_error: 0.002     # max |y_h - sigma| over the window (m)
+  position_error: 0.002    # max |x_h - s_d| over the window (m)
+  window: 0.2
+plot: {x: disturbances.push.start, y: disturbances.push.magnitude}

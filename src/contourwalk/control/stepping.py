@@ -1,0 +1,85 @@
+"""Stepping to recover: where the contact QP has no authority left (the CoP at its bound), move the coming
+swing foot's landing point, φ₄(θ*) and φ₅(θ*) (the step length and width), from the state.
+
+The instantaneous capture point of a linear inverted pendulum at the hip, ξ = p + ṗ/ω with ω = √(g/z_h),
+is where the foot must land to bring the hip to rest above it.  Relative to where the gait's reference
+puts it, its error is
+
+    e_ξ = e + ė/ω,   e = [x_h − s_d(t), y_h − σ(θ)]   (the position and contour outputs of eq. 11)
+
+zero on the zero-error manifold.  Beyond a deadband (touchdowns leave a few mm of e_ξ on the gait), the
+swing foot's landing target moves by Δ = gain · (e_ξ less the deadband), limited to ``max_step`` and, laterally,
+never towards the stance foot (the swing leg would cross it); Δ is added to the last two Bezier
+coefficients of φ₄ and φ₅ (eq. 9: the target's value and slope at θ* move, φ at θ0 does not), and held
+from ``freeze`` of the step's phase on (the foot must get there).  A new step starts from the gait's
+own pattern.  With no push e_ξ stays within the deadband and the pattern is the gait's, bit for bit.
+
+What it does to the paper's conditions: A1–A3 (Theorem 2) hold for the landing at φ(θ*); a moved landing
+starts the next step off the manifold (y_st ≠ y_std, and θ⁺ = θ0 − Δ_x), which Theorem 3 allows as a
+bounded |y_st − y_std|; the contour output is y_h itself, so the line is regained over the next steps
+(docs/ground.md, "Stepping to recover").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from contourwalk.config.names import Output, PATTERN_ROWS
+
+X_H2SW = 1 + PATTERN_ROWS.index(Output.X_H2SW)  # rows of Pattern.a (row 0: the sway)
+Y_H2SW = 1 + PATTERN_ROWS.index(Output.Y_H2SW)
+
+
+@dataclass
+class CapturePointStepping:
+    """The stepping law's settings and state.  omega (1/s): √(g/z_h) of the gait; gain (−); deadband (m)
+    on each axis of e_ξ; max_step (m): the largest |Δ_x|, |Δ_y|; inward (m): how far towards the stance
+    foot Δ_y may go; freeze: the phase fraction from which Δ is held."""
+
+    omega: float
+    gain: float = 1.0
+    deadband: float = 0.02
+    max_step: tuple[float, float] = (0.1, 0.08)
+    inward: float = 0.0
+    freeze: float = 0.75
+    offset: np.ndarray = field(default_factory=lambda: np.zeros(2))  # Δ (m) of this step
+    largest: np.ndarray = field(default_factory=lambda: np.zeros(2))  # the largest |Δ| of any step (m)
+    steps: int = 0  # steps whose landing moved
+    _base: np.ndarray | None = field(default=None, repr=False)
+    _moved: bool = False
+
+    def new_step(self, a: np.ndarray) -> None:
+        """A new step (or blend) with the pattern's coefficients a (Pattern.a, changed in place later)."""
+        self._base = a[:, [X_H2SW, Y_H2SW], -2:].copy()
+        self.offset[:] = 0.0
+        self._moved = False
+
+    def error(self, y: np.ndarray, ydot: np.ndarray) -> np.ndarray:
+        """e_ξ (m): the capture point's error from the outputs' position and contour rows."""
+        return np.array([y[Output.X_H] + ydot[Output.X_H] / self.omega,
+                         y[Output.Y_H] + ydot[Output.Y_H] / self.omega])
+
+    def update(self, a: np.ndarray, stance: int, y: np.ndarray, ydot: np.ndarray, fraction: float) -> bool:
+        """Move the landing target of stance ``stance``'s (0 = L, 1 = R) swing foot in a from the outputs
+        y, ẏ of the last control update at phase ``fraction``; whether the pattern now differs from the gait's."""
+        if self._base is None or fraction >= self.freeze or fraction < 0.0:
+            return self._moved
+        e = self.error(y, ydot)
+        d = self.gain * np.sign(e) * np.maximum(np.abs(e) - self.deadband, 0.0)
+        lim = np.asarray(self.max_step, float)
+        d = np.clip(d, -lim, lim)
+        if stance == 0:  # the right foot swings: outward is -y
+            d[1] = min(d[1], self.inward)
+        else:
+            d[1] = max(d[1], -self.inward)
+        if not np.any(d) and not self._moved:
+            return False
+        self.offset[:] = d
+        a[stance, [X_H2SW, Y_H2SW], -2:] = self._base[stance] + d[:, None]
+        if np.any(d) and not self._moved:
+            self.steps += 1
+        self._moved = self._moved or bool(np.any(d))
+        self.largest[:] = np.maximum(self.largest, np.abs(d))
+        return self._moved

@@ -1,0 +1,41 @@
+"""Stepping to recover (issue 16): the capture-point law moves the swing foot's landing point after a push
+that the contact QP alone cannot absorb, and does nothing without one."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from contourwalk.app.runner import build_simulation
+from contourwalk.app.scenario import SCENARIO_DIR, load_scenario
+
+PUSH = {"magnitude": 80.0, "direction_deg": 90.0, "start": 3.0, "duration": 0.1}  # 8 N·s to the left
+
+
+def _run(stepping: bool, push: dict | None, duration: float):
+    over = {"disturbances": {"push": push}} if push else {}
+    scn = load_scenario(SCENARIO_DIR / "ground_push.yaml", duration=duration, controller__stepping=stepping, **over)
+    return build_simulation(scn).run()
+
+
+def test_stepping_recovers_a_lateral_push_that_falls_without_it():
+    """8 N·s to the left at 0.45 m/s: without stepping the robot falls within 0.6 s; with it the next
+    steps land wider and the contour and position errors are back within 2 mm 4 s after the push."""
+    plain = _run(False, PUSH, 7.2)
+    assert plain.stop_reason != "completed" and plain.d.time < 4.0
+    sim = _run(True, PUSH, 7.2)
+    assert sim.stop_reason == "completed"
+    st = sim.ctrl.stepping
+    assert st.steps >= 2 and st.largest[1] > 0.02  # m: steps moved sideways, by centimetres
+    n, t = sim.log.n, sim.log.t[:sim.log.n]
+    late = t >= PUSH["start"] + 4.0
+    assert np.max(np.abs(sim.log.y[:n][late, :2])) <= 2e-3
+
+
+def test_without_a_push_the_stepping_law_changes_nothing():
+    """No push: the capture point's error stays inside the deadband, no landing moves, and the run equals
+    the run without stepping (the same compiled functions, called from Python) to rounding."""
+    a, b = _run(False, None, 2.0), _run(True, None, 2.0)
+    assert b.ctrl.stepping.steps == 0 and not np.any(b.ctrl.stepping.largest)
+    assert a.stop_reason == b.stop_reason == "completed" and len(a.impacts) == len(b.impacts) >= 5
+    n = a.log.n
+    np.testing.assert_allclose(b.log.qpos[:n], a.log.qpos[:n], rtol=0, atol=1e-9)
