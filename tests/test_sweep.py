@@ -283,7 +283,9 @@ def test_shipped_sweeps_answer_by_name(capsys):
     assert load_sweep("sweep_push").name == "push"  # (and by file name, as before)
     assert cli.main(["sweep", "--help"]) == 0
     out = " ".join(capsys.readouterr().out.split())
-    assert "Shipped sweeps: ground (sweep_ground.yaml), push (sweep_push.yaml)" in out
+    assert ("Shipped sweeps: ground (sweep_ground.yaml), ground_push (sweep_ground_push.yaml), push "
+            "(sweep_push.yaml)") in out
     assert cli.main(["sweep", "--config", "nope"]) == 2
-    assert "no shipped sweep of that name (shipped: ground (sweep_ground.yaml), push (sweep_push.yaml))" in \
+    assert ("no shipped sweep of that name (shipped: ground (sweep_ground.yaml), ground_push "
+            "(sweep_ground_push.yaml), push (sweep_push.yaml))") in \
         capsys.readouterr().err
