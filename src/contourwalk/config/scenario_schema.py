@@ -18,7 +18,7 @@ from contourwalk.config.errors import ConfigError
 from contourwalk.config.gains import gain_vectors, hurwitz_margin, parse_gains
 from contourwalk.config.model_params import ModelParams
 from contourwalk.config.names import ERROR_KEYS, OUTPUT_NAMES, OUTPUT_UNITS
-from contourwalk.config.validation import PlainName, Section, _field_at, fail
+from contourwalk.config.validation import PlainName, Section, fail, field_at
 
 MAX_DURATION = 3600.0  # s
 MAX_PUSH = 1e4  # N: a push beyond this is a typo, not an experiment
@@ -419,7 +419,7 @@ _UNIT = re.compile(r"^(m/s²|m/s|1/s²|1/s|rad/m|N·m|N|kg|rad|deg|s|m|-)(?:$|[:
 def key_unit(path: str, schema: type[BaseModel] | None = None) -> str | None:
     """The unit of a dotted scenario key (``disturbances.push.magnitude`` -> ``N``), from its description;
     None when it has none (or the key is not in the schema)."""
-    field = _field_at(path.split("."), schema or ScenarioFile)
+    field = field_at(path.split("."), schema or ScenarioFile)
     m = _UNIT.search(field.description or "") if field is not None else None
     if m is None:
         return None

@@ -166,7 +166,9 @@ def _key(loc: tuple, data, err_type: str = "") -> tuple[list[str], int | None]:
     return out, cut
 
 
-def _field_at(parts: list[str], schema: type[BaseModel]):
+def field_at(parts: list[str], schema: type[BaseModel]):
+    """The field of a dotted key's parts (``["disturbances", "push", "0", "magnitude"]``) in ``schema``; None
+    when the key is not in it (list indices are skipped; a union's members are searched in turn)."""
     node: Any = schema
     field = None
     for part in parts:
@@ -196,7 +198,7 @@ def config_error(exc: ValidationError, data, source: str | None, prefix: str = "
             err = max(inside or group, key=lambda e: len(e["loc"]))
             parts, _ = _key(err["loc"], data, err["type"])
         else:  # every member refused the value itself
-            field = _field_at(parts, schema) if schema is not None else None
+            field = field_at(parts, schema) if schema is not None else None
             kinds = field_type(field) if field is not None else "another value"
             message = f"expected {kinds}, got {err.get('input')!r}"
     extra = (err.get("ctx") or {}).get("key") or ("type" if err["type"] == "union_tag_invalid" else None)
