@@ -67,7 +67,7 @@ def stance_forces(data, robot, work, tau, wrench, u):
         u[j - 6] = s
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def stance_solve(data, robot, work):
     """eq. (12) with the stance foot fixed: [J_st; J_y] q̈ = [-J̇_st q̇; v - drift] (J_y and drift
     from the outputs, v in work.v), then M q̈ + bias = [0; u] + J_stᵀ λ (:func:`stance_forces`):
@@ -99,10 +99,8 @@ def solve_for(data, robot, work):
     return True
 
 
-@njit(cache=True)
-def solve_entry(data, robot, work):
-    """:func:`stance_solve` as an entry point for Python callers."""
-    return stance_solve(data, robot, work)
+# (compiled once, not inlined: the loop and Python callers share one compiled function and its cache)
+solve_entry = stance_solve
 
 
 @njit(cache=True)

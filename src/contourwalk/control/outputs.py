@@ -103,7 +103,7 @@ def work(nv: int, nu: int | None = None, ny: int = N_OUTPUTS) -> Work:
                 z(nv), z(nu), z(6), z((3, 1 + len(PATTERN_ROWS))), z((6 + ny, nv)), np.zeros(6 + ny, dtype=np.int64))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def outputs(data, robot, pattern, s_d, work):
     """y, J (into A's last rows), drift and ẏ of eq. (11), with the sway and the swing foot's tilt, at
     the points and frames in work.kinematics, for the stance and x_st in work.step; the phase theta
@@ -201,11 +201,8 @@ def linearize(data, robot, pattern, s_d, work):
     outputs(data, robot, pattern, s_d, work)
 
 
-@njit(cache=True)
-def evaluate(data, robot, pattern, s_d, work):
-    """:func:`outputs` as an entry point for Python callers (the views below, the gait optimizer), at
-    the points and frames already in work.kinematics."""
-    outputs(data, robot, pattern, s_d, work)
+# (compiled once, not inlined: the loop and Python callers share one compiled function and its cache)
+evaluate = outputs
 
 
 def _on(work: Work, kin: Kinematics) -> Work:

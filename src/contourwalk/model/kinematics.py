@@ -155,7 +155,7 @@ def _from_mujoco(data, robot, kin, k, frame):
         matvec(kin.rotation_jacobian[frame], data.qvel, kin.angular_velocity[frame])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def kinematics(data, robot, kin):
     """The points and frames at the state in ``data`` (current position and velocity stages, after
     mj_forward or mj_step1) into ``kin`` (a PointsAndFrames)."""
@@ -195,10 +195,8 @@ def kinematics(data, robot, kin):
     _from_mujoco(data, robot, kin, Point.SOLE_R, Frame.FOOT_R)
 
 
-@njit(cache=True)
-def evaluate(data, robot, kin):
-    """:func:`kinematics` as an entry point for Python callers (:class:`Kinematics`)."""
-    kinematics(data, robot, kin)
+# (compiled once, not inlined: the loop and Python callers share one compiled function and its cache)
+evaluate = kinematics
 
 
 # ---------------------------------------------------------------------- the named view
