@@ -13,6 +13,7 @@ from contourwalk.control.outputs import RawRows
 from contourwalk.gaitopt.settings import PHI_SWING, SWING_ROWS, X_ROW, Y_ROW
 from contourwalk.model.biped import HINGES, Biped, other
 from contourwalk.model.coords import inverse_map, qpos_from_paper
+from contourwalk.model.impact import impulse_map
 from contourwalk.model.kinematics import Kinematics
 
 
@@ -132,9 +133,7 @@ class GaitModel:
         mujoco.mj_fullM(self.m, d, self.M)
         kin = self.kin
         Jl, _ = kin.foot_jacobian(new)
-        MiJ = sla.solve(self.M, Jl.T, assume_a="pos", check_finite=False)
-        Lam = -sla.solve(Jl @ MiJ, Jl @ sol, check_finite=False)  # impulse per column
-        post = sol + MiJ @ Lam
+        post, _ = impulse_map(self.M, Jl, sol)  # q̇⁺ of each column (eq. 2)
         _, C, _ = self.rows[new].jac(kin)
         rates = C @ post
         return {"v0": sol[:, 0], "V": sol[:, 1:], "r0": rates[:, 0], "R": rates[:, 1:], "foot_v": Jl @ sol}

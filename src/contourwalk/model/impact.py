@@ -51,6 +51,15 @@ def cop_margin(biped: Biped, side: str, cop: np.ndarray) -> float:
     return foot.cop_margin(biped.params, side, cop)
 
 
+def impulse_map(M: np.ndarray, J: np.ndarray, qvel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The rigid impact of eq. (2) with the landing foot's 6 x nv Jacobian J: the impulse
+    λ = -(J M⁻¹ Jᵀ)⁻¹ J q̇⁻ that stops the foot, and q̇⁺ = q̇⁻ + M⁻¹ Jᵀ λ.  ``qvel`` (nv,) or (nv, k)
+    columns (the map is linear in q̇⁻)."""
+    MinvJT = np.linalg.solve(M, J.T)
+    lam = -np.linalg.solve(J @ MinvJT, J @ qvel)
+    return qvel + MinvJT @ lam, lam
+
+
 def rigid_impact(biped: Biped, data: mujoco.MjData, landing: str, mu: float | None = None,
                  kin: Kinematics | None = None) -> ImpactResult:
     """The rigid impact map at the state in ``data`` (kinematics must be current).
@@ -66,10 +75,7 @@ def rigid_impact(biped: Biped, data: mujoco.MjData, landing: str, mu: float | No
     mujoco.mj_fullM(m, data, M)
     J, _ = kin.foot_jacobian(landing)
     qv = data.qvel.copy()
-    MinvJT = np.linalg.solve(M, J.T)
-    A = J @ MinvJT
-    lam = -np.linalg.solve(A, J @ qv)
-    qpost = qv + MinvJT @ lam
+    qpost, lam = impulse_map(M, J, qv)
     res = ImpactResult(qvel_pre=qv, qvel_post=qpost, impulse=lam, landing=landing)
     # assumptions of the map: positive normal impulse inside the friction cone, CoP in the sole,
     # old stance foot not driven into the ground
