@@ -154,7 +154,8 @@ def test_ci_setup_waits_for_the_dpkg_lock():
 
 
 def test_progress_while_figures_and_video_render(tmp_path, capsys):
-    """After the simulation's bar: a line for the figures, a bar for the video (no silence)."""
+    """Off a terminal (here: captured), one line each: the simulation's, the figures', the video's; no bar's
+    carriage-return updates (rough edge 9)."""
     from contourwalk.analysis.render import probe_gl
 
     path = write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=0.3, video={"fps": 10, "width": 160,
@@ -162,10 +163,44 @@ def test_progress_while_figures_and_video_render(tmp_path, capsys):
     video = tmp_path / "v.mp4"
     rc, out, err = run_cli(capsys, "run", "--config", path, "--out", tmp_path / "o", "--video", video)
     assert rc == 0, err
-    assert "  sim |" in err and "steps" in err
+    assert "\r" not in err
+    assert "  sim: 0.30/0.30 s simulated, steps " in err
     assert "  figures: contour.png, position.png, pattern.png ..." in err
     if probe_gl() is not None or os.environ.get("CI"):
-        assert "  video: " in err and "3/3" in err and video.exists() and f"video {video}" in out
+        assert "  video: 3/3 frames, " in err and video.exists() and f"video {video}" in out
+
+
+def test_progress_bars_on_a_terminal(tmp_path):
+    """On a terminal the simulation's progress is a bar (tqdm's updates), in a pipe one line at the end."""
+    import pty
+
+    path = write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=0.5))
+    cmd = [sys.executable, "-m", "contourwalk.app.cli", "run", "--config", str(path), "--out", str(tmp_path / "o"),
+           "--no-video", "--no-figures"]
+    import fcntl
+    import struct
+    import termios
+
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))  # (a new pty is 0 columns wide)
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=slave)
+    os.close(slave)
+    tty = b""
+    while True:
+        try:
+            chunk = os.read(master, 4096)
+        except OSError:
+            break
+        if not chunk:
+            break
+        tty += chunk
+    os.close(master)
+    assert p.wait(timeout=120) == 0
+    assert b"  sim |" in tty and b"\r" in tty.replace(b"\r\n", b"")  # the bar, redrawn in place
+    piped = subprocess.run(cmd, capture_output=True, text=True, timeout=120, check=False)
+    assert piped.returncode == 0 and "\r" not in piped.stderr
+    assert [ln for ln in piped.stderr.splitlines() if ln.startswith("  sim")] == [
+        ln for ln in piped.stderr.splitlines() if ln.startswith("  sim: 0.50/0.50 s simulated, steps ")]
 
 
 class FakeViewer:

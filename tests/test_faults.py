@@ -298,24 +298,54 @@ def test_atomic_write_leaves_nothing_half_written(tmp_path, monkeypatch):
     assert [p.name for p in tmp_path.iterdir()] == ["summary.json"]
 
 
+def _on_a_terminal(cmd, env):
+    """Start ``cmd`` with its stderr on a pseudo-terminal (so that it shows its progress bars, as in a shell);
+    (the process, the terminal's reading end)."""
+    import fcntl
+    import pty
+    import struct
+    import termios
+
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))  # (a new pty is 0 columns wide)
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=slave, env=env)
+    os.close(slave)
+    return p, master
+
+
+def _read_rest(fd) -> bytes:
+    out = b""
+    while True:
+        try:
+            chunk = os.read(fd, 4096)
+        except OSError:  # the other end closed
+            break
+        if not chunk:
+            break
+        out += chunk
+    os.close(fd)
+    return out.replace(b"\r\n", b"\n")
+
+
 def test_ctrl_c_keeps_a_whole_summary_and_log(tmp_path):
     """SIGINT in the middle of `contourwalk run`: the run stops with stop_reason "interrupted",
     summary.json parses, log.npz loads, and no temporary file is left."""
     path = write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=60.0))
     out = tmp_path / "out"
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
-    p = subprocess.Popen([sys.executable, "-m", "contourwalk.app.cli", "run", "--config", str(path), "--out", str(out),
-                          "--no-video", "--no-figures"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+    p, tty = _on_a_terminal([sys.executable, "-m", "contourwalk.app.cli", "run", "--config", str(path), "--out",
+                             str(out), "--no-video", "--no-figures"], env)
     # wait until the simulation runs (the progress bar shows simulated time), then interrupt
     buf = b""
     t0 = time.time()
     while time.time() - t0 < 60:
-        buf += os.read(p.stderr.fileno(), 4096)
+        buf += os.read(tty, 4096)
         if b"  sim |" in buf and b"steps" in buf and b" 0.00/" not in buf.split(b"\r")[-1]:
             break
     time.sleep(0.5)
     p.send_signal(signal.SIGINT)
-    stdout, stderr = p.communicate(timeout=60)
+    stdout, _ = p.communicate(timeout=60)
+    stderr = _read_rest(tty)
     assert p.returncode == 130, (stdout, buf + stderr)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["stop_reason"] == "interrupted"
@@ -335,16 +365,16 @@ def test_ctrl_c_while_the_video_renders(tmp_path):
         pytest.skip("no OpenGL back-end here")
     path = write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=3.0))
     out, video = tmp_path / "out", tmp_path / "v.mp4"
-    p = subprocess.Popen([sys.executable, "-m", "contourwalk.app.cli", "run", "--config", str(path), "--out", str(out),
-                          "--video", str(video), "--no-figures"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    p, tty = _on_a_terminal([sys.executable, "-m", "contourwalk.app.cli", "run", "--config", str(path), "--out",
+                             str(out), "--video", str(video), "--no-figures"], {**os.environ, "PYTHONUNBUFFERED": "1"})
     buf = b""
     t0 = time.time()
     while time.time() - t0 < 120 and b"frame" not in buf.split(b"video:")[-1]:
-        buf += os.read(p.stderr.fileno(), 4096)
+        buf += os.read(tty, 4096)
     time.sleep(0.3)
     p.send_signal(signal.SIGINT)
-    stdout, stderr = p.communicate(timeout=60)
+    stdout, _ = p.communicate(timeout=60)
+    stderr = _read_rest(tty)
     assert p.returncode == 130, (stdout, buf + stderr)
     assert stderr.decode().strip().splitlines()[-1] == "contourwalk: interrupted"
     assert b"Error writing" not in stderr and b"Traceback" not in stderr

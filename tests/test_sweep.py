@@ -48,7 +48,7 @@ def test_grid_sweep_on_two_local_workers(tmp_path, capsys):
     rc = cli.main(["sweep", "--config", str(path), "--out", str(out), "--workers", "2"])
     cap = capsys.readouterr()
     assert rc == 0, cap.err
-    assert "  sweep: " in cap.err and "4/4 [" in cap.err and "ok 1, failed 3" in cap.err  # the progress bar
+    assert "  sweep: 4/4 runs, ok 1, failed 3, " in cap.err and "\r" not in cap.err  # off a terminal: one line
     assert "tiny: 1/4 runs succeeded" in cap.out
     rows = read_results(out / "results.csv")
     check_rows(rows)
@@ -94,7 +94,7 @@ def test_random_sample_is_seeded(tmp_path):
 
 
 def test_grid_points_and_paths(tmp_path):
-    write(tmp_path / "base.yaml", scenario(**{"disturbances.push": [
+    write(tmp_path / "base.yaml", scenario(duration=3.0, **{"disturbances.push": [
         {"magnitude": 60.0, "direction_deg": 90.0, "start": 1.0, "duration": 0.1},
         {"force": [60.0, 0.0, 0.0], "start": 2.0, "duration": 0.1}]}))
     sw = load_sweep(write(tmp_path / "g.yaml", {

@@ -15,9 +15,12 @@ import numpy as np
 from contourwalk.config.atomic import atomic_write
 from contourwalk.config.names import PATTERN_NAMES
 
-PATTERN_LABELS = {"q9": r"$q_9$ (rad)", "theta_rh": r"$\theta_{r,h}$ (rad)", "theta_ph": r"$\theta_{p,h}$ (rad)",
-                  "x_h2sw": r"$x_{h2sw}$ (m)", "y_h2sw": r"$y_{h2sw}$ (m)", "z_sw": r"$z_{sw}$ (m)",
-                  "z_h": r"$z_h$ (m)"}
+# the panels show the errors h_c(q) - phi(theta) (eq. 11), row by row
+PATTERN_LABELS = {"q9": r"$q_9 - \phi_1$ (rad)", "theta_rh": r"$\theta_{r,h} - \phi_2$ (rad)",
+                  "theta_ph": r"$\theta_{p,h} - \phi_3$ (rad)", "x_h2sw": r"$x_{h2sw} - \phi_4$ (m)",
+                  "y_h2sw": r"$y_{h2sw} - \phi_5$ (m)", "z_sw": r"$z_{sw} - \phi_6$ (m)", "z_h": r"$z_h - \phi_7$ (m)"}
+TOUCHDOWN_NOTE = "grey lines: touchdowns (the impacts, eq. 2)"
+FIRST_STEPS = 3  # contour.png's top panel: the hip's path over the first steps, where the decay is seen
 
 
 def save_figure(fig, path: str | os.PathLike, dpi: int = 120) -> Path:
@@ -32,16 +35,18 @@ def save_figure(fig, path: str | os.PathLike, dpi: int = 120) -> Path:
 
 
 
-def _impact_lines(ax, impacts_t):
-    for ti in impacts_t:
-        ax.axvline(ti, color="0.85", lw=0.6, zorder=0)
+def _impact_lines(ax, impacts_t, label: bool = False):
+    for k, ti in enumerate(impacts_t):
+        ax.axvline(ti, color="0.85", lw=0.6, zorder=0, label="touchdown" if label and k == 0 else None)
 
 
 def _error_panels(ax_lin, ax_log, t, err_m, impacts_t, label: str, color: str) -> None:
     """An error (m) against t: in mm on a linear axis, and its magnitude on a log axis, where an
     exponential decay is a straight line and the floor the impacts leave is visible."""
     ax_lin.plot(t, err_m * 1e3, color=color, lw=1.2)
-    _impact_lines(ax_lin, impacts_t)
+    _impact_lines(ax_lin, impacts_t, label=True)
+    if len(impacts_t):
+        ax_lin.legend(loc="upper right", fontsize=8)
     ax_lin.axhline(0.0, color="k", lw=0.8)
     ax_lin.set_ylabel(f"{label} (mm)")
     ax_lin.grid(alpha=0.3)
@@ -76,23 +81,31 @@ def curved_contour_figure(log: dict, impacts_t, path: Path, desired: np.ndarray,
     save_figure(fig, path)
 
 
-def contour_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
-    """Fig. 2: the hip path (x_h, y_h) against the desired contour (X_w axis), and y_h(t)."""
+def contour_figure(log: dict, impacts_t, path: Path, title: str = "", sway: bool = False) -> None:
+    """Fig. 2: the hip path (x_h, y_h) against the desired contour (X_w axis) over the first steps, where the
+    initial error decays, and the contour error y_h(t) (y_h - sigma(theta) with a swaying gait) over the run."""
     t, y = log["time"], log["y"]
     hip = log["q"][:, :2]  # pelvis position = hip H
+    end = int(np.searchsorted(t, impacts_t[FIRST_STEPS - 1])) + 1 if len(impacts_t) >= FIRST_STEPS else len(t)
     fig = plt.figure(figsize=(8, 8.5))
     gs = fig.add_gridspec(3, 1)
     ax0 = fig.add_subplot(gs[0])
     ax0.axhline(0.0, color="k", lw=1.2, label=r"desired contour $\Gamma_d$ ($X_w$ axis)")
-    ax0.plot(hip[:, 0], hip[:, 1] * 1e3, color="C0", lw=1.4, label=r"hip path $(x_h, y_h)$")
+    ax0.plot(hip[:end, 0], hip[:end, 1] * 1e3, color="C0", lw=1.4, label=r"hip path $(x_h, y_h)$")
+    for k, ti in enumerate(impacts_t[:FIRST_STEPS]):  # where the touchdowns were along the path
+        x = hip[min(int(np.searchsorted(t, ti)), len(t) - 1), 0]
+        ax0.axvline(x, color="0.8", lw=0.6, zorder=0, label="touchdown" if k == 0 else None)
     ax0.set_xlabel(r"$x_h$ (m)")
     ax0.set_ylabel(r"$y_h$ (mm)")
-    ax0.legend(loc="upper right", fontsize=9)
+    ax0.legend(loc="upper right", fontsize=8)
     ax0.grid(alpha=0.3)
-    ax0.set_title(title or "Contour tracking (cf. paper Fig. 2)")
+    steps = f"the first {FIRST_STEPS} steps" if end < len(t) else "the whole run"
+    ax0.set_title((title or "Contour tracking (cf. paper Fig. 2)") + f"\nthe hip's path over {steps}", fontsize=10)
     ax1 = fig.add_subplot(gs[1])
     ax2 = fig.add_subplot(gs[2], sharex=ax1)
-    _error_panels(ax1, ax2, t, y[:, 1], impacts_t, r"contour error $y_h$", "C0")
+    label = r"contour error $y_h - \sigma$" if sway else r"contour error $y_h$"
+    _error_panels(ax1, ax2, t, y[:, 1], impacts_t, label, "C0")
+    ax1.set_title(f"over the run; {TOUCHDOWN_NOTE}", fontsize=9)
     fig.tight_layout()
     save_figure(fig, path)
 
@@ -108,6 +121,7 @@ def position_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
     ax[0].grid(alpha=0.3)
     ax[0].set_title(title or "Position tracking along the contour (cf. paper Fig. 3)")
     _error_panels(ax[1], ax[2], t, y[:, 0], impacts_t, r"$x_h - s_d$", "C1")
+    ax[1].set_title(TOUCHDOWN_NOTE, fontsize=9)
     fig.tight_layout()
     save_figure(fig, path)
 
@@ -137,12 +151,14 @@ def pattern_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
     save_figure(fig, path)
 
 
-def write_figures(log: dict, impacts_t, out_dir: Path, name: str, desired: np.ndarray | None = None) -> list[Path]:
-    """contour.png, position.png, pattern.png; ``desired``: a curved contour's points (n, 2), m."""
+def write_figures(log: dict, impacts_t, out_dir: Path, name: str, desired: np.ndarray | None = None,
+                  sway: bool = False) -> list[Path]:
+    """contour.png, position.png, pattern.png; ``desired``: a curved contour's points (n, 2), m; ``sway``:
+    the gait sways (the contour error is y_h - sigma(theta))."""
     out_dir = Path(out_dir)
     paths = [out_dir / "contour.png", out_dir / "position.png", out_dir / "pattern.png"]
     if desired is None:
-        contour_figure(log, impacts_t, paths[0], f"{name}: contour tracking (cf. paper Fig. 2)")
+        contour_figure(log, impacts_t, paths[0], f"{name}: contour tracking (cf. paper Fig. 2)", sway=sway)
     else:
         curved_contour_figure(log, impacts_t, paths[0], desired, f"{name}: the hip's path against the contour")
     position_figure(log, impacts_t, paths[1], f"{name}: position tracking along the contour (cf. Fig. 3)")

@@ -104,7 +104,15 @@ def cmd_run(a) -> int:
                        figures=not a.no_figures, camera=a.camera)
     for line in res.report_lines():
         print(line)
+    if res.sim.stop_traceback is not None and _debug(a):  # --debug, CONTOURWALK_DEBUG=1: the whole traceback
+        print(res.sim.stop_traceback, file=sys.stderr, end="")
+    elif res.sim.stop_traceback is not None:
+        print("  (--debug or CONTOURWALK_DEBUG=1 for the traceback)", file=sys.stderr)
     return res.exit_status()
+
+
+def _debug(a) -> bool:
+    return bool(getattr(a, "debug", False) or os.environ.get("CONTOURWALK_DEBUG"))
 
 
 def cmd_view(a) -> int:
@@ -206,13 +214,23 @@ def cmd_impact_check(a) -> int:
     return 0
 
 
+def _gait_out(name: str):
+    """Where `gait optimize` writes without --out: runs/gaits/NAME.yaml, never over a shipped gait (to replace
+    one, say so: --out controllers/gaits/default.yaml)."""
+    from pathlib import Path
+
+    out = Path("runs") / "gaits" / f"{name}.yaml"
+    _writable_dir(out.parent, "--out")
+    return out
+
+
 def cmd_gait_optimize(a) -> int:
     """``contourwalk gait optimize``: 0 when the result passes the check, 1 naming what it violates."""
     from pathlib import Path
 
     from contourwalk.gaitopt.check import format_table
     from contourwalk.gaitopt.family import optimize_family, write_family
-    from contourwalk.gaitopt.settings import DEFAULT_OUT, load_settings
+    from contourwalk.gaitopt.settings import load_settings
     from contourwalk.gaitopt.solve import optimize
 
     if a.curvature:  # a family over curvature from a straight gait (docs/contours.md)
@@ -220,7 +238,7 @@ def cmd_gait_optimize(a) -> int:
         from contourwalk.gaitopt.curvature import curvature_table, curved_member, write_curvature_family
 
         base = Gait.load(resolve_gait_path(a.base))
-        out = Path(a.out) if a.out else resolve_gait_path("curve")
+        out = Path(a.out) if a.out else _gait_out("curve")
         members = [curved_member(base, k, progress=None if a.quiet else print) for k in a.curvature]
         names = write_curvature_family(members, out, out.stem)
         bad = []
@@ -235,7 +253,7 @@ def cmd_gait_optimize(a) -> int:
             return 1
         return 0
     cfg = load_settings(a.config)
-    out = Path(a.out) if a.out else DEFAULT_OUT
+    out = Path(a.out) if a.out else _gait_out(cfg.name or "gait")
     if cfg.family:  # members <out stem>_<speed>.yaml beside the family file ``out``
         results = optimize_family(cfg, progress=None if a.quiet else print)
         names = write_family(results, out, cfg.name)
@@ -315,6 +333,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--no-video", action="store_true", help="do not render a video")
     r.add_argument("--no-figures", action="store_true", help="do not draw the figures")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.add_argument("--debug", action="store_true", help="print the traceback of an exception that ends the run "
+                                                        "(also CONTOURWALK_DEBUG=1)")
     r.set_defaults(func=cmd_run)
 
     c = sub.add_parser("compare", help="the contouring controller against the velocity-tracking baseline",
@@ -376,7 +396,8 @@ def build_parser() -> argparse.ArgumentParser:
     go = gsub.add_parser("optimize", help="optimize a hybrid-invariant Bezier gait",
                          description="Optimize a Bezier walking pattern (Sec. VI.A) with hybrid invariance (A1-A3); "
                                      "exit 1 when the result violates a constraint.")
-    go.add_argument("--out", metavar="FILE", help="gait file to write (default: controllers/gaits/default.yaml)")
+    go.add_argument("--out", metavar="FILE", help="gait file to write (default: runs/gaits/NAME.yaml, NAME the "
+                                                  "settings' name; a shipped gait is replaced only when named here)")
     go.add_argument("--config", metavar="FILE", help="optimizer settings (default: controllers/gaits/optimize.yaml)")
     go.add_argument("--quiet", action="store_true", help="no progress lines")
     go.add_argument("--curvature", metavar="K", type=float, nargs="+",
@@ -403,8 +424,26 @@ def parse_args(argv) -> argparse.Namespace:
     return build_parser().parse_args(argv)
 
 
+def _show_warnings() -> None:
+    """The library's ContourwalkWarnings as one line each on stderr (others as Python shows them)."""
+    import warnings
+
+    from contourwalk.config.errors import ContourwalkWarning
+
+    shown = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, ContourwalkWarning):
+            print(f"contourwalk: warning: {message}", file=sys.stderr, flush=True)
+        else:
+            shown(message, category, filename, lineno, file, line)
+
+    warnings.showwarning = show
+
+
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
+    _show_warnings()
     from contourwalk.config.errors import ConfigError
 
     try:

@@ -16,7 +16,7 @@ import numpy as np
 from contourwalk.analysis.metrics import summarize
 from contourwalk.app.scenario import Scenario
 from contourwalk.config.atomic import write_json
-from contourwalk.config.errors import ConfigError
+from contourwalk.config.errors import ConfigError, ContourwalkWarning
 from contourwalk.config.scenario_schema import check_duration
 from contourwalk.control.gait import Gait, GaitFamily, load_gait_or_family, resolve_gait_path
 from contourwalk.control.manifold import ManifoldEvaluator
@@ -54,6 +54,19 @@ def _accepts(cls, name: str) -> bool:
     """Whether ``cls(...)`` takes the keyword ``name`` (a user's controller need not)."""
     params = inspect.signature(cls).parameters
     return name in params or any(p.kind is p.VAR_KEYWORD for p in params.values())
+
+
+def controller_gains(ctrl) -> tuple[np.ndarray, np.ndarray] | None:
+    """(Kp, Kd) of eq. (13) of a ContouringController (the gains it was built with), None for a controller
+    whose law is its own (its own ``command`` or ``compute``, or another Controller)."""
+    from contourwalk.controllers.contouring import ContouringController
+
+    if not isinstance(ctrl, ContouringController):
+        return None
+    cls = type(ctrl)
+    if cls.command is not ContouringController.command or cls.compute is not ContouringController.compute:
+        return None
+    return np.asarray(ctrl.kp, float), np.asarray(ctrl.kd, float)
 
 
 def make_controller(scn: Scenario, plant: Biped, gait: Gait, cls: type | None = None):
@@ -211,11 +224,16 @@ class RunResult:
 
         out = Path(out_dir) if out_dir is not None else (self.out_dir or Path("."))
         name = self.summary.get("scenario", "run")
-        return write_figures(self.log, [i.t for i in self.sim.impacts], out, name)
+        return write_figures(self.log, [i.t for i in self.sim.impacts], out, name,
+                             sway=bool(self.summary.get("gait_sway")))
 
     def report_lines(self) -> list[str]:
         """What ``contourwalk run`` prints: only figures that hold for this run, else n/a."""
-        return report_lines(self.summary, self.out_dir, self.files, self.video)
+        lines = report_lines(self.summary, self.out_dir, self.files, self.video)
+        if self.sim.stop_traceback is not None:  # an exception ended the run: what and where (e.g. in your code)
+            where = f" (at {self.sim.stop_location})" if self.sim.stop_location else ""
+            lines.insert(1, f"  {self.summary['stop_reason']}: {self.sim.stop_message}{where}")
+        return lines
 
     def exit_status(self) -> int:
         """0 completed, 130 interrupted, 1 any other stop."""
@@ -234,7 +252,9 @@ def report_lines(s: dict, out_dir, files, video) -> list[str]:
         w = min(5.0, s["sim_time"])
         rate = s.get("output_decay_rate")
         pole = s.get("designed_pole")
-        designed = f" (designed {-pole:.3g})" if pole is not None else " (designed: n/a, gains not one double pole)"
+        designed = f" (designed {-pole:.3g})" if pole is not None else (
+            " (designed: n/a, the controller's own law)" if s.get("designed_pole_note")
+            else " (designed: n/a, gains not one double pole)")
         curved = s.get("contour", "line") != "line"  # a curved contour's errors: r_c, r_m - s_d (docs/contours.md)
         contour = ("|r_c" if curved else "|y_h") + (" - sigma|" if s.get("gait_sway") else "|")
         position = "|r_m - s_d|" if curved else "|x_h - s_d|"
@@ -246,15 +266,35 @@ def report_lines(s: dict, out_dir, files, video) -> list[str]:
     return lines
 
 
+def on_terminal() -> bool:
+    """Whether stderr is a terminal: progress bars there; in a pipe or a CI log one line at the end instead
+    (a bar's carriage-return updates would be hundreds of lines)."""
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
 class Progress:
-    """The simulation's progress bar (tqdm, on stderr): simulated seconds, steps, wall time."""
+    """The simulation's progress bar (tqdm, on stderr) on a terminal: simulated seconds, steps, wall time;
+    elsewhere one line when it is done."""
 
     def __init__(self, enabled: bool = True, desc: str = "  sim"):
         self.enabled, self.desc = enabled, desc
         self.bar = None
+        self.terminal = on_terminal()
+        self.t0 = None
 
     def __call__(self, t, total, steps, done=False):
         if not self.enabled:
+            return
+        if not self.terminal:
+            import time
+
+            self.t0 = self.t0 if self.t0 is not None else time.perf_counter()
+            if done:
+                print(f"{self.desc}: {min(t, total):.2f}/{total:.2f} s simulated, steps {steps}, "
+                      f"{time.perf_counter() - self.t0:.1f} s wall", file=sys.stderr, flush=True)
             return
         if self.bar is None:
             from tqdm import tqdm
@@ -270,8 +310,29 @@ class Progress:
             self.bar = None
 
 
+class LineProgress:
+    """In place of a tqdm bar off a terminal: ``update(n)``, ``close()``; one line at the close."""
+
+    def __init__(self, total: int, desc: str, unit: str):
+        import time
+
+        self.total, self.desc, self.unit, self.n, self.t0 = total, desc, unit, 0, time.perf_counter()
+
+    def update(self, n: int = 1) -> None:
+        self.n += n
+
+    def close(self) -> None:
+        import time
+
+        print(f"{self.desc}: {self.n}/{self.total} {self.unit}s, {time.perf_counter() - self.t0:.1f} s",
+              file=sys.stderr, flush=True)
+
+
 def video_progress_bar(frames: int):
-    """The video's progress bar (tqdm, on stderr) over ``frames`` frames (render.render_video's progress)."""
+    """The video's progress bar (tqdm, on stderr) over ``frames`` frames (render.render_video's progress); off
+    a terminal one line at the end."""
+    if not on_terminal():
+        return LineProgress(frames, "  video", "frame")
     from tqdm import tqdm
 
     return tqdm(total=frames, desc="  video", unit="frame", file=sys.stderr, mininterval=0.3)
@@ -306,6 +367,27 @@ def save_log(path: Path, sim: Simulation, arrays: dict | None = None) -> None:
     sim.log.save(path, sim.impacts, arrays)
 
 
+def late_pushes(scn: Scenario) -> list[tuple[str, float]]:
+    """The pushes that start at or after the run's end (key path, start in s): they would never act."""
+    raw = (scn.raw.get("disturbances") or {}).get("push") if isinstance(scn.raw, dict) else None
+    one = isinstance(raw, dict)
+    return [(f"disturbances.push{'' if one else f'.{k}'}.start", float(p["start"]))
+            for k, p in enumerate(scn.pushes) if float(p["start"]) >= scn.duration]
+
+
+def check_pushes(scn: Scenario, overridden: bool = False) -> None:
+    """A push that starts after the run's end is a ConfigError naming its key when the scenario's own
+    duration says so; when a shorter ``duration`` of the caller's (``--duration``, a sweep's) cuts it off,
+    a ContourwalkWarning."""
+    import warnings
+
+    for key, start in late_pushes(scn):
+        msg = f"starts at {start:g} s, at or after the run's end ({scn.duration:g} s): it would never act"
+        if not overridden:
+            raise ConfigError(scn.source, key, f"expected a start before the run's end; {msg}")
+        warnings.warn(ContourwalkWarning(f"{scn.source + ': ' if scn.source else ''}{key}: {msg}"), stacklevel=3)
+
+
 def build_simulation(scn: Scenario, duration: float | None = None, controller=None) -> Simulation:
     """The plant, gait, controller and initial state of ``scn``, ready to ``run()``.
 
@@ -317,6 +399,7 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
     if check_duration(duration) is not None:
         scn = dataclasses.replace(scn, duration=float(duration))
         scn.s_d.check(scn.duration, scn.source, "s_d")
+    check_pushes(scn, overridden=duration is not None)
     plant = Biped(scn.model, support=scn.support)
     gait = load_gait_for(scn, plant)
     if controller is None or isinstance(controller, type):  # the scenario's, or a class built as it would be
@@ -351,11 +434,15 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     plant, ctrl = sim.plant, sim.ctrl
     sim.run(progress=Progress(progress))
     arrays = log_arrays(sim)
-    kp, kd = getattr(ctrl, "kp", scn.controller["kp"]), getattr(ctrl, "kd", scn.controller["kd"])
+    gains = controller_gains(ctrl)  # eq. (13)'s gains as the controller applies them, if it says
+    kp, kd = gains if gains is not None else (scn.controller["kp"], scn.controller["kd"])
     summary = summarize(arrays, sim.impacts, scenario=scn.name, support=scn.support, stop_reason=sim.stop_reason,
                         stop_message=sim.stop_message, wall_time=sim.wall_time, kp=kp, kd=kd,
                         timestep=plant.model.opt.timestep)
     summary["compile_time"] = sim.compile_time  # (s) the compiled loop's compilation or cache load: not in wall_time
+    if gains is None:  # a law of the controller's own: the scenario's gains say nothing of its poles
+        summary["designed_pole"] = None
+        summary["designed_pole_note"] = "the controller's own law: its gains are not known"
     gait = getattr(ctrl, "gait", None)
     summary["source"] = str(Path(scn.source).resolve()) if scn.source else None  # the scenario file
     summary["gait"] = getattr(gait, "name", None)
@@ -426,7 +513,8 @@ def write_figures_for(arrays: dict, sim: Simulation, out_dir: Path, name: str, s
 
         s = arrays["s_d"][:, 0]
         desired = points(scn.contour, min(float(s.min()), 0.0) - 0.3, float(s.max()) + 0.3)
-    return write_figures(arrays, [i.t for i in sim.impacts], out_dir, name, desired)
+    sway = bool(getattr(getattr(sim.ctrl, "gait", None), "has_sway", False))  # the contour error is y_h - sigma
+    return write_figures(arrays, [i.t for i in sim.impacts], out_dir, name, desired, sway=sway)
 
 
 def _render(plant: Biped, log: dict, scn: Scenario, path: Path, camera: str = "follow", progress: bool = True) -> dict:

@@ -154,6 +154,7 @@ def _validate_points(points: list[dict], base: dict, duration: float | None, sou
                      base_source: str) -> None:
     """Every point's scenario, as its run will load it, before anything runs: the first invalid one is a
     ConfigError naming the point and the key (a sweep does not start with runs that cannot)."""
+    from contourwalk.app.runner import check_pushes
     from contourwalk.app.scenario import scenario_from_dict
 
     for i, point in enumerate(points):
@@ -161,7 +162,7 @@ def _validate_points(points: list[dict], base: dict, duration: float | None, sou
         if duration is not None:
             data["duration"] = duration
         try:
-            scenario_from_dict(data, base_source)
+            check_pushes(scenario_from_dict(data, base_source))  # (the sweep's duration is the run's)
         except ConfigError as exc:
             what = ", ".join(f"{k} = {v}" for k, v in point.items())
             key = next((k for k in point if exc.key and (exc.key == k or exc.key.startswith(k + "."))), None)
@@ -243,17 +244,25 @@ def _init_worker() -> None:
 
 # ---------------------------------------------------------------------- the sweep
 class SweepProgress:
-    """The sweep's progress bar (tqdm, on stderr): runs done, successes, failures, rate and ETA."""
+    """The sweep's progress bar (tqdm, on stderr) on a terminal: runs done, successes, failures, rate and ETA;
+    elsewhere one line at the end."""
 
     def __init__(self, total: int, enabled: bool = True):
+        from contourwalk.app.runner import on_terminal
+
         self.total, self.enabled = total, enabled
         self.bar = None
-        if enabled:
+        self.t0 = time.perf_counter()
+        self.line = enabled and not on_terminal()
+        if enabled and not self.line:
             from tqdm import tqdm
 
             self.bar = tqdm(total=total, desc="  sweep", unit="run", file=sys.stderr, mininterval=0.25)
 
     def __call__(self, done: int, ok: int, final: bool = False) -> None:
+        if self.line and final:
+            print(f"  sweep: {done}/{self.total} runs, ok {ok}, failed {done - ok}, "
+                  f"{time.perf_counter() - self.t0:.1f} s", file=sys.stderr, flush=True)
         if self.bar is None:
             return
         self.bar.n = done

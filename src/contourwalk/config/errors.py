@@ -31,3 +31,8 @@ class SimulationFault(ContourwalkError):
     def __init__(self, reason: str, message: str):
         self.reason = reason
         super().__init__(f"{reason}: {message}")
+
+
+class ContourwalkWarning(UserWarning):
+    """Something the user should know that does not stop a run (``warnings.warn``); the command line prints
+    it as one line ``contourwalk: warning: <file>: <key>: <what>``."""

@@ -82,6 +82,8 @@ class Simulation:
         self.rng = np.random.default_rng(opts.seed)
         self._landing: LandingTransient | None = None
         self._s_d: np.ndarray | None = None  # s_d at each row's time (advance() fills it)
+        self.stop_traceback: str | None = None  # an exception that ended the run: its traceback, and where
+        self.stop_location: str | None = None  # it was raised (outside contourwalk: "file:line, in function")
         self._ended = False
         # the controller sees the plant's data, or its own copy: with sensor noise, or when its model
         # differs from the plant's (model mismatch: its inertia and bias forces come from its model)
@@ -171,8 +173,10 @@ class Simulation:
             self._stop("interrupted", "interrupted by the user")
         except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
             self._stop("controller_error", f"{type(exc).__name__}: {exc}")
+            self._note_exception(exc)
         except Exception as exc:  # noqa: BLE001 - any other fault inside the loop: end the run, keep the log
             self._stop("error", f"{type(exc).__name__}: {exc}")
+            self._note_exception(exc)
         self.wall_time += time.perf_counter() - t0
         return not self._ended
 
@@ -182,6 +186,20 @@ class Simulation:
         t0 = time.perf_counter()
         self._steps(0)  # (zero steps: nothing changes)
         return time.perf_counter() - t0
+
+    def _note_exception(self, exc: BaseException) -> None:
+        """An exception that ended the run: its traceback (``stop_traceback``) and where it was raised, the
+        innermost line outside the contourwalk package, e.g. in a controller of the user's
+        (``stop_location``: "file:line, in function")."""
+        import traceback
+        from pathlib import Path
+
+        package = Path(__file__).resolve().parents[1]  # src/contourwalk
+        frames = traceback.extract_tb(exc.__traceback__)
+        self.stop_traceback = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+        own = [f for f in frames if not Path(f.filename).resolve().is_relative_to(package)]
+        where = own[-1] if own else (frames[-1] if frames else None)
+        self.stop_location = f"{where.filename}:{where.lineno}, in {where.name}" if where else None
 
     def _stop(self, reason: str, message: str) -> None:
         self.stop_reason, self.stop_message, self._ended = reason, message, True
