@@ -57,14 +57,15 @@ def _accepts(cls, name: str) -> bool:
 
 
 def controller_gains(ctrl) -> tuple[np.ndarray, np.ndarray] | None:
-    """(Kp, Kd) of eq. (13) of a ContouringController (the gains it was built with), None for a controller
-    whose law is its own (its own ``command`` or ``compute``, or another Controller)."""
+    """(Kp, Kd) of eq. (13) as the controller declares them (its ``kp``, ``kd``), None when it declares none
+    (a controller of the user's) or is a ContouringController whose ``command`` or ``compute`` is its own law."""
     from contourwalk.controllers.contouring import ContouringController
 
-    if not isinstance(ctrl, ContouringController):
+    if not (hasattr(ctrl, "kp") and hasattr(ctrl, "kd")):
         return None
     cls = type(ctrl)
-    if cls.command is not ContouringController.command or cls.compute is not ContouringController.compute:
+    if isinstance(ctrl, ContouringController) and (cls.command is not ContouringController.command
+                                                   or cls.compute is not ContouringController.compute):
         return None
     return np.asarray(ctrl.kp, float), np.asarray(ctrl.kd, float)
 
@@ -435,7 +436,8 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     sim.run(progress=Progress(progress))
     arrays = log_arrays(sim)
     gains = controller_gains(ctrl)  # eq. (13)'s gains as the controller applies them, if it says
-    kp, kd = gains if gains is not None else (scn.controller["kp"], scn.controller["kd"])
+    kp, kd = gains if gains is not None else (getattr(ctrl, "kp", scn.controller["kp"]),
+                                              getattr(ctrl, "kd", scn.controller["kd"]))
     summary = summarize(arrays, sim.impacts, scenario=scn.name, support=scn.support, stop_reason=sim.stop_reason,
                         stop_message=sim.stop_message, wall_time=sim.wall_time, kp=kp, kd=kd,
                         timestep=plant.model.opt.timestep)
