@@ -19,7 +19,6 @@ import json
 import math
 import os
 import signal
-import sys
 import time
 from concurrent.futures import Executor, as_completed
 from dataclasses import dataclass, field
@@ -27,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from contourwalk.app.progress import SweepProgress
 from contourwalk.app.scenario import set_path
 from contourwalk.app.sweep_results import ROW_FIELDS, ResultsFile, columns, read_results, resume_rows, write_results
 from contourwalk.config.atomic import write_json
@@ -243,36 +243,6 @@ def _init_worker() -> None:
 
 
 # ---------------------------------------------------------------------- the sweep
-class SweepProgress:
-    """The sweep's progress bar (tqdm, on stderr) on a terminal: runs done, successes, failures, rate and ETA;
-    elsewhere one line at the end."""
-
-    def __init__(self, total: int, enabled: bool = True):
-        from contourwalk.app.runner import on_terminal
-
-        self.total, self.enabled = total, enabled
-        self.bar = None
-        self.t0 = time.perf_counter()
-        self.line = enabled and not on_terminal()
-        if enabled and not self.line:
-            from tqdm import tqdm
-
-            self.bar = tqdm(total=total, desc="  sweep", unit="run", file=sys.stderr, mininterval=0.25)
-
-    def __call__(self, done: int, ok: int, final: bool = False) -> None:
-        if self.line and final:
-            print(f"  sweep: {done}/{self.total} runs, ok {ok}, failed {done - ok}, "
-                  f"{time.perf_counter() - self.t0:.1f} s", file=sys.stderr, flush=True)
-        if self.bar is None:
-            return
-        self.bar.n = done
-        self.bar.set_postfix_str(f"ok {ok}, failed {done - ok}", refresh=False)
-        self.bar.refresh()
-        if final:
-            self.bar.close()
-            self.bar = None
-
-
 @dataclass
 class SweepResult:
     rows: list[dict]
