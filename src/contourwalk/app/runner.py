@@ -292,11 +292,12 @@ def save_log(path: Path, sim: Simulation, arrays: dict | None = None) -> None:
 
 
 def late_pushes(scn: Scenario) -> list[tuple[str, float]]:
-    """The pushes that start at or after the run's end (key path, start in s): they would never act."""
+    """The pushes that start at or after the run's end (key path, start in s): they would never act (a push
+    of zero force is no push, and is left alone)."""
     raw = (scn.raw.get("disturbances") or {}).get("push") if isinstance(scn.raw, dict) else None
     one = isinstance(raw, dict)
     return [(f"disturbances.push{'' if one else f'.{k}'}.start", float(p["start"]))
-            for k, p in enumerate(scn.pushes) if float(p["start"]) >= scn.duration]
+            for k, p in enumerate(scn.pushes) if float(p["start"]) >= scn.duration and np.any(p["force"])]
 
 
 def check_pushes(scn: Scenario, overridden: bool = False) -> None:
