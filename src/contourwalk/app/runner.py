@@ -324,7 +324,6 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
     if check_duration(duration) is not None:
         scn = dataclasses.replace(scn, duration=float(duration))
         scn.s_d.check(scn.duration, scn.source, "s_d")
-    check_pushes(scn, overridden=duration is not None)
     plant = Biped(scn.model, support=scn.support)
     gait = load_gait_for(scn, plant)
     if controller is None or isinstance(controller, type):  # the scenario's, or a class built as it would be
@@ -341,6 +340,7 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         qpos0, qvel0 = initial_state(scn, plant, getattr(ctrl, "gait", gait))  # (a gait family: the first blend)
     opts = SimOptions(duration=scn.duration, support=scn.support, control_dt=scn.controller["control_dt"],
                       push=scn.pushes or None, noise_q=scn.noise_q, noise_qd=scn.noise_qd, seed=scn.noise_seed)
+    check_pushes(scn, overridden=duration is not None)  # (after what the files cannot give: that first)
     return Simulation(plant, ctrl, qpos0, qvel0, "L", scn.s_d, opts, controller_model=cbiped.model,
                       lift_off=lift_off)
 
