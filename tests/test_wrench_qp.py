@@ -171,3 +171,15 @@ def test_the_summary_keeps_compiling_out_of_wall_time_and_reports_it(tmp_path, m
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["compile_time"] >= 1.0
     assert s["wall_time"] < 1.0 and s["real_time_factor"] == pytest.approx(s["sim_time"] / s["wall_time"])
+
+
+def test_a_trajectory_table_equals_its_values():
+    """Trajectory.table (the loop's s_d at every row, vectorized) gives traj(t) at each time."""
+    from contourwalk.control.trajectory import ConstantSpeed, PaperTrajectory, PeriodicSpeed, PiecewiseSpeed
+
+    times = np.arange(3001) * 1e-3 + 0.0005
+    for traj in (PaperTrajectory(), ConstantSpeed(v=0.3, s0=0.1), PeriodicSpeed(),
+                 PiecewiseSpeed([[0.0, 0.2], [1.0, 0.5]], blend=0.4)):
+        table = traj.table(times)
+        assert table.shape == (len(times), 3)
+        assert np.allclose(table, [traj(t) for t in times.tolist()], rtol=1e-15, atol=1e-15), type(traj).__name__

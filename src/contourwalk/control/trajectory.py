@@ -38,6 +38,10 @@ class Trajectory:
     def params(self) -> dict:
         raise NotImplementedError
 
+    def table(self, times: np.ndarray) -> np.ndarray:
+        """(n, 3): [s_d, ṡ_d, s̈_d] at each of ``times`` (s), as ``traj(t)`` gives them."""
+        return np.array([self(t) for t in np.asarray(times, float).tolist()], dtype=float).reshape(-1, 3)
+
     def check(self, duration: float, source: str | None = None, key: str = "s_d") -> None:
         ts = np.linspace(0.0, duration, max(200, int(duration * 200)) + 1)
         vals = np.array([self(float(t)) for t in ts])
@@ -76,6 +80,11 @@ class PaperTrajectory(Trajectory):
         e = self.A * math.exp(-self.b * (t + self.c))
         return e + self.v * t + self.d, -self.b * e + self.v, self.b * self.b * e
 
+    def table(self, times):
+        t = np.asarray(times, float)
+        e = self.A * np.exp(-self.b * (t + self.c))
+        return np.stack([e + self.v * t + self.d, -self.b * e + self.v, self.b * self.b * e], axis=1)
+
     def params(self):
         return {"type": "paper", "A": self.A, "b": self.b, "c": self.c, "v": self.v, "d": self.d}
 
@@ -88,6 +97,10 @@ class ConstantSpeed(Trajectory):
 
     def __call__(self, t):
         return self.s0 + self.v * t, self.v, 0.0
+
+    def table(self, times):
+        t = np.asarray(times, float)
+        return np.stack([self.s0 + self.v * t, np.full_like(t, self.v), np.zeros_like(t)], axis=1)
 
     def params(self):
         return {"type": "constant", "v": self.v, "s0": self.s0}

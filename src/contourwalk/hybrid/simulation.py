@@ -52,6 +52,12 @@ class SimOptions:
     seed: int = 0
 
 
+def s_d_table(s_d, times: np.ndarray) -> np.ndarray:
+    """(n, 3) [s_d, ṡ_d, s̈_d] at ``times``: a Trajectory's table (vectorized), or any callable's values."""
+    table = getattr(s_d, "table", None)
+    return table(times) if table is not None else np.array([s_d(t) for t in times.tolist()])
+
+
 class Simulation:
     """Runs a controller against MuJoCo from an initial state.
 
@@ -158,7 +164,7 @@ class Simulation:
             self.compile_time = self._compile()
         t0 = time.perf_counter()
         if self._s_d is None:  # s_d at each row's time: the log's, and the controller's (the same, unless
-            self._s_d = np.array([self.s_d(t) for t in self.times.tolist()])  # it has its own)
+            self._s_d = s_d_table(self.s_d, self.times)  # it has its own)
             self._compiled_s_d()
         until = min(self.log.n + int(n), self.n_steps - 1)
         try:
@@ -290,7 +296,7 @@ class Simulation:
         compiled = self.ctrl.compiled()
         if compiled is not None:
             self._loop.s_d[:] = self._s_d if compiled.s_d is self.s_d else \
-                [compiled.s_d(t) for t in self.times.tolist()]
+                s_d_table(compiled.s_d, self.times)
 
     def _lifts_off(self, i: int) -> bool:
         """Double support, the step of row i: the lift-off guard on the trailing foot's normal contact force
