@@ -39,3 +39,16 @@ def test_without_a_push_the_stepping_law_changes_nothing():
     assert a.stop_reason == b.stop_reason == "completed" and len(a.impacts) == len(b.impacts) >= 5
     n = a.log.n
     np.testing.assert_allclose(b.log.qpos[:n], a.log.qpos[:n], rtol=0, atol=1e-9)
+
+
+def test_the_push_boundary_is_the_largest_impulse_every_push_time_survives(tmp_path):
+    from contourwalk.analysis.push_boundary import boundary, figures
+
+    rows = []
+    for mag, ok in ((20, (True, True)), (40, (True, True)), (60, (True, False)), (80, (True, True))):
+        for start, s in zip((3.0, 3.1), ok):
+            rows.append({"controller.stepping": "True", "disturbances.push.direction_deg": "90",
+                         "disturbances.push.start": str(start), "disturbances.push.magnitude": str(mag),
+                         "success": str(s)})
+    assert boundary(rows) == {("True", 90.0): 4.0}  # N·s: 60 N fails at one time, so 80 N does not count
+    assert [p.name for p in figures(rows, tmp_path)] == ["success_90.png"]

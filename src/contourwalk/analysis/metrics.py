@@ -106,6 +106,13 @@ def summarize(log: dict, impacts: list, *, scenario: str, support: str, stop_rea
     errs = [im.velocity_rel_error for im in impacts]
     out["impact_velocity_rel_error"] = [None if e is None else float(e) for e in errs]
     out["impact_assumptions_hold"] = [bool(im.assumptions_hold) for im in impacts]
+    # the touchdowns as they are: the error against ‖q̇⁻‖ (not against the map's jump), the assumptions with
+    # the gait's lift_tol, and the map that keeps the trailing foot on the ground where it can stay
+    fig = lambda x: None if x is None else float(x)  # noqa: E731
+    out["impact_velocity_abs_error"] = [fig(im.velocity_abs_error) for im in impacts]
+    out["impact_assumptions_hold_gait"] = [bool(im.assumptions_hold_gait) for im in impacts]
+    out["impact_velocity_abs_error_double_support"] = [fig(im.velocity_abs_error_double_support) for im in impacts]
+    out["impact_trailing_kept"] = [bool(im.trailing_kept) for im in impacts]
     out["impact_times"] = [float(im.t) for im in impacts]
     out["switching_surface_times"] = [None if im.surface_time is None else float(im.surface_time)
                                       for im in impacts]

@@ -140,6 +140,13 @@ def initial_state(scn: Scenario, plant: Biped, gait: Gait):
     return qpos, st.qvel
 
 
+def gait_lift_tol(gait) -> float:
+    """The gait's (or its family members' largest) allowance for the old stance foot's downward corner
+    speed at touchdown (m/s per m/s): what its optimizer held, -impact.old_stance_vz_min, else 0."""
+    members = gait.members if isinstance(gait, GaitFamily) else [gait]
+    return max([0.0] + [-float(g.margins.get("impact.old_stance_vz_min", 0.0)) + 1e-9 for g in members])
+
+
 def start_stepping(scn: Scenario, ctrl) -> None:
     """controller.stepping: the capture-point stepping law given to the contouring controller."""
     from contourwalk.control.stepping import CapturePointStepping
@@ -338,7 +345,8 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         qvel0 = np.zeros(plant.nv)
     else:
         qpos0, qvel0 = initial_state(scn, plant, getattr(ctrl, "gait", gait))  # (a gait family: the first blend)
-    opts = SimOptions(duration=scn.duration, support=scn.support, control_dt=scn.controller["control_dt"],
+    opts = SimOptions(lift_tol=gait_lift_tol(gait), duration=scn.duration, support=scn.support,
+                      control_dt=scn.controller["control_dt"],
                       push=scn.pushes or None, noise_q=scn.noise_q, noise_qd=scn.noise_qd, seed=scn.noise_seed)
     check_pushes(scn, overridden=duration is not None)  # (after what the files cannot give: that first)
     return Simulation(plant, ctrl, qpos0, qvel0, "L", scn.s_d, opts, controller_model=cbiped.model,

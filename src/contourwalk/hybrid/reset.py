@@ -15,7 +15,7 @@ import numpy as np
 
 from contourwalk.model.biped import Biped, other
 from contourwalk.model.coords import paper_q, q11_dofs
-from contourwalk.model.impact import rigid_impact
+from contourwalk.model.impact import double_support_impact, rigid_impact
 
 
 @dataclass
@@ -33,20 +33,42 @@ class Impact:
     violations: list = field(default_factory=list)
     t_settled: float | None = None  # when MuJoCo's post-impact velocity was taken
     surface_time: float | None = None  # when z_sw <= 0 with ż_sw < 0 first held in this step
+    # the map's assumptions with the old stance foot's corners allowed the gait's lift_tol of downward speed
+    assumptions_hold_gait: bool = False
+    qvel_post_double_support: np.ndarray | None = None  # the double-support map (model.impact)
+    trailing_kept: bool = False  # whether the trailing foot stays on the ground in it
 
     @property
     def velocity_rel_error(self) -> float | None:
+        """‖q̇⁺_MuJoCo − q̇⁺_map‖ / ‖q̇⁺_map − q̇⁻‖: ill-posed where the velocity jump is small."""
         if self.qvel_post_mujoco is None:
             return None
         den = np.linalg.norm(self.qvel_post_analytic - self.qvel_pre)
         return float(np.linalg.norm(self.qvel_post_mujoco - self.qvel_post_analytic) / max(den, 1e-12))
 
+    def _abs(self, post: np.ndarray | None) -> float | None:
+        if self.qvel_post_mujoco is None or post is None:
+            return None
+        return float(np.linalg.norm(self.qvel_post_mujoco - post) / max(np.linalg.norm(self.qvel_pre), 1e-12))
+
+    @property
+    def velocity_abs_error(self) -> float | None:
+        """‖q̇⁺_MuJoCo − q̇⁺_map‖ / ‖q̇⁻‖ (the rigid map of eq. 2)."""
+        return self._abs(self.qvel_post_analytic)
+
+    @property
+    def velocity_abs_error_double_support(self) -> float | None:
+        """‖q̇⁺_MuJoCo − q̇⁺_DS‖ / ‖q̇⁻‖ with the double-support map (the trailing foot unilateral)."""
+        return self._abs(self.qvel_post_double_support)
+
 
 class ImpactReset:
     """Δ of eq. (2) at a touchdown: the rigid map's prediction and the swapped stance leg."""
 
-    def __init__(self, plant: Biped):
-        self.plant = plant
+    def __init__(self, plant: Biped, lift_tol: float = 0.0):
+        """lift_tol (m/s per m/s of the hip's speed): how fast the gait lets the old stance foot's corners
+        move down at touchdown (its optimizer's bound, gaitopt's lift_tol)."""
+        self.plant, self.lift_tol = plant, lift_tol
         self._scratch = mujoco.MjData(plant.model)
 
     def __call__(self, t: float, qpos: np.ndarray, qvel_pre: np.ndarray, stance: str,
@@ -58,9 +80,14 @@ class ImpactReset:
         mujoco.mj_forward(self.plant.model, d)
         new = other(stance)
         res = rigid_impact(self.plant, d, landing=new)
+        ds = double_support_impact(self.plant, d, new, single=res)
+        # the old stance foot's corners may move down at lift_tol per m/s of the hip's speed (the gait's bound)
+        tol = max(1e-6, self.lift_tol * abs(float(qvel_pre[0])))
+        gait_ok = [v for v in res.violations if not (v.startswith("old stance") and res.old_stance_vz_min >= -tol)]
         return Impact(t=t, landing=new, qvel_pre=np.array(qvel_pre), qvel_post_analytic=res.qvel_post,
                       impulse_analytic=res.impulse, assumptions_hold=res.assumptions_hold,
-                      violations=list(res.violations), surface_time=surface_time)
+                      violations=list(res.violations), surface_time=surface_time, assumptions_hold_gait=not gait_ok,
+                      qvel_post_double_support=ds.qvel_post, trailing_kept=ds.trailing_kept)
 
 
 def paper_reset_map(biped: Biped, data: mujoco.MjData, stance: str):

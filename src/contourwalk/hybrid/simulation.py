@@ -50,6 +50,7 @@ class SimOptions:
     noise_q: float = 0.0  # std of sensor noise on q (rad, m)
     noise_qd: float = 0.0  # std of sensor noise on q̇
     seed: int = 0
+    lift_tol: float = 0.0  # m/s per m/s: the gait's allowance for the old stance foot's downward corners at touchdown
 
 
 def s_d_table(s_d, times: np.ndarray) -> np.ndarray:
@@ -78,7 +79,7 @@ class Simulation:
         self.support = Support(plant, opts.support)
         self.guard = TouchdownGuard(opts.touchdown_force, opts.contact_force_min, opts.min_step_fraction,
                                     opts.lift_height)
-        self.reset = ImpactReset(plant)
+        self.reset = ImpactReset(plant, opts.lift_tol)
         self.faults = FaultMonitor(plant, opts.faults)
         self.n_steps = round(opts.duration / self.m.opt.timestep) + 1
         self.log = Log(plant, self.n_steps, plant.nv - 6)

@@ -105,3 +105,38 @@ def rigid_impact(biped: Biped, data: mujoco.MjData, landing: str, mu: float | No
         res.violations.append(f"old stance foot driven into the ground ({res.old_stance_vz_min:.3f} m/s)")
     res.assumptions_hold = not res.violations
     return res
+
+
+@dataclass
+class DoubleSupportImpact:
+    """The impact with the trailing (old stance) foot kept on the ground where it can be: both feet's sole
+    motions stopped (12 constraints, their least-squares impulse: the two flat feet's constraints are
+    nearly dependent, see contourwalk.control.double_support), unless the trailing foot's normal impulse
+    would pull it down, when it lifts and the single-support map applies (a unilateral contact)."""
+
+    qvel_post: np.ndarray
+    impulse: np.ndarray  # (12,) [landing foot (6); trailing foot (6)], world axes, about the sole points
+    trailing_kept: bool  # the trailing foot's normal impulse is positive: it stays on the ground
+
+
+def double_support_impact(biped: Biped, data: mujoco.MjData, landing: str, kin: Kinematics | None = None,
+                          single: ImpactResult | None = None) -> DoubleSupportImpact:
+    """The double-support impact map at the state in ``data``: Λ = −(J M⁻¹ Jᵀ)⁺ J q̇⁻ with J both feet's
+    6 × nv Jacobians at their soles, q̇⁺ = q̇⁻ + M⁻¹ Jᵀ Λ; if the trailing foot's normal impulse is not
+    positive, the single-support map (``single``, else computed) instead."""
+    m = biped.model
+    if kin is None:
+        mujoco.mj_forward(m, data)
+        kin = Kinematics(biped).update(data)
+    old = other(landing)
+    M = np.zeros((m.nv, m.nv))
+    mujoco.mj_fullM(m, data, M)
+    J = np.vstack([kin.foot_jacobian(landing)[0], kin.foot_jacobian(old)[0]])
+    qv = data.qvel.copy()
+    MinvJT = np.linalg.solve(M, J.T)
+    lam = -np.linalg.lstsq(J @ MinvJT, J @ qv, rcond=1e-9)[0]
+    R_old = kin.frames[f"foot_{old}"].R
+    if float((R_old.T @ lam[6:9])[2]) > 0.0:
+        return DoubleSupportImpact(qv + MinvJT @ lam, lam, True)
+    single = single if single is not None else rigid_impact(biped, data, landing, kin=kin)
+    return DoubleSupportImpact(single.qvel_post, np.r_[single.impulse, np.zeros(6)], False)

@@ -1,0 +1,94 @@
+"""The push-recovery boundary of a push sweep (scenarios/sweep_ground_push.yaml): per push direction, and
+with and without stepping, the largest impulse (N·s = the push's magnitude × its duration) at which every
+push time succeeds, and every smaller impulse too; and one success figure per direction.
+
+    python -m contourwalk.analysis.push_boundary runs/sweeps/ground_push/results.csv [DURATION_S]
+"""
+
+from __future__ import annotations
+
+import csv
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+DIRECTION, START, MAGNITUDE, STEPPING = ("disturbances.push.direction_deg", "disturbances.push.start",
+                                         "disturbances.push.magnitude", "controller.stepping")
+
+
+def read(path: str | Path) -> list[dict]:
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def boundary(rows: list[dict], duration: float = 0.1) -> dict[tuple[str, float], float]:
+    """{(stepping, direction): the largest impulse (N·s) that succeeds at every push time, every smaller one
+    succeeding too (0 where the smallest fails)}."""
+    runs: dict = defaultdict(lambda: defaultdict(list))
+    for r in rows:
+        runs[(r.get(STEPPING, "False"), float(r[DIRECTION]))][float(r[MAGNITUDE])].append(r["success"] == "True")
+    out = {}
+    for key, by_mag in runs.items():
+        best = 0.0
+        for mag in sorted(by_mag):
+            if not all(by_mag[mag]):
+                break
+            best = mag * duration
+        out[key] = best
+    return out
+
+
+def table(rows: list[dict], duration: float = 0.1) -> list[str]:
+    """The boundary as a Markdown table: one row per direction, a column per stepping setting."""
+    b = boundary(rows, duration)
+    settings = sorted({k[0] for k in b})
+    lines = ["| push direction | " + " | ".join(f"stepping {s.lower()}" for s in settings) + " |",
+             "|---|" + "---|" * len(settings)]
+    for d in sorted({k[1] for k in b}):
+        lines.append(f"| {d:g}° | " + " | ".join(f"{b[(s, d)]:g} N·s" for s in settings) + " |")
+    return lines
+
+
+def figures(rows: list[dict], out_dir: Path, duration: float = 0.1) -> list[Path]:
+    """success_<direction>.png: success against push time and impulse, one panel per stepping setting."""
+    import matplotlib.pyplot as plt
+
+    from contourwalk.analysis.figures import save_figure
+
+    files = []
+    settings = sorted({r.get(STEPPING, "False") for r in rows})
+    for d in sorted({float(r[DIRECTION]) for r in rows}):
+        fig, axes = plt.subplots(1, len(settings), figsize=(5 * len(settings), 4), squeeze=False)
+        for ax, s in zip(axes[0], settings):
+            sel = [r for r in rows if float(r[DIRECTION]) == d and r.get(STEPPING, "False") == s]
+            for ok, color, marker in ((True, "tab:green", "o"), (False, "tab:red", "x")):
+                pts = [(float(r[START]), float(r[MAGNITUDE]) * duration) for r in sel if (r["success"] == "True") == ok]
+                if pts:
+                    ax.scatter(*zip(*pts), c=color, marker=marker, label="success" if ok else "fails")
+            ax.set_title(f"push {d:g}°, stepping {s.lower()}", fontsize=9)
+            ax.set_xlabel("push start (s)")
+            ax.set_ylabel("impulse (N·s)")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+        fig.tight_layout()
+        path = out_dir / f"success_{d:g}.png"
+        save_figure(fig, path, dpi=100)
+        files.append(path)
+    return files
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = sys.argv[1:] if argv is None else argv
+    if not args:
+        print(__doc__.strip().splitlines()[-1].strip(), file=sys.stderr)
+        return 2
+    rows = read(args[0])
+    duration = float(args[1]) if len(args) > 1 else 0.1
+    print("\n".join(table(rows, duration)))
+    for p in figures(rows, Path(args[0]).parent, duration):
+        print(f"wrote {p}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
