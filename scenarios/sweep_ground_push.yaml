@@ -5,7 +5,7 @@
 # (magnitude x 0.1 s).  A run succeeds when it does not fall and its contour and position errors are
 # within 2 mm over [7.25, 7.45] s, i.e. 4.0-4.45 s after the push.  Writes
 # runs/sweeps/ground_push/{results.csv, summary.json, success.png}; the boundary per direction:
-# `python -m contourwalk.analysis.push_boundary runs/sweeps/ground_push/results.csv`.
+# `python -m contourwalk.app.push_boundary runs/sweeps/ground_push/results.csv`.
 name: ground_push
 base: ground_push
 duration: 7.45

@@ -2,13 +2,12 @@
 with and without stepping, the largest impulse (N·s = the push's magnitude × its duration) at which every
 push time succeeds, and every smaller impulse too; and one success figure per direction.
 
-    python -m contourwalk.analysis.push_boundary runs/sweeps/ground_push/results.csv [DURATION_S]
+    python -m contourwalk.app.push_boundary runs/sweeps/ground_push/results.csv [DURATION_S]
 """
 
 from __future__ import annotations
 
 import csv
-import sys
 from collections import defaultdict
 from pathlib import Path
 
@@ -75,20 +74,3 @@ def figures(rows: list[dict], out_dir: Path, duration: float = 0.1) -> list[Path
         save_figure(fig, path, dpi=100)
         files.append(path)
     return files
-
-
-def main(argv: list[str] | None = None) -> int:
-    args = sys.argv[1:] if argv is None else argv
-    if not args:
-        print(__doc__.strip().splitlines()[-1].strip(), file=sys.stderr)
-        return 2
-    rows = read(args[0])
-    duration = float(args[1]) if len(args) > 1 else 0.1
-    print("\n".join(table(rows, duration)))
-    for p in figures(rows, Path(args[0]).parent, duration):
-        print(f"wrote {p}")
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

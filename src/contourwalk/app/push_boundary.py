@@ -1,0 +1,26 @@
+"""``python -m contourwalk.app.push_boundary RESULTS.csv [DURATION_S]``: a push sweep's boundary table
+(contourwalk.analysis.push_boundary) on stdout, success_<direction>.png beside results.csv."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from contourwalk.analysis.push_boundary import figures, read, table
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = sys.argv[1:] if argv is None else argv
+    if not args or not Path(args[0]).is_file():
+        print("usage: python -m contourwalk.app.push_boundary RESULTS.csv [PUSH_DURATION_S]", file=sys.stderr)
+        return 2
+    rows = read(args[0])
+    duration = float(args[1]) if len(args) > 1 else 0.1
+    print("\n".join(table(rows, duration)))
+    for p in figures(rows, Path(args[0]).parent, duration):
+        print(f"wrote {p}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
