@@ -59,6 +59,22 @@ def s_d_table(s_d, times: np.ndarray) -> np.ndarray:
     return table(times) if table is not None else np.array([s_d(t) for t in times.tolist()])
 
 
+def _compiled_version(function, args):
+    """The compiled version of the Numba function ``function`` for these arguments' types, to call directly:
+    the dispatcher's type resolution of the loop's nested records costs ~20 µs a call, a tenth of a 10-step
+    chunk (contourwalk.envs steps in such chunks).  The function itself without JIT, or when not found."""
+    overloads = getattr(function, "overloads", None)
+    if overloads is None:  # NUMBA_DISABLE_JIT=1
+        return function
+    import numba
+
+    sig = tuple(numba.typeof(a) for a in args)
+    if sig not in overloads:
+        function(*args[:-1], 0)  # compile (or load from the cache) for these types: zero steps change nothing
+    found = overloads.get(sig)
+    return found.entry_point if found is not None else function
+
+
 class Simulation:
     """Runs a controller against MuJoCo from an initial state.
 
@@ -274,7 +290,14 @@ class Simulation:
                                          c.contact if c.contact is not None else self._no_contact_qp)
         else:
             parts = self._python_parts
-        return flow.advance(self._plant_data, self._sensor_data, parts, self.guard.record, self.faults.checks, self._loop, n)
+        args = (self._plant_data, self._sensor_data, parts, self.guard.record, self.faults.checks, self._loop, n)
+        key = (id(parts.robot), id(parts.pattern), id(parts.command), id(parts.work), id(parts.contact))
+        if self._advance_key != key:  # (a new gait's pattern at a touchdown: look the compiled version up again)
+            self._advance_key, self._advance = key, _compiled_version(flow.advance, args)
+        return self._advance(*args)
+
+    _advance_key: tuple | None = None
+    _advance = None
 
     def _control_from_python(self) -> None:
         """The callback point of the compiled step (Event.CONTROL): the controller's compute() at the
