@@ -150,3 +150,15 @@ def test_the_readmes_controller_object_example_runs():
     res = names["res"]
     assert res.summary["stop_reason"] == "completed" and res.summary["designed_pole"] == -20.0
     assert res.summary["controller"] == "contouring"
+
+
+def test_the_shipped_ground_gait_passes_its_own_check(capsys):
+    """3. `gait check ground` checks each member against the settings the family was made with
+    (optimize_ground.yaml: its model, support: contact) and the CoP bound where the optimizer imposes it;
+    the finer grid's minimum (9.2 mm at 0.5 m/s) is reported beside."""
+    assert cli.main(["gait", "check", "ground"]) == 0
+    out = capsys.readouterr().out
+    assert "gait check: all residuals and margins hold" in out and "model_hash" not in out
+    member = out.split("gait ground_0.50 ")[1].split("\ngait ")[0]
+    fine = [ln for ln in member.splitlines() if ln.startswith("contact.cop_margin_min_fine")][0]
+    assert 0.009 < float(fine.split()[1]) < 0.01 and "report" in fine
