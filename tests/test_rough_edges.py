@@ -160,5 +160,5 @@ def test_the_shipped_ground_gait_passes_its_own_check(capsys):
     out = capsys.readouterr().out
     assert "gait check: all residuals and margins hold" in out and "model_hash" not in out
     member = out.split("gait ground_0.50 ")[1].split("\ngait ")[0]
-    fine = [ln for ln in member.splitlines() if ln.startswith("contact.cop_margin_min_fine")][0]
+    fine = next(ln for ln in member.splitlines() if ln.startswith("contact.cop_margin_min_fine"))
     assert 0.009 < float(fine.split()[1]) < 0.01 and "report" in fine
