@@ -162,3 +162,24 @@ def test_the_shipped_ground_gait_passes_its_own_check(capsys):
     member = out.split("gait ground_0.50 ")[1].split("\ngait ")[0]
     fine = next(ln for ln in member.splitlines() if ln.startswith("contact.cop_margin_min_fine"))
     assert 0.009 < float(fine.split()[1]) < 0.01 and "report" in fine
+
+
+def test_the_video_overlay_the_pole_beside_the_line_and_a_ground_camera(biped):
+    """8. Each frame says t, s_d and the two tracking errors; the s_d pole stands beside the line (not in
+    the robot); the ground camera is low enough to see the feet on the floor."""
+    import mujoco
+
+    from contourwalk.analysis import render
+
+    text = render.overlay_text(1.234, 0.5678, (0.00012, -0.00003))
+    assert text == "t  1.23 s   s_d  0.57 m   y_h   +0.12 mm   x_h - s_d   -0.03 mm"
+    img = np.full((120, 320, 3), 200, np.uint8)
+    out = render.draw_overlay(img, text)
+    assert out.shape == img.shape and (out[:16, :200] != 200).any() and (out[60:] == 200).all()
+    scene = mujoco.MjvScene(biped.model, maxgeom=20)
+    render._add_decorations(scene, (-5.0, 5.0), 1.0)
+    pole = next(scene.geoms[k] for k in range(scene.ngeom) if scene.geoms[k].type == mujoco.mjtGeom.mjGEOM_CYLINDER)
+    assert pole.pos[0] == pytest.approx(1.0) and pole.pos[1] == pytest.approx(render.MARKER_POLE_OFFSET)
+    assert render.MARKER_POLE_OFFSET >= 0.4  # beside the hip (on the line within millimetres), past the feet
+    cam = render.make_camera(biped.model, "ground")
+    assert cam.elevation > -10.0 and render.LOOKAT_Z["ground"] < 0.5

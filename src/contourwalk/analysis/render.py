@@ -47,6 +47,8 @@ MARKER_TICK_HALF_LENGTH = 0.4  # a bar across the contour on the floor, longer t
 MARKER_TICK_HALF_WIDTH = 0.012
 MARKER_POLE_RADIUS = 0.01
 MARKER_POLE_HEIGHT = 1.9  # a vertical pole with a ball on top, above the trunk (1.64 m) so always seen
+MARKER_POLE_OFFSET = 0.45  # m: the pole stands beside the line (on the far side from the cameras, +Y_w), not
+# in the robot, so that it never hides the trunk; the tick on the floor reaches across to it
 MARKER_BALL_RADIUS = 0.035
 LINE_MARGIN = 20.0  # the contour is drawn this far beyond the run's extent in x
 
@@ -58,7 +60,11 @@ FOLLOW_LOOKAT_Z = 0.8
 # that the stride shows and the far leg appears above the near one (the legs' images stay apart: twice
 # as far apart at the knees as with "follow" at their closest, tests/test_render.py).
 SIDE_CAMERA = {"distance": 3.6, "azimuth": 90.0, "elevation": -20.0}
-FREE_CAMERAS = {"follow": FOLLOW_CAMERA, "side": SIDE_CAMERA}
+# The "ground" camera: from the robot's right, nearly level (4° above) and looking at 0.35 m, low enough to
+# see the soles on the floor (contacts, the foot rolling) under the legs.
+GROUND_CAMERA = {"distance": 2.8, "azimuth": 90.0, "elevation": -4.0}
+FREE_CAMERAS = {"follow": FOLLOW_CAMERA, "side": SIDE_CAMERA, "ground": GROUND_CAMERA}
+LOOKAT_Z = {"ground": 0.35}  # m: the cameras' look-at height (default FOLLOW_LOOKAT_Z)
 
 
 class RenderingUnavailable(ContourwalkError):
@@ -194,12 +200,13 @@ def _add_decorations(scene: mujoco.MjvScene, x_range: tuple[float, float], s_d: 
     _add_geom(scene, box, [0.5 * (x1 - x0), CONTOUR_HALF_WIDTH, 0.002], [0.5 * (x0 + x1), 0.0, 0.002],
               CONTOUR_RGBA)
     if s_d is not None and np.isfinite(s_d):
-        _add_geom(scene, box, [MARKER_TICK_HALF_WIDTH, MARKER_TICK_HALF_LENGTH, 0.003], [s_d, 0.0, 0.003],
-                  MARKER_RGBA)
+        half = 0.5 * (MARKER_TICK_HALF_LENGTH + MARKER_POLE_OFFSET)
+        _add_geom(scene, box, [MARKER_TICK_HALF_WIDTH, half, 0.003],
+                  [s_d, 0.5 * (MARKER_POLE_OFFSET - MARKER_TICK_HALF_LENGTH), 0.003], MARKER_RGBA)
         _add_geom(scene, cyl, [MARKER_POLE_RADIUS, 0.5 * MARKER_POLE_HEIGHT, 0.0],
-                  [s_d, 0.0, 0.5 * MARKER_POLE_HEIGHT], MARKER_RGBA)
+                  [s_d, MARKER_POLE_OFFSET, 0.5 * MARKER_POLE_HEIGHT], MARKER_RGBA)
         _add_geom(scene, mujoco.mjtGeom.mjGEOM_SPHERE, [MARKER_BALL_RADIUS] * 3,
-                  [s_d, 0.0, MARKER_POLE_HEIGHT], MARKER_RGBA)
+                  [s_d, MARKER_POLE_OFFSET, MARKER_POLE_HEIGHT], MARKER_RGBA)
 
 
 def _add_path_decorations(scene: mujoco.MjvScene, path_xy: np.ndarray, marker) -> None:
@@ -240,9 +247,31 @@ def make_camera(m, camera: str):
     return camera
 
 
-def aim(cam, d) -> None:
-    """A free camera looks at (x of the centre of mass, 0, FOLLOW_LOOKAT_Z): it moves along X_w only."""
-    cam.lookat[:] = (d.subtree_com[0][0], 0.0, FOLLOW_LOOKAT_Z)
+def aim(cam, d, z: float = FOLLOW_LOOKAT_Z) -> None:
+    """A free camera looks at (x of the centre of mass, 0, z): it moves along X_w only."""
+    cam.lookat[:] = (d.subtree_com[0][0], 0.0, z)
+
+
+def overlay_text(t: float, s_d: float | None, errors) -> str:
+    """The video's overlay line: time (s), s_d (m) and the two tracking errors (m, shown in mm)."""
+    parts = [f"t {t:5.2f} s"]
+    if s_d is not None and np.isfinite(s_d):
+        parts.append(f"s_d {s_d:5.2f} m")
+    if errors is not None:
+        parts += [f"y_h {errors[0] * 1e3:+7.2f} mm", f"x_h - s_d {errors[1] * 1e3:+7.2f} mm"]
+    return "   ".join(parts)
+
+
+def draw_overlay(image: np.ndarray, text: str) -> np.ndarray:
+    """``text`` in the image's top-left corner, white on a dark band (Pillow, matplotlib's dependency)."""
+    from PIL import Image, ImageDraw
+
+    img = Image.fromarray(image)
+    draw = ImageDraw.Draw(img)
+    box = draw.textbbox((6, 4), text)
+    draw.rectangle((0, 0, box[2] + 6, box[3] + 4), fill=(20, 20, 20))
+    draw.text((6, 4), text, fill=(255, 255, 255))
+    return np.asarray(img)
 
 
 def _open_renderer(model: mujoco.MjModel, width: int, height: int):
@@ -261,7 +290,8 @@ def _open_renderer(model: mujoco.MjModel, width: int, height: int):
 
 def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | os.PathLike, *,
                  s_d_values: np.ndarray | None = None, fps: float = 30, width: int = 640,
-                 height: int = 480, camera: str = "follow", progress=None, contour=None) -> dict:
+                 height: int = 480, camera: str = "follow", progress=None, contour=None,
+                 overlay: np.ndarray | None = None) -> dict:
     """Render a recorded run to an mp4 at ``path`` and return what was done.
 
     ``model``: a ``mujoco.MjModel`` (or anything with a ``.model``, e.g. a ``Biped``).
@@ -272,7 +302,9 @@ def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | 
     free camera beside the contour that moves along X_w with the centre of mass, at a fixed
     height and distance from the contour; any other name is a camera of the model, e.g. the
     scene's "track" (mode trackcom).  Shadows and floor reflections are off (Mesa's software
-    shadow maps are speckled and reflections cost a second pass).  The file appears only when
+    shadow maps are speckled and reflections cost a second pass).  ``overlay``: (N, 2) the contour and
+    position errors (m) at ``times``: each frame then shows t, s_d and both errors in its top-left corner
+    (:func:`overlay_text`).  The file appears only when
     complete (written to a temporary file first, then renamed).  ``progress``: None, or a callable that
     takes the number of frames and returns a bar with ``update(n)`` and ``close()`` (e.g. tqdm's).
 
@@ -340,7 +372,7 @@ def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | 
                                 cam.lookat[:] = (d.subtree_com[0][0], d.subtree_com[0][1], FOLLOW_LOOKAT_Z)
                                 cam.azimuth = FREE_CAMERAS[camera]["azimuth"] + np.degrees(hip_psi[f])
                             elif follow:
-                                aim(cam, d)
+                                aim(cam, d, LOOKAT_Z.get(camera, FOLLOW_LOOKAT_Z))
                             renderer.update_scene(d, camera=cam, scene_option=opt)
                             renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
                             renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
@@ -349,7 +381,11 @@ def render_video(model, qpos_frames: np.ndarray, times: np.ndarray, path: str | 
                                 _add_path_decorations(renderer.scene, path_xy, mk)
                             else:
                                 _add_decorations(renderer.scene, x_range, None if s_d is None else float(s_d[i]))
-                            writer.add_image(renderer.render())
+                            frame = renderer.render()
+                            if overlay is not None:
+                                frame = draw_overlay(frame, overlay_text(
+                                    float(t[i]), None if s_d is None else float(s_d[i]), overlay[i]))
+                            writer.add_image(frame)
                             if bar is not None:
                                 bar.update(1)
         except Exception:

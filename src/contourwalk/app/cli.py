@@ -327,8 +327,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--config", metavar="FILE|NAME", help=_scenario_help())
     r.add_argument("--out", metavar="DIR", help="output folder (default: runs/<scenario>/)")
     r.add_argument("--video", metavar="PATH.mp4", help="video path (default: videos/<scenario>.mp4)")
-    r.add_argument("--camera", choices=("follow", "side"), help="video camera (default: the scenario's "
-                                                                "video.camera, follow)")
+    r.add_argument("--camera", choices=("follow", "side", "ground"),
+                   help="video camera: follow, side, or ground (low, the feet on the floor) (default: the "
+                        "scenario's video.camera, follow)")
     r.add_argument("--duration", type=float, metavar="S", help="simulated seconds (overrides the scenario)")
     r.add_argument("--no-video", action="store_true", help="do not render a video")
     r.add_argument("--no-figures", action="store_true", help="do not draw the figures")
@@ -344,7 +345,7 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--out", metavar="DIR", help="output folder (default: runs/compare/<scenario>/)")
     c.add_argument("--duration", type=float, metavar="S", help="simulated seconds (overrides the scenario)")
     c.add_argument("--video", metavar="PATH.mp4", help="also render both runs side by side into this video")
-    c.add_argument("--camera", choices=("follow", "side"), help="video camera (default: the scenario's)")
+    c.add_argument("--camera", choices=("follow", "side", "ground"), help="video camera (default: the scenario's)")
     c.add_argument("--quiet", action="store_true", help="no progress bar")
     c.set_defaults(func=cmd_compare)
 

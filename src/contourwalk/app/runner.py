@@ -458,7 +458,7 @@ def _render(plant: Biped, log: dict, scn: Scenario, path: Path, camera: str = "f
         info = render.render_video(plant.model, log["q"], log["time"], path, s_d_values=log["s_d"][:, 0],
                                    fps=scn.video["fps"], width=scn.video["width"], height=scn.video["height"],
                                    camera=camera, progress=video_progress_bar if progress else None,
-                                   contour=scn.contour)
+                                   contour=scn.contour, overlay=log["y"][:, [1, 0]])
         return {"path": str(path), **{k: v for k, v in info.items() if isinstance(v, (int, float, str))}}
     except render.RenderingUnavailable as exc:
         print(f"contourwalk: video skipped: {exc}", file=sys.stderr)
