@@ -18,7 +18,7 @@ The rows' Jacobians and drifts follow by the chain rule (contour.chain).
 
 from __future__ import annotations
 
-from math import asin, atan2, pi, sqrt
+from math import atan2, pi
 
 import numpy as np
 from numba import njit
@@ -27,8 +27,8 @@ from contourwalk.control import contour as cg
 from contourwalk.control.bezier import bezier
 from contourwalk.control.dynamics import solve_for
 from contourwalk.control.kernel import pd
-from contourwalk.model.kinematics import HIP_SIDE, SOLE, Frame, Point, kinematics
-from contourwalk.model.linalg import combine as _set
+from contourwalk.control.outputs import height_rows, hip_roll_row, subtract_pattern, swing_tilt_rows, trunk_joint_row
+from contourwalk.model.kinematics import SOLE, Frame, Point, kinematics
 from contourwalk.model.linalg import matvec as _matvec
 
 HIP, TRUNK_TOP, PELVIS = Point.HIP, Point.TRUNK_TOP, Frame.PELVIS
@@ -94,19 +94,9 @@ def curved_outputs(dat, rb, pat, s_d, wk, segments, track, loc_hip, loc_sw, scra
     y[1] = lh[cg.RC]
     drift[1] = cg.chain(lh[cg.RC_X], lh[cg.RC_Y], lh[cg.RC_XX], lh[cg.RC_XY], lh[cg.RC_YY], Jp[HIP, 0],
                         Jp[HIP, 1], vh0, vh1, dp[HIP, 0], dp[HIP, 1], J[1])
-    # q9
-    y[2], drift[2] = dat.qpos[rb.trunk_qadr], 0.0
-    for j in range(rb.nv):
-        J[2, j] = 1.0 if j == rb.trunk_dof else 0.0
-    # theta_r,h = asin(dz / w) (as the kernel)
-    a, b = HIP_SIDE[sw], HIP_SIDE[st]
-    r = (p[a, 2] - p[b, 2]) / rb.w
-    c = sqrt(1.0 - r * r)
-    g, h = 1.0 / (rb.w * c), r / (rb.w**2 * c**3)
-    dzdot = vp[a, 2] - vp[b, 2]
-    y[3] = asin(r)
-    _set(J[3], g, Jp[a, 2], -g, Jp[b, 2])
-    drift[3] = g * (dp[a, 2] - dp[b, 2]) + h * dzdot * dzdot
+    # q9, theta_r,h = asin(dz / w) (the straight line's rows)
+    trunk_joint_row(dat, rb, y, J, drift, 2)
+    hip_roll_row(p, Jp, dp, vp, st, rb.w, y, J, drift, 3)
     # theta_p,h = atan2(dx, dz), dx the trunk top's lean along the tangent t at the hip's closest point:
     # dx = t·(top - H)_xy with t = (cos psi, sin psi), ṫ = psi̇ n
     ct, stn = np.cos(lh[cg.PSI]), np.sin(lh[cg.PSI])
@@ -143,22 +133,12 @@ def curved_outputs(dat, rb, pat, s_d, wk, segments, track, loc_hip, loc_sw, scra
     drift[6] = d6 - drift[1]
     for j in range(rb.nv):
         J[6, j] -= J[1, j]
-    # z_sw, z_h
-    y[7], drift[7] = p[so, 2], dp[so, 2]
-    _set(J[7], 1.0, Jp[so, 2], 0.0, Jth)
-    y[8], drift[8] = p[HIP, 2], dp[HIP, 2]
-    _set(J[8], 1.0, Jp[HIP, 2], 0.0, Jth)
-    # the swing foot level: n = R e_z (as the kernel)
+    # z_sw, z_h; the swing foot level (the straight line's rows)
+    height_rows(p, Jp, dp, so, Jth, y, J, drift, 7, 8)
     R = dat.xmat[rb.feet[sw]]
-    n0, n1, n2 = R[2], R[5], R[8]
     frame = Frame.FOOT_L.value + sw
     Jr, al, om = kin.rotation_jacobian[frame], kin.rotation_drift[frame], kin.angular_velocity[frame]
-    wn = om[0] * n0 + om[1] * n1 + om[2] * n2
-    ww = om[0] * om[0] + om[1] * om[1] + om[2] * om[2]
-    y[9], drift[9] = n0, (al[1] * n2 - al[2] * n1) + om[0] * wn - n0 * ww
-    _set(J[9], n2, Jr[1], -n1, Jr[2])
-    y[10], drift[10] = n1, (al[2] * n0 - al[0] * n2) + om[1] * wn - n1 * ww
-    _set(J[10], n0, Jr[2], -n2, Jr[0])
+    swing_tilt_rows(R, Jr, al, om, y, J, drift, 9)
     # the pelvis's heading against the tangent at the hip's closest point: psi = psi_0 + kappa (r_m - s_0)
     v11, d11 = heading(dat.xmat[rb.bodies[HIP]], kin.rotation_jacobian[PELVIS], kin.rotation_drift[PELVIS],
                        kin.angular_velocity[PELVIS], J[11])
@@ -175,11 +155,7 @@ def curved_outputs(dat, rb, pat, s_d, wk, segments, track, loc_hip, loc_sw, scra
     for j in range(rb.nv):
         J[12, j] -= ks * (J[5, j] + Jth[j])
     # minus the pattern: r_c - sigma(theta), h_c - phi(theta), by the chain rule through theta
-    for i in range(8):
-        r_ = 1 + i
-        y[r_] -= ph[i]
-        _set(J[r_], 1.0, J[r_], -dph[i], Jth)
-        drift[r_] -= dph[i] * d_s + ddph[i] * thd * thd
+    subtract_pattern(y, J, drift, ph, dph, ddph, Jth, d_s, thd, 1)
     _matvec(J, dat.qvel, wk.ydot)
     wk.ydot[0] -= s_d[1]
 

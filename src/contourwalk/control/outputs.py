@@ -103,6 +103,64 @@ def work(nv: int, nu: int | None = None, ny: int = N_OUTPUTS) -> Work:
                 z(nv), z(nu), z(6), z((3, 1 + len(PATTERN_ROWS))), z((6 + ny, nv)), np.zeros(6 + ny, dtype=np.int64))
 
 
+# ---------------------------------------------------------------------- rows shared by every contour
+# (the straight line's outputs below and the curved ones, contourwalk.control.contour_outputs)
+@njit(cache=True, inline="always")
+def trunk_joint_row(data, robot, y, J, drift, r):
+    """q9 (the trunk hinge, rad): value, Jacobian row r, drift (zero)."""
+    y[r], drift[r] = data.qpos[robot.trunk_qadr], 0.0
+    for j in range(robot.nv):
+        J[r, j] = 1.0 if j == robot.trunk_dof else 0.0
+
+
+@njit(cache=True, inline="always")
+def hip_roll_row(p, Jp, dp, vp, stance, w, y, J, drift, r):
+    """theta_r,h = asin(dz / w), dz = z(H_sw) - z(H_st) (rad; w the hip width, m) into row r."""
+    a, b = HIP_SIDE[1 - stance], HIP_SIDE[stance]
+    ratio = (p[a, 2] - p[b, 2]) / w
+    c = sqrt(1.0 - ratio * ratio)
+    g, h = 1.0 / (w * c), ratio / (w**2 * c**3)  # d theta / d dz, d2 theta / d dz2
+    dzdot = vp[a, 2] - vp[b, 2]
+    y[r] = asin(ratio)
+    combine(J[r], g, Jp[a, 2], -g, Jp[b, 2])
+    drift[r] = g * (dp[a, 2] - dp[b, 2]) + h * dzdot * dzdot
+
+
+@njit(cache=True, inline="always")
+def height_rows(p, Jp, dp, sole, theta_jacobian, y, J, drift, r_sole, r_hip):
+    """z_sw (the swing sole's height) and z_h (the hip's), m, into rows r_sole and r_hip."""
+    HIP = Point.HIP
+    y[r_sole], drift[r_sole] = p[sole, 2], dp[sole, 2]
+    combine(J[r_sole], 1.0, Jp[sole, 2], 0.0, theta_jacobian)
+    y[r_hip], drift[r_hip] = p[HIP, 2], dp[HIP, 2]
+    combine(J[r_hip], 1.0, Jp[HIP, 2], 0.0, theta_jacobian)
+
+
+@njit(cache=True, inline="always")
+def swing_tilt_rows(R, Jr, al, om, y, J, drift, r_nx):
+    """The swing foot level: its sole normal n = R e_z (R: the foot's rotation, row-major), with
+    ṅ = ω × n, n̈ = α × n + ω × (ω × n); n_x into row r_nx, n_y into r_nx + 1."""
+    n0, n1, n2 = R[2], R[5], R[8]
+    wn = om[0] * n0 + om[1] * n1 + om[2] * n2
+    ww = om[0] * om[0] + om[1] * om[1] + om[2] * om[2]
+    y[r_nx], drift[r_nx] = n0, (al[1] * n2 - al[2] * n1) + om[0] * wn - n0 * ww
+    combine(J[r_nx], n2, Jr[1], -n1, Jr[2])
+    r = r_nx + 1
+    y[r], drift[r] = n1, (al[2] * n0 - al[0] * n2) + om[1] * wn - n1 * ww
+    combine(J[r], n0, Jr[2], -n2, Jr[0])
+
+
+@njit(cache=True, inline="always")
+def subtract_pattern(y, J, drift, ph, dph, ddph, theta_jacobian, theta_drift, theta_dot, first):
+    """Rows first .. first + len(ph) - 1 minus the pattern: h(q) - phi(theta) (eq. 11), by the chain
+    rule through the phase theta (its Jacobian row, drift and rate)."""
+    for i in range(ph.shape[0]):
+        r = first + i
+        y[r] -= ph[i]
+        combine(J[r], 1.0, J[r], -dph[i], theta_jacobian)
+        drift[r] -= dph[i] * theta_drift + ddph[i] * theta_dot * theta_dot
+
+
 @njit(cache=True)
 def outputs(data, robot, pattern, s_d, work):
     """y, J (into A's last rows), drift and ẏ of eq. (11), with the sway and the swing foot's tilt, at
@@ -132,20 +190,9 @@ def outputs(data, robot, pattern, s_d, work):
     y[r], drift[r] = p[HIP, 1], dp[HIP, 1]
     combine(J[r], 1.0, Jp[HIP, 1], 0.0, Jx)
     # q9
-    r = Output.Q9
-    y[r], drift[r] = data.qpos[robot.trunk_qadr], 0.0
-    for j in range(robot.nv):
-        J[r, j] = 1.0 if j == robot.trunk_dof else 0.0
+    trunk_joint_row(data, robot, y, J, drift, Output.Q9.value)
     # theta_r,h = asin(dz / w), dz = z(H_sw) - z(H_st)
-    r = Output.THETA_RH
-    a, b = HIP_SIDE[sw], HIP_SIDE[st]
-    ratio = (p[a, 2] - p[b, 2]) / robot.w
-    c = sqrt(1.0 - ratio * ratio)
-    g, h = 1.0 / (robot.w * c), ratio / (robot.w**2 * c**3)  # d theta / d dz, d2 theta / d dz2
-    dzdot = vp[a, 2] - vp[b, 2]
-    y[r] = asin(ratio)
-    combine(J[r], g, Jp[a, 2], -g, Jp[b, 2])
-    drift[r] = g * (dp[a, 2] - dp[b, 2]) + h * dzdot * dzdot
+    hip_roll_row(p, Jp, dp, vp, st, robot.w, y, J, drift, Output.THETA_RH.value)
     # theta_p,h = atan2(dx, dz) of the trunk top relative to H
     r, T = Output.THETA_PH, Point.TRUNK_TOP
     dx, dz = p[T, 0] - p[HIP, 0], p[T, 2] - p[HIP, 2]
@@ -164,31 +211,13 @@ def outputs(data, robot, pattern, s_d, work):
         r = Output.X_H2SW.value + i
         y[r], drift[r] = p[so, i] - p[HIP, i], dp[so, i] - dp[HIP, i]
         combine(J[r], 1.0, Jp[so, i], -1.0, Jp[HIP, i])
-    r = Output.Z_SW
-    y[r], drift[r] = p[so, 2], dp[so, 2]
-    combine(J[r], 1.0, Jp[so, 2], 0.0, Jx)
-    r = Output.Z_H
-    y[r], drift[r] = p[HIP, 2], dp[HIP, 2]
-    combine(J[r], 1.0, Jp[HIP, 2], 0.0, Jx)
+    height_rows(p, Jp, dp, so, Jx, y, J, drift, Output.Z_SW.value, Output.Z_H.value)
     # y_h - sigma(theta) and h_c(q) - phi(theta), by the chain rule through theta = x_h - x_st
-    for i in range(ph.shape[0]):
-        r = PATTERN_FIRST.value + i
-        y[r] -= ph[i]
-        combine(J[r], 1.0, J[r], -dph[i], Jx)
-        drift[r] -= dph[i] * dp[HIP, 0] + ddph[i] * thd * thd
-    # the swing foot level: its sole normal n = R e_z, ṅ = ω × n, n̈ = α × n + ω × (ω × n)
-    R = data.xmat[robot.feet[sw]]
-    n0, n1, n2 = R[2], R[5], R[8]
+    subtract_pattern(y, J, drift, ph, dph, ddph, Jx, dp[HIP, 0], thd, PATTERN_FIRST.value)
+    # the swing foot level
     frame = Frame.FOOT_L.value + sw
-    Jr, al, om = kin.rotation_jacobian[frame], kin.rotation_drift[frame], kin.angular_velocity[frame]
-    wn = om[0] * n0 + om[1] * n1 + om[2] * n2
-    ww = om[0] * om[0] + om[1] * om[1] + om[2] * om[2]
-    r = Output.SWING_NX
-    y[r], drift[r] = n0, (al[1] * n2 - al[2] * n1) + om[0] * wn - n0 * ww
-    combine(J[r], n2, Jr[1], -n1, Jr[2])
-    r = Output.SWING_NY
-    y[r], drift[r] = n1, (al[2] * n0 - al[0] * n2) + om[1] * wn - n1 * ww
-    combine(J[r], n0, Jr[2], -n2, Jr[0])
+    swing_tilt_rows(data.xmat[robot.feet[sw]], kin.rotation_jacobian[frame], kin.rotation_drift[frame],
+                    kin.angular_velocity[frame], y, J, drift, Output.SWING_NX.value)
     matvec(J, data.qvel, work.ydot)
     work.ydot[X] -= s_d[1]
 
