@@ -92,8 +92,9 @@ def test_a_standing_run_lifts_off_when_the_trailing_foot_unloads_and_then_walks(
     assert sim.stop_reason == "completed" and sim.domain is SINGLE_SUPPORT
     t_plan = sim.ctrl.gait is not None and scn.standing["lift_off"]
     assert not sim.lift_off.forced and t_plan - 0.05 <= sim.lift_off_time <= t_plan + 0.02
-    row = int(round(sim.lift_off_time / sim.m.opt.timestep)) - 1
-    assert sim.log.swing_force[row] <= 20.0 < 100.0 < sim.log.swing_force[row - 100]  # N: unloaded, loaded before
+    row = round(sim.lift_off_time / sim.m.opt.timestep) - 1
+    assert sim.log.swing_force[row] <= 20.0  # N: the trailing foot unloaded at lift-off
+    assert sim.log.swing_force[row - 100] > 100.0  # N: and loaded 0.1 s before
     assert len(sim.impacts) >= 1 and sim.impacts[0].landing == "R"
     y = sim.log.y[row]
     assert abs(y[0]) < 1e-3 and abs(y[1]) < 1e-3  # m: the paper's 2 cm errors absorbed in double support

@@ -1,9 +1,11 @@
 """Per-row output-rate jumps at the touchdowns (closed loop, held), per unit hip speed: the straight line
 against circles, for the hip-yaw biped with the straight-line gait in the path frame."""
 import sys
+
 import numpy as np
-from contourwalk.app.scenario import load_scenario
+
 from contourwalk.app.runner import run_scenario
+from contourwalk.app.scenario import load_scenario
 from contourwalk.control.contour_outputs import OUTPUT_NAMES_YAW
 
 GAIT = sys.argv[1] if len(sys.argv) > 1 else "default"  # the straight gait (docs/contours.md), or: curve

@@ -108,7 +108,7 @@ def summarize(log: dict, impacts: list, *, scenario: str, support: str, stop_rea
     out["impact_assumptions_hold"] = [bool(im.assumptions_hold) for im in impacts]
     # the touchdowns as they are: the error against ‖q̇⁻‖ (not against the map's jump), the assumptions with
     # the gait's lift_tol, and the map that keeps the trailing foot on the ground where it can stay
-    fig = lambda x: None if x is None else float(x)  # noqa: E731
+    fig = lambda x: None if x is None else float(x)
     out["impact_velocity_abs_error"] = [fig(im.velocity_abs_error) for im in impacts]
     out["impact_assumptions_hold_gait"] = [bool(im.assumptions_hold_gait) for im in impacts]
     out["impact_velocity_abs_error_double_support"] = [fig(im.velocity_abs_error_double_support) for im in impacts]

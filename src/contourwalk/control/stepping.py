@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from contourwalk.config.names import Output, PATTERN_ROWS
+from contourwalk.config.names import PATTERN_ROWS, Output
 
 X_H2SW = 1 + PATTERN_ROWS.index(Output.X_H2SW)  # rows of Pattern.a (row 0: the sway)
 Y_H2SW = 1 + PATTERN_ROWS.index(Output.Y_H2SW)

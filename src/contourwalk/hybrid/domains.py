@@ -93,7 +93,7 @@ class TrailingFoot:
             x = x[np.isfinite(x)]
             return float(np.min(x)) if len(x) else None
 
-        k = int(round(settle / dt))
+        k = round(settle / dt)
         return {"double_support_trailing_slip_max": big(self.slip),
                 "double_support_trailing_rotation_max": big(self.rotation),
                 "double_support_trailing_cop_margin_min": small(self.cop_margin),
