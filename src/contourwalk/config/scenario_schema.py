@@ -169,11 +169,17 @@ class PiecewiseSd(Section):
 SD_FORMS = {"paper": PaperSd, "constant": ConstantSd, "periodic": PeriodicSd, "piecewise": PiecewiseSd}
 
 
-def _sd_tag(v):
-    if isinstance(v, dict):
-        t = v.get("type", "paper")
-        return t if isinstance(t, str) else repr(t)
-    return getattr(v, "type", None)
+def type_tag(default: str):
+    """The discriminator of a section with forms: its ``type`` key (``default`` where it is left out)."""
+    def tag(v):
+        if isinstance(v, dict):
+            t = v.get("type", default)
+            return t if isinstance(t, str) else repr(t)
+        return getattr(v, "type", None)
+    return tag
+
+
+_sd_tag = type_tag("paper")
 
 
 SdSection = Annotated[Annotated[PaperSd, Tag("paper")] | Annotated[ConstantSd, Tag("constant")]
@@ -248,11 +254,7 @@ class WaypointsContour(Section):
 CONTOUR_FORMS = {"line": LineContour, "circle": CircleContour, "arc": ArcContour, "waypoints": WaypointsContour}
 
 
-def _contour_tag(v):
-    if isinstance(v, dict):
-        t = v.get("type", "line")
-        return t if isinstance(t, str) else repr(t)
-    return getattr(v, "type", None)
+_contour_tag = type_tag("line")
 
 
 ContourSection = Annotated[Annotated[LineContour, Tag("line")] | Annotated[CircleContour, Tag("circle")]
