@@ -164,6 +164,21 @@ def test_the_shipped_ground_gait_passes_its_own_check(capsys):
     assert 0.009 < float(fine.split()[1]) < 0.01 and "report" in fine
 
 
+
+def test_a_family_member_checked_alone_passes_with_its_familys_settings(capsys):
+    """A member file (`gait check controllers/gaits/ground_0.60.yaml`) is checked against the settings
+    its family was made with (optimize_ground.yaml) at its own speed, as within the family; a gait with
+    no settings of its own or of a family uses optimize.yaml."""
+    from contourwalk.config.paths import GAIT_DIR
+    from contourwalk.gaitopt.check import made_with
+
+    assert made_with(GAIT_DIR / "ground_0.60.yaml") == (GAIT_DIR / "optimize_ground.yaml", True)
+    assert made_with(GAIT_DIR / "ground.yaml") == (GAIT_DIR / "optimize_ground.yaml", False)
+    assert made_with(GAIT_DIR / "default.yaml") == (None, False)
+    assert cli.main(["gait", "check", str(GAIT_DIR / "ground_0.60.yaml")]) == 0
+    out = capsys.readouterr().out
+    assert "gait check: all residuals and margins hold" in out and "model_hash" not in out
+
 def test_the_video_overlay_the_pole_beside_the_line_and_a_ground_camera(biped):
     """8. Each frame says t, s_d and the two tracking errors; the s_d pole stands beside the line (not in
     the robot); the ground camera is low enough to see the feet on the floor."""

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from contourwalk.config.errors import ConfigError
 from contourwalk.config.gait_schema import OptimizerFile
@@ -218,6 +219,24 @@ class GaitReport:
     of_family: bool
 
 
+def made_with(path: Path) -> tuple[Path | None, bool]:
+    """The optimizer settings a gait file was made with, and whether they are its family's:
+    optimize_NAME.yaml beside a gait NAME.yaml (controllers/gaits/optimize_ground.yaml for ground), else
+    optimize_FAMILY.yaml of a family file beside it that lists it as a member (a member checked alone),
+    else (None, False): controllers/gaits/optimize.yaml."""
+    own = path.parent / f"optimize_{path.stem}.yaml"
+    if own.exists():
+        return own, False
+    for family in sorted(path.parent.glob("*.yaml")):
+        settings = path.parent / f"optimize_{family.stem}.yaml"
+        if family == path or not settings.exists():
+            continue
+        data = yaml.safe_load(family.read_text())
+        if isinstance(data, dict) and path.name in (data.get("members") or []):
+            return settings, True
+    return None, False
+
+
 def check_gait_file(file: str | Path, config: str | Path | None = None) -> Iterator[GaitReport]:
     """``gait check`` of a gait file, a gait family file or a shipped gait's name against the optimizer
     settings ``config`` (default: optimize_NAME.yaml beside a gait NAME.yaml if there is one, the settings
@@ -225,14 +244,16 @@ def check_gait_file(file: str | Path, config: str | Path | None = None) -> Itera
     each as it is checked; a family's members each against its own settings (:func:`member_config`: its
     speed window, step, bounds).  ConfigError for a gait that cannot be evaluated on the model."""
     path = resolve_gait_path(file)
-    if config is None and (path.parent / f"optimize_{path.stem}.yaml").exists():  # the settings it was made with
-        config = path.parent / f"optimize_{path.stem}.yaml"  # (controllers/gaits/optimize_ground.yaml for ground)
+    family_settings = False
+    if config is None:
+        config, family_settings = made_with(path)
     cfg = load_settings(config)
     loaded = load_gait_or_family(path)  # (the schema holds the order to >= 2)
     biped = settings_biped(cfg)
     members = loaded.members if isinstance(loaded, GaitFamily) else [loaded]
     for gait in members:
-        member = cfg if len(members) == 1 or gait.speed is None or gait.speed == cfg.nominal_speed else \
+        own = len(members) == 1 and not family_settings  # a gait checked against its own settings
+        member = cfg if own or gait.speed is None or gait.speed == cfg.nominal_speed else \
             member_config(cfg, gait.speed, cfg.bounds.step_length[0])
         try:
             with np.errstate(all="ignore"):
