@@ -330,7 +330,8 @@ def _read_rest(fd) -> bytes:
 def test_ctrl_c_keeps_a_whole_summary_and_log(tmp_path):
     """SIGINT in the middle of `contourwalk run`: the run stops with stop_reason "interrupted",
     summary.json parses, log.npz loads, and no temporary file is left."""
-    path = write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=60.0))
+    # long enough that the run is still going when the signal comes (60 s ran out in 1.9 s wall)
+    path = write(tmp_path / "s.yaml", scenario(**NO_PUSH, duration=600.0))
     out = tmp_path / "out"
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     p, tty = _on_a_terminal([sys.executable, "-m", "contourwalk.app.cli", "run", "--config", str(path), "--out",
@@ -349,7 +350,7 @@ def test_ctrl_c_keeps_a_whole_summary_and_log(tmp_path):
     assert p.returncode == 130, (stdout, buf + stderr)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["stop_reason"] == "interrupted"
-    assert 0.0 < summary["sim_time"] < 60.0
+    assert 0.0 < summary["sim_time"] < 600.0
     log = np.load(out / "log.npz")
     assert log["time"].shape[0] > 100 and summary["sim_time"] == pytest.approx(log["time"][-1] + 0.001, abs=2e-3)
     assert not [q for q in out.iterdir() if q.name.endswith(".tmp")]
