@@ -178,7 +178,7 @@ def compare(data: dict, reps: int, duration: float | None, control_dt, ground: b
                 "replay_max_state_diff": float(max(np.max(np.abs(dp.qpos - sim.d.qpos)),
                                                    np.max(np.abs(dp.qvel - sim.d.qvel)))),
                 "timestep": sim.m.opt.timestep,
-                "control_dt": scn.controller["control_dt"] or sim.m.opt.timestep, "sim": sim,
+                "control_dt": scn.file.controller.control_dt or sim.m.opt.timestep, "sim": sim,
                 "impacts": len(sim.impacts)}
     med = statistics.median
     cl, ph = med(closed), med(physics)
@@ -339,7 +339,7 @@ def main(argv=None) -> int:
             print(f"    stderr: {mem['stderr']}")
     if a.render_seconds > 0:
         scn = make_scenario(data, None, None)
-        vid = render_rate(every["sim"], scn.video, a.render_seconds)
+        vid = render_rate(every["sim"], scn.file.video.model_dump(), a.render_seconds)
         res["render"] = {k: v for k, v in vid.items() if k != "path"}
         if "error" in vid:
             print(f"  video: rendering unavailable ({vid['error']})")

@@ -43,8 +43,9 @@ def test_load_from_file_name_mapping_and_overrides(tmp_path):
     a = cw.load(path)
     b = cw.load(scenario(**NO_PUSH))
     c = cw.load(a, duration=0.3, controller__kp=400.0)
-    assert a.name == b.name == "robust" and a.duration == 1.0 and c.duration == 0.3 and c.controller["kp"][3] == 400
-    assert cw.load("compare").controller["kp"][1] == 36.0 and cw.load().name == "paper"
+    assert a.name == b.name == "robust" and a.file.duration == 1.0 and c.file.duration == 0.3
+    assert c.file.controller.kp == 400.0 and c.file.controller.gains()[0][3] == 400 and a.file.duration == 1.0
+    assert cw.load("compare").file.controller.gains()[0][1] == 36.0 and cw.load().name == "paper"
     with pytest.raises(cw.ConfigError, match="initial.errors.contuor: unknown key"):
         cw.load(a, initial__errors__contuor=0.1)
 
@@ -74,7 +75,8 @@ def test_own_controller_by_object_and_by_name(tmp_path, monkeypatch, capsys):
 
     scn = cw.load(scenario(**NO_PUSH), duration=0.3)
     sim = cw.simulation(scn)
-    obj = mine.Damped(sim.plant, sim.ctrl.gait, scn.s_d, kp=scn.controller["kp"], kd=scn.controller["kd"])
+    kp, kd = scn.file.controller.gains()
+    obj = mine.Damped(sim.plant, sim.ctrl.gait, scn.s_d, kp=kp, kd=kd)
     by_obj = cw.run(scn, controller=obj)
     by_class = cw.run(scn, controller=mine.Damped)
     by_name = cw.run(scn, controller__type="mine:Damped")

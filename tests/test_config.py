@@ -81,16 +81,17 @@ def test_defaults_come_from_the_schema():
     """A file with one key runs the schema's defaults (the paper's), and the shipped paper.yaml says the same."""
     s = scenario_from_dict({"name": "x"})
     f = schema.ScenarioFile()
-    assert s.duration == f.duration and s.support == f.support and s.phase == f.initial.phase
-    assert (s.controller["kp"] == f.controller.kp).all() and s.s_d.params()["type"] == "paper"
-    assert s.video == {"fps": 30, "width": 640, "height": 480, "camera": "follow"}
+    assert s.file == f.model_copy(update={"name": "x"}) and s.support == f.support == "held"
+    assert (s.file.controller.gains()[0] == 841.0).all() and s.s_d.params()["type"] == "paper"
+    assert s.file.video.model_dump() == {"fps": 30, "width": 640, "height": 480, "camera": "follow"}
     paper = load_scenario("paper")
-    assert paper.duration == 15.0 and paper.errors[1] == 0.02
+    assert paper.file.duration == 15.0 and paper.file.initial.error_vector()[1] == 0.02
 
 
 def test_keyword_overrides():
     s = scenario_from_dict({"name": "x"}, duration=2.0, controller__kp=400.0, **{"initial.errors.contour": 0.01})
-    assert s.duration == 2.0 and s.controller["kp"][0] == 400.0 and s.errors[1] == 0.01
+    assert s.file.duration == 2.0 and s.file.controller.gains()[0][0] == 400.0
+    assert s.file.initial.error_vector()[1] == 0.01 and s.file.initial.errors.contour == 0.01
     with pytest.raises(ConfigError, match="controller.kpp: unknown key"):
         scenario_from_dict({"name": "x"}, controller__kpp=1)
 

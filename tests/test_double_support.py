@@ -38,8 +38,7 @@ def _check_split(sim, ds, u, Jc, t):
 def test_at_rest_the_split_keeps_the_pd_law_and_both_feet_within_their_bounds():
     """From zero errors standing still, v = v_PD (the QP only splits the wrench) and each foot's wrench
     (CoP, friction, torsion, normal force) is within its own bounds."""
-    scn = load_scenario(SCENARIO_DIR / "ground.yaml")
-    scn.errors = np.zeros(11)
+    scn = load_scenario(SCENARIO_DIR / "ground.yaml", initial__errors={})
     sim = build_simulation(scn, duration=0.1)
     ds, u, Jc = _compute(sim, 0.0)
     assert not ds.qp.active and ds.qp.slack == 0.0
@@ -90,7 +89,7 @@ def test_a_standing_run_lifts_off_when_the_trailing_foot_unloads_and_then_walks(
     assert sim.domain is DOUBLE_SUPPORT and domain_graph(True) == [DOUBLE_SUPPORT, SINGLE_SUPPORT]
     sim.run()
     assert sim.stop_reason == "completed" and sim.domain is SINGLE_SUPPORT
-    t_plan = sim.ctrl.gait is not None and scn.standing["lift_off"]
+    t_plan = sim.ctrl.gait is not None and scn.file.initial.standing.lift_off
     assert not sim.lift_off.forced and t_plan - 0.05 <= sim.lift_off_time <= t_plan + 0.02
     row = round(sim.lift_off_time / sim.m.opt.timestep) - 1
     assert sim.log.swing_force[row] <= 20.0  # N: the trailing foot unloaded at lift-off

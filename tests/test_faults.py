@@ -278,7 +278,7 @@ def test_the_push_forms_agree(tmp_path):
         "magnitude": 80.0, "direction_deg": 30.0, "start": 0.2, "duration": 0.1}})))
     b = load_scenario(write(tmp_path / "b.yaml", scenario(**{"disturbances.push": {
         "force": f.tolist(), "start": 0.2, "duration": 0.1}})))
-    assert np.allclose(a.pushes[0]["force"], b.pushes[0]["force"])
+    assert np.allclose(a.file.disturbances.push[0].vector(), b.file.disturbances.push[0].vector())
     # and the push acts: the trunk's applied force during it, nothing before or after
     sim = build_simulation(a, duration=0.4)
     assert np.allclose(sim.push_at(0.25), f) and not sim.push_at(0.1).any() and not sim.push_at(0.31).any()

@@ -165,9 +165,8 @@ def test_a_friction_the_qp_cannot_bound_is_refused(tmp_path, capsys):
 def test_from_zero_errors_the_unconstrained_law_walks_the_ground_gaits(tmp_path):
     """At speed and from zero initial errors the paper's law without the QP walks the same gaits on the
     ground alone: the wrench it needs stays (almost) inside the foot's bounds."""
-    scn = load_scenario(SCENARIO_DIR / "ground_errors.yaml")
-    scn.errors = np.zeros(11)
-    scn.controller["wrench_constraint"] = None
+    scn = load_scenario(SCENARIO_DIR / "ground_errors.yaml", initial__errors={},
+                        controller__wrench_constraint=False)
     run_scenario(scn, out_dir=tmp_path, video=False, figures=False, progress=False, duration=4.0)
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["stop_reason"] == "completed" and s["steps"] >= 12

@@ -36,7 +36,7 @@ def load(source: str | Path | dict | Scenario | None = None, /, **overrides: Any
     if isinstance(source, Scenario):
         if not overrides:
             return source
-        return scenario_from_dict(copy.deepcopy(source.raw), source.source, **overrides)
+        return source.replace(**overrides)
     if isinstance(source, dict):
         return scenario_from_dict(copy.deepcopy(source), None, **overrides)
     return load_scenario(source if source is not None else "paper", **overrides)

@@ -80,18 +80,19 @@ def run_compare(config: str | Path | None = None, out_dir: str | Path | None = N
         s = res.summary
         results[ctype] = {"stop_reason": s["stop_reason"], "stop_message": s["stop_message"],
                           "sim_time": s["sim_time"], "steps": s["steps"],
-                          **error_metrics(lg["time"], lg["y"], scn.pushes, window)}
+                          **error_metrics(lg["time"], lg["y"], scn.file.disturbances.applied_pushes(), window)}
         if res.interrupted:
             break
+    pushes = base.file.disturbances.applied_pushes()
     report = {"scenario": base.name, "source": str(path), "window": window,
-              "pushes": base.pushes, "controllers": results, "out_dir": str(out)}
+              "pushes": pushes, "controllers": results, "out_dir": str(out)}
     write_json(out / "compare.json", report)
     if any(r.interrupted for r in runs.values()):
         return report
     status("figure: compare.png ...", progress)
-    write_compare_figure(out / "compare.png", logs, base.pushes, base.name)
+    write_compare_figure(out / "compare.png", logs, pushes, base.name)
     if video is not None:
-        report["video"] = compare_video(runs, Path(video), camera or base.video.get("camera", "follow"), progress)
+        report["video"] = compare_video(runs, Path(video), camera or base.file.video.camera, progress)
         write_json(out / "compare.json", report)
     return report
 
@@ -107,10 +108,10 @@ def compare_video(runs: dict, path: Path, camera: str, progress: bool = True) ->
     try:
         for ctype, res in runs.items():
             part = path.with_name(f".{path.stem}.{ctype}{path.suffix}")
-            scn = res.scenario
+            video = res.scenario.file.video
             render.render_video(res.sim.plant.model, res.log["q"], res.log["time"], part,
-                                s_d_values=res.log["s_d"][:, 0], fps=scn.video["fps"], width=scn.video["width"],
-                                height=scn.video["height"], camera=camera,
+                                s_d_values=res.log["s_d"][:, 0], fps=video.fps, width=video.width,
+                                height=video.height, camera=camera,
                                 progress=video_progress_bar if progress else None)
             parts.append(part)
         render.concatenate_videos(parts, path)

@@ -3,7 +3,6 @@ summary.json, log.npz, the three figures and the video.  Used by ``contourwalk r
 
 from __future__ import annotations
 
-import dataclasses
 import importlib
 import inspect
 import sys
@@ -74,36 +73,38 @@ def controller_gains(ctrl) -> tuple[np.ndarray, np.ndarray] | None:
 def make_controller(scn: Scenario, plant: Biped, gait: Gait, cls: type | None = None):
     """The scenario's controller (or one of class ``cls``), with its own model when the scenario asks for a
     mismatch."""
-    scale = scn.controller.get("model_mass_scale", 1.0)
+    settings = scn.file.controller
+    scale = settings.model_mass_scale
     cbiped = plant if scale == 1.0 else Biped(plant.params.replace(mass_scale=plant.params.mass_scale * scale),
                                               support=plant.support)
-    cls = cls or controller_class(scn.controller["type"], scn.source)
+    cls = cls or controller_class(settings.type, scn.source)
     kw = {}  # (the loop sets the condition check: Controller.set_condition_check)
-    wc = scn.controller.get("wrench_constraint")
+    wc = scn.file.contact_qp()
     if wc is not None and _accepts(cls, "wrench_constraint"):  # the contact QP (contourwalk.control.contact_qp)
         from contourwalk.control.contact_qp import WrenchConstraint
 
         weight = cbiped.total_mass * cbiped.params.gravity
-        if cbiped.params.friction - wc["mu_margin"] <= 0:
+        if cbiped.params.friction - wc.mu_margin <= 0:
             raise ConfigError(scn.source, "controller.wrench_constraint.mu_margin",
                               f"expected less than the friction mu = {cbiped.params.friction:g} "
-                              f"(the QP bounds the friction ratio by mu - mu_margin), got {wc['mu_margin']:g}")
+                              f"(the QP bounds the friction ratio by mu - mu_margin), got {wc.mu_margin:g}")
         kw["wrench_constraint"] = WrenchConstraint(
-            cbiped, cop_margin=wc["cop_margin"], mu=cbiped.params.friction - wc["mu_margin"],
-            torsion=wc["torsion"], normal_min=wc["normal_min"] * weight)
-    if plant.robot == "yaw" and scn.controller["type"] == "contouring":  # the curved contour's 13 outputs
+            cbiped, cop_margin=wc.cop_margin, mu=cbiped.params.friction - wc.mu_margin,
+            torsion=wc.torsion, normal_min=wc.normal_min * weight)
+    if plant.robot == "yaw" and settings.type == "contouring":  # the curved contour's 13 outputs
         from contourwalk.controllers.curved import CurvedContouringController
 
         cls, kw["contour"] = CurvedContouringController, scn.contour
-    ctrl = cls(cbiped, gait, scn.s_d, kp=scn.controller["kp"], kd=scn.controller["kd"], **kw)
+    kp, kd = settings.gains()
+    ctrl = cls(cbiped, gait, scn.s_d, kp=kp, kd=kd, **kw)
     return ctrl, cbiped
 
 
 def load_gait_for(scn: Scenario, plant: Biped) -> Gait:
-    path = resolve_gait_path(scn.gait, scn.base_dir)
+    path = resolve_gait_path(scn.file.gait, scn.base_dir)
     if not path.exists():
         raise ConfigError(scn.source, "gait", f"gait file not found: {path}")
-    if scn.gait_model_check == "strict":
+    if scn.file.gait_model_check == "strict":
         return load_gait_or_family(path, expect_hash=plant.gait_hash())
     gait = load_gait_or_family(path)
     if gait.model_hash and gait.model_hash != plant.gait_hash():
@@ -125,12 +126,12 @@ def initial_state(scn: Scenario, plant: Biped, gait: Gait):
         qpos, qvel = initial_state(scn, twin, gait)
         return yaw_state(twin, plant, qpos, qvel)
     ev = ManifoldEvaluator(plant, gait)
-    theta = gait.theta0 + scn.phase * gait.step_length
+    theta = gait.theta0 + scn.file.initial.phase * gait.step_length
     s0, v0, a0 = scn.s_d(0.0)
     x_st = s0 - theta
     q0 = ev.configuration("L", theta, x_st)
     try:
-        q0 = ev.solve_outputs(q0, "L", x_st, 0.0, scn.s_d, scn.errors)
+        q0 = ev.solve_outputs(q0, "L", x_st, 0.0, scn.s_d, scn.file.initial.error_vector())
     except (ValueError, np.linalg.LinAlgError):
         raise ConfigError(scn.source, "initial.errors", "no configuration has these initial output errors") from None
     st = ev.state("L", theta, v0, a0, x_st=x_st, qpos=q0)
@@ -153,11 +154,11 @@ def start_stepping(scn: Scenario, ctrl) -> None:
 
     if not hasattr(ctrl, "start_stepping"):
         raise ConfigError(scn.source, "controller.stepping", "stepping needs the contouring controller")
-    st, g = scn.controller["stepping"], ctrl.gait
+    st, g = scn.file.controller.stepping_law(), ctrl.gait
     z_h = float(g.phi("L")(g.theta0)[6])  # the hip's height on the gait (m): ω = √(g/z_h)
-    ctrl.start_stepping(CapturePointStepping(omega=float(np.sqrt(ctrl.biped.params.gravity / z_h)), gain=st["gain"],
-                                             deadband=st["deadband"], max_step=(st["max_step"], st["max_step"]),
-                                             freeze=st["freeze"]))
+    ctrl.start_stepping(CapturePointStepping(omega=float(np.sqrt(ctrl.biped.params.gravity / z_h)), gain=st.gain,
+                                             deadband=st.deadband, max_step=(st.max_step, st.max_step),
+                                             freeze=st.freeze))
 
 
 def standing_summary(sim: Simulation) -> dict:
@@ -178,25 +179,25 @@ def standing_start(scn: Scenario, plant: Biped, ctrl, gait):
     from contourwalk.control.double_support import DoubleSupport, DoubleSupportQP
     from contourwalk.hybrid.domains import LiftOffGuard
 
-    st, wc = scn.standing, scn.controller.get("wrench_constraint")
+    st, wc = scn.file.initial.standing, scn.file.contact_qp()
     if not hasattr(ctrl, "start_standing") or wc is None:
         raise ConfigError(scn.source, "initial.standing", "a standing start needs the contouring controller with "
                                                           "its contact QP (controller.wrench_constraint)")
     first = gait
     if isinstance(gait, GaitFamily):  # the blend for the speed at the first touchdown after lift-off
-        first = gait.at(scn.s_d(st["lift_off"])[1])
+        first = gait.at(scn.s_d(st.lift_off)[1])
         for _ in range(3):
-            first = gait.at(ctrl.touchdown_speed(st["lift_off"], first.step_length))
+            first = gait.at(ctrl.touchdown_speed(st.lift_off, first.step_length))
     try:
-        p = standing.plan(plant, first, scn.s_d, st["lift_off"], st["window"])
-        qpos = standing.initial_pose(plant, p, scn.s_d, scn.errors)
+        p = standing.plan(plant, first, scn.s_d, st.lift_off, st.window)
+        qpos = standing.initial_pose(plant, p, scn.s_d, scn.file.initial.error_vector())
     except (ValueError, np.linalg.LinAlgError) as exc:
         raise ConfigError(scn.source, "initial.standing", str(exc)) from None
     qpos[2] -= GROUND_SINK  # (both soles 0.1 mm into the floor, as initial_state's stance sole)
     weight = ctrl.biped.total_mass * ctrl.biped.params.gravity
-    qp = DoubleSupportQP(ctrl.biped, cop_margin=wc["cop_margin"], mu=ctrl.biped.params.friction - wc["mu_margin"],
-                         torsion=wc["torsion"], normal_min=0.5 * wc["normal_min"] * weight)
-    ds = DoubleSupport(ctrl.biped, p, scn.s_d, ctrl.kp, ctrl.kd, qp, pole=st["pole"])
+    qp = DoubleSupportQP(ctrl.biped, cop_margin=wc.cop_margin, mu=ctrl.biped.params.friction - wc.mu_margin,
+                         torsion=wc.torsion, normal_min=0.5 * wc.normal_min * weight)
+    ds = DoubleSupport(ctrl.biped, p, scn.s_d, ctrl.kp, ctrl.kd, qp, pole=st.pole)
     ctrl.start_standing(ds)
     # lift-off when the trailing foot's normal force falls to the touchdown guard's "firm contact" (20 N,
     # 5 % of the weight): below it the unloading foot stands on its corners and its CoP is its edge
@@ -301,10 +302,10 @@ def save_log(path: Path, sim: Simulation, arrays: dict | None = None) -> None:
 def late_pushes(scn: Scenario) -> list[tuple[str, float]]:
     """The pushes that start at or after the run's end (key path, start in s): they would never act (a push
     of zero force is no push, and is left alone)."""
-    raw = (scn.raw.get("disturbances") or {}).get("push") if isinstance(scn.raw, dict) else None
-    one = isinstance(raw, dict)
-    return [(f"disturbances.push{'' if one else f'.{k}'}.start", float(p["start"]))
-            for k, p in enumerate(scn.pushes) if float(p["start"]) >= scn.duration and np.any(p["force"])]
+    raw = (scn.raw.get("disturbances") or {}).get("push")
+    one = isinstance(raw, dict)  # (one push written as a mapping: its key has no index)
+    return [(f"disturbances.push{'' if one else f'.{k}'}.start", p.start)
+            for k, p in enumerate(scn.file.disturbances.push) if p.start >= scn.file.duration and np.any(p.vector())]
 
 
 def check_pushes(scn: Scenario, overridden: bool = False) -> None:
@@ -314,7 +315,7 @@ def check_pushes(scn: Scenario, overridden: bool = False) -> None:
     import warnings
 
     for key, start in late_pushes(scn):
-        msg = f"starts at {start:g} s, at or after the run's end ({scn.duration:g} s): it would never act"
+        msg = f"starts at {start:g} s, at or after the run's end ({scn.file.duration:g} s): it would never act"
         if not overridden:
             raise ConfigError(scn.source, key, f"expected a start before the run's end; {msg}")
         warnings.warn(ContourwalkWarning(f"{scn.source + ': ' if scn.source else ''}{key}: {msg}"), stacklevel=3)
@@ -328,26 +329,26 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
     an object of the caller's, instead of the scenario's.
     The controller is ``sim.ctrl``.  Raises ConfigError for what the files cannot give.
     """
-    if check_duration(duration) is not None:
-        scn = dataclasses.replace(scn, duration=float(duration))
-        scn.s_d.check(scn.duration, scn.source, "s_d")
+    if check_duration(duration) is not None:  # (s_d checked over the new length)
+        scn = scn.replace(duration=float(duration))
     plant = Biped(scn.model, support=scn.support)
     gait = load_gait_for(scn, plant)
     if controller is None or isinstance(controller, type):  # the scenario's, or a class built as it would be
         ctrl, cbiped = make_controller(scn, plant, gait, controller)
     else:  # an object of the caller's
         ctrl, cbiped = controller, plant
-    if scn.controller.get("stepping"):  # stepping to recover (contourwalk.control.stepping)
+    if scn.file.controller.stepping_law():  # stepping to recover (contourwalk.control.stepping)
         start_stepping(scn, ctrl)
     lift_off = None
-    if scn.standing is not None:  # both feet on the ground, double support first
+    if scn.file.initial.standing is not None:  # both feet on the ground, double support first
         qpos0, lift_off = standing_start(scn, plant, ctrl, gait)
         qvel0 = np.zeros(plant.nv)
     else:
         qpos0, qvel0 = initial_state(scn, plant, getattr(ctrl, "gait", gait))  # (a gait family: the first blend)
-    opts = SimOptions(lift_tol=gait_lift_tol(gait), duration=scn.duration, support=scn.support,
-                      control_dt=scn.controller["control_dt"],
-                      push=scn.pushes or None, noise_q=scn.noise_q, noise_qd=scn.noise_qd, seed=scn.noise_seed)
+    f = scn.file
+    opts = SimOptions(lift_tol=gait_lift_tol(gait), duration=f.duration, support=f.support,
+                      control_dt=f.controller.control_dt, push=f.disturbances.applied_pushes() or None,
+                      noise_q=f.disturbances.noise.q, noise_qd=f.disturbances.noise.qd, seed=f.noise_seed())
     check_pushes(scn, overridden=duration is not None)  # (after what the files cannot give: that first)
     return Simulation(plant, ctrl, qpos0, qvel0, "L", scn.s_d, opts, controller_model=cbiped.model,
                       lift_off=lift_off)
@@ -368,8 +369,11 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     sim.run(progress=Progress(progress))
     arrays = log_arrays(sim)
     gains = controller_gains(ctrl)  # eq. (13)'s gains as the controller applies them, if it says
-    kp, kd = gains if gains is not None else (getattr(ctrl, "kp", scn.controller["kp"]),
-                                              getattr(ctrl, "kd", scn.controller["kd"]))
+    if gains is None:
+        kp, kd = scn.file.controller.gains()
+        kp, kd = getattr(ctrl, "kp", kp), getattr(ctrl, "kd", kd)
+    else:
+        kp, kd = gains
     summary = summarize(arrays, sim.impacts, scenario=scn.name, support=scn.support, stop_reason=sim.stop_reason,
                         stop_message=sim.stop_message, wall_time=sim.wall_time, kp=kp, kd=kd,
                         timestep=plant.model.opt.timestep)
@@ -381,7 +385,7 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     summary["source"] = str(Path(scn.source).resolve()) if scn.source else None  # the scenario file
     summary["gait"] = getattr(gait, "name", None)
     summary["gait_sway"] = bool(getattr(gait, "has_sway", False))  # contour_error_* is of y_h - sigma(theta)
-    summary["contour"] = scn.file.contour.type if scn.file is not None else "line"  # curved: of r_c, r_m - s_d
+    summary["contour"] = scn.file.contour.type  # curved: of r_c, r_m - s_d
     summary["robot"] = plant.robot
     if scn.support == "contact" and len(arrays["time"]) > 1:  # the stance foot once it lies flat
         from contourwalk.analysis.footprints import settled_motion
@@ -398,7 +402,7 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
         summary["contact_constraint_slack_max"] = wc.slack_max
     summary["controller"] = getattr(ctrl, "name", type(ctrl).__name__)
     summary["timestep"] = plant.model.opt.timestep
-    summary["control_dt"] = scn.controller["control_dt"] or plant.model.opt.timestep
+    summary["control_dt"] = scn.file.controller.control_dt or plant.model.opt.timestep
     res = RunResult(sim, summary, None, None, [], scn, arrays)
     if not write:
         return res
@@ -430,7 +434,7 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
                                          f"{scn.name}: stance footprints and centre of pressure", desired))
     if video is not False:
         video_path = Path(video) if video else Path("videos") / f"{scn.name}.mp4"
-        summary["video"] = _render(plant, arrays, scn, video_path, camera or scn.video.get("camera", "follow"),
+        summary["video"] = _render(plant, arrays, scn, video_path, camera or scn.file.video.camera,
                                    progress)
         if not summary["video"].get("error"):
             res.video = video_path
@@ -456,7 +460,7 @@ def _render(plant: Biped, log: dict, scn: Scenario, path: Path, camera: str = "f
 
     try:
         info = render.render_video(plant.model, log["q"], log["time"], path, s_d_values=log["s_d"][:, 0],
-                                   fps=scn.video["fps"], width=scn.video["width"], height=scn.video["height"],
+                                   fps=scn.file.video.fps, width=scn.file.video.width, height=scn.file.video.height,
                                    camera=camera, progress=video_progress_bar if progress else None,
                                    contour=scn.contour, overlay=log["y"][:, [1, 0]])
         return {"path": str(path), **{k: v for k, v in info.items() if isinstance(v, (int, float, str))}}

@@ -1,8 +1,8 @@
 """Scenario files (YAML): what a run simulates.  Validated on load; every error names the file and key.
 
 The keys, their types, defaults and limits are declared once in :mod:`contourwalk.config.schema`
-(``ScenarioFile``); ``docs/scenario.md`` lists them.  :class:`Scenario` is a validated file in the
-form the runner uses.  Shipped scenarios (``scenarios/*.yaml``) can be named: ``paper``, ``compare``...
+(``ScenarioFile``); ``docs/scenario.md`` lists them.  :class:`Scenario` holds the validated file and
+what a run builds from it (the contour, s_d).  Shipped scenarios (``scenarios/*.yaml``) can be named: ``paper``, ``compare``...
 """
 
 from __future__ import annotations
@@ -11,14 +11,11 @@ import copy
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-
 from contourwalk.config.errors import ConfigError
 from contourwalk.config.paths import SCENARIO_DIR, resolve_scenario_path, shipped_scenarios
-from contourwalk.config.scenario_schema import SteppingSection
-from contourwalk.config.schema import ERROR_KEYS, MIN_TIMESTEP, ScenarioFile, WrenchConstraintSection, validate
+from contourwalk.config.schema import ERROR_KEYS, MIN_TIMESTEP, ScenarioFile, validate
 from contourwalk.config.yamlio import load_yaml
-from contourwalk.control.contour import Contour, from_spec, line
+from contourwalk.control.contour import Contour, from_spec
 from contourwalk.control.trajectory import Trajectory, trajectory_from_section
 from contourwalk.model.biped import ModelParams
 
@@ -26,36 +23,35 @@ __all__ = ["ERROR_KEYS", "MIN_TIMESTEP", "SCENARIO_DIR", "Scenario", "load_scena
            "scenario_from_dict", "shipped_scenarios"]
 
 
-@dataclass
+@dataclass(frozen=True)
 class Scenario:
-    """A validated scenario (defaults: :class:`contourwalk.config.schema.ScenarioFile`)."""
+    """A scenario: its validated file and the objects a run builds from it.
 
-    name: str
-    source: str | None
-    duration: float
-    support: str
-    seed: int
-    gait: str
-    gait_model_check: str
-    model: ModelParams
-    controller: dict  # type, kp, kd (11-vectors), control_dt, model_mass_scale
-    s_d: Trajectory
-    phase: float
-    standing: dict | None  # initial.standing: lift_off, window, pole (s, s, 1/s), or None
-    errors: np.ndarray  # (11,) y(0)
-    pushes: list[dict]  # each {"force": [Fx, Fy, Fz] N, "start": s, "duration": s}
-    noise_q: float
-    noise_qd: float
-    noise_seed: int
-    video: dict  # fps, width, height, camera
-    description: str = ""
-    contour: Contour = field(default_factory=line)  # the desired contour Γ_d (contourwalk.control.contour)
-    raw: dict = field(default_factory=dict)
-    file: ScenarioFile | None = None  # the validated file
+    ``file`` is the :class:`~contourwalk.config.schema.ScenarioFile` itself (every key, with the schema's
+    defaults where the file is silent): read the keys there, ``scn.file.duration``,
+    ``scn.file.controller.control_dt``.  Beside it only what the keys do not say directly.
+    """
+
+    file: ScenarioFile
+    source: str | None  # the file it was read from (None: a mapping)
+    name: str  # runs/<name>/: the file's ``name``, else the file's stem
+    model: ModelParams  # file.model, with the robot a curved contour needs when none is named (mjcf/README.md)
+    contour: Contour  # the desired contour Γ_d (contourwalk.control.contour)
+    s_d: Trajectory  # s_d(t), checked over the run
+    raw: dict = field(default_factory=dict, repr=False)  # the mapping as read, overrides applied
+
+    @property
+    def support(self) -> str:
+        """``file.support``: held or contact (the README's example builds the plant with it)."""
+        return self.file.support
 
     @property
     def base_dir(self) -> Path | None:
         return Path(self.source).parent if self.source else None
+
+    def replace(self, **overrides) -> Scenario:
+        """This scenario with ``overrides`` (as in :func:`scenario_from_dict`), validated again."""
+        return scenario_from_dict(copy.deepcopy(self.raw), self.source, **overrides)
 
 
 def set_path(data: dict, path: str, value, source: str | None = None, key: str | None = None) -> None:
@@ -89,7 +85,6 @@ def scenario_from_dict(data: dict, source: str | None = None, **overrides) -> Sc
         for k, v in overrides.items():
             set_path(data, k.replace("__", "."), v, source)
     f: ScenarioFile = validate(ScenarioFile, data, source)
-    name = f.name or (Path(source).stem if source else "scenario")
     model = f.model
     spec = f.contour.model_dump()
     if "robot" not in model.model_fields_set:  # none named: a curved contour needs the hip-yaw biped (mjcf/README.md)
@@ -98,27 +93,8 @@ def scenario_from_dict(data: dict, source: str | None = None, **overrides) -> Sc
         contour = from_spec(spec)
     except ValueError as exc:  # fillets that overlap, a path that turns back
         raise ConfigError(source, "contour.fillet" if spec["type"] == "waypoints" else "contour", str(exc)) from None
-    kp, kd = f.controller.gains()
-    controller = {"type": f.controller.type, "kp": kp, "kd": kd, "control_dt": f.controller.control_dt,
-                  "model_mass_scale": f.controller.model_mass_scale}
-    wc = f.controller.wrench_constraint
-    if wc is None:
-        wc = f.support == "contact"  # the contact QP: on by default with contacts alone only
-    if wc is True:
-        wc = WrenchConstraintSection()
-    controller["wrench_constraint"] = wc.model_dump() if wc else None
-    st = f.controller.stepping
-    controller["stepping"] = (SteppingSection() if st is True else st).model_dump() if st else None
-    s_d = trajectory_from_section(f.s_d, f.duration, source)
-    errors = np.array([getattr(f.initial.errors, k) for k in ERROR_KEYS], float)
-    pushes = [{"force": p.vector(), "start": p.start, "duration": p.duration} for p in f.disturbances.push]
-    noise = f.disturbances.noise
-    return Scenario(name=name, source=source, duration=f.duration, support=f.support, seed=f.seed, gait=f.gait,
-                    gait_model_check=f.gait_model_check, model=model, controller=controller, s_d=s_d,
-                    phase=f.initial.phase, standing=f.initial.standing.model_dump() if f.initial.standing else None,
-                    errors=errors, pushes=pushes, noise_q=noise.q, noise_qd=noise.qd,
-                    noise_seed=f.seed if noise.seed is None else noise.seed, video=f.video.model_dump(),
-                    description=f.description, raw=data, file=f, contour=contour)
+    return Scenario(file=f, source=source, name=f.name or (Path(source).stem if source else "scenario"), model=model,
+                    contour=contour, s_d=trajectory_from_section(f.s_d, f.duration, source), raw=data)
 
 
 def load_scenario(path: str | Path, **overrides) -> Scenario:

@@ -93,6 +93,10 @@ class ControllerSection(Section):
         """(Kp, Kd) as 11-vectors."""
         return gain_vectors(self.kp, self.kd)
 
+    def stepping_law(self) -> SteppingSection | None:
+        """``stepping``'s settings (true: the defaults), None when off."""
+        return SteppingSection() if self.stepping is True else (self.stepping or None)
+
     @model_validator(mode="after")
     def _hurwitz(self):
         kp, kd = self.gains()
@@ -291,6 +295,10 @@ class InitialSection(Section):
     standing: StandingSection | None = Field(None, description="start standing on both feet in double support "
                                                                 "(support: contact)")
 
+    def error_vector(self) -> np.ndarray:
+        """y(0): ``errors`` as an 11-vector in the order of the outputs (m, rad, -)."""
+        return np.array([getattr(self.errors, k) for k in ERROR_KEYS], float)
+
 
 # ---------------------------------------------------------------------- disturbances
 class PushSection(Section):
@@ -348,6 +356,10 @@ class DisturbancesSection(Section):
     def _one_or_many(cls, v):
         return _as_list(v)
 
+    def applied_pushes(self) -> list[dict]:
+        """Each push as the loop applies it: ``{"force": [Fx, Fy, Fz] (N, world axes), "start": s, "duration": s}``."""
+        return [{"force": p.vector(), "start": p.start, "duration": p.duration} for p in self.push]
+
 
 class VideoSection(Section):
     """The video of a run."""
@@ -387,6 +399,19 @@ class ScenarioFile(Section):
     initial: InitialSection = Field(default_factory=InitialSection)
     disturbances: DisturbancesSection = Field(default_factory=DisturbancesSection)
     video: VideoSection = Field(default_factory=VideoSection)
+
+    def contact_qp(self) -> WrenchConstraintSection | None:
+        """``controller.wrench_constraint``'s bounds (true: the defaults), None when off; left out, it is on with
+        support: contact alone (the paper's law when held)."""
+        wc = self.controller.wrench_constraint
+        if wc is None:
+            wc = self.support == "contact"
+        return WrenchConstraintSection() if wc is True else (wc or None)
+
+    def noise_seed(self) -> int:
+        """The sensor noise's seed: ``disturbances.noise.seed``, else ``seed``."""
+        seed = self.disturbances.noise.seed
+        return self.seed if seed is None else seed
 
     @model_validator(mode="after")
     def _robot(self):

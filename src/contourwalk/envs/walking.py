@@ -140,11 +140,9 @@ class WalkingEnv(gym.Env):
 
     # ------------------------------------------------------------------ the run
     def _build(self, seed: int | None = None) -> None:
-        import dataclasses
-
         from contourwalk.app.runner import build_simulation
 
-        scn = self.scenario if seed is None else dataclasses.replace(self.scenario, noise_seed=int(seed))
+        scn = self.scenario if seed is None else self.scenario.replace(disturbances__noise__seed=int(seed))
         sim = build_simulation(scn)
         if self.action_type == "torque":
             sim.ctrl = TorqueAction(sim.ctrl, sim.m.nu)
