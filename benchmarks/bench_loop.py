@@ -104,7 +104,8 @@ class Recorder:
 def closed_loop(scn, wrap=None):
     """(sim, initial MjData copy, recorded events, CPU s of the loop) of one closed-loop run."""
     sim = build_simulation(scn)
-    if sim.opts.push or sim.opts.noise_q or sim.opts.noise_qd:
+    noise = sim.scenario.disturbances.noise
+    if sim.scenario.disturbances.push or noise.q or noise.qd:
         raise SystemExit("bench_loop: the replay handles no pushes or sensor noise")
     d0 = mujoco.MjData(sim.m)
     for f in ("qpos", "qvel", "eq_active", "mocap_pos", "mocap_quat", "ctrl"):

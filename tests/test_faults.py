@@ -206,7 +206,7 @@ def test_every_fault_is_caught_at_its_threshold(tmp_path):
     """Each of the monitor's tests raises just past its threshold (an edit of MjData's arrays, as
     the loop would find them after a step), and a normal walking state passes."""
     sim = build_simulation(load_scenario(write(tmp_path / "s.yaml", scenario(**NO_PUSH))), duration=0.3).run()
-    d, m, o = sim.d, sim.m, sim.opts.faults
+    d, m, o = sim.d, sim.m, sim.scenario.faults
     assert sim.stop_reason == "completed"
     sim.faults.check(d)
     saved = {f: getattr(d, f).copy() for f in ("qpos", "qvel", "qacc")}
@@ -248,12 +248,39 @@ def test_every_fault_is_caught_at_its_threshold(tmp_path):
 
 
 def test_condition_number_threshold_and_check_interval(sim):
-    f, o = sim.faults, sim.opts.faults
+    f, o = sim.faults, sim.scenario.faults
     assert f.condition_interval(40.0) == o.condition_every
     assert f.condition_interval(0.2 * o.condition_max) == 1  # near a singular pose: every call
     with pytest.raises(SimulationFault) as exc:
         f.condition_interval(1.01 * o.condition_max)
     assert exc.value.reason == "singular_decoupling"
+
+
+@pytest.mark.parametrize("key, value, reason, message", [
+    ("fall_height", 0.9, "fell", "pelvis height"),
+    ("fall_tilt", 0.01, "fell", "trunk tilt"),
+    ("hip_height", 0.95, "fell", "a hip reached the ground"),
+    ("max_speed", 0.05, "diverged", "> 0.05"),
+    ("condition_max", 5.0, "singular_decoupling", "> 5"),
+])
+def test_each_faults_key_of_a_scenario_sets_its_threshold(key, value, reason, message):
+    """``faults.<key>`` in a scenario is the threshold the loop stops at (docs/scenario.md): the paper's start,
+    which passes the defaults, stops at once with the key's stop_reason."""
+    import contourwalk as cw
+
+    res = cw.run("paper", duration=0.2, **{f"faults__{key}": value})
+    assert getattr(res.sim.faults.settings, key) == value and res.scenario.file.faults == res.sim.scenario.faults
+    assert res.summary["stop_reason"] == reason and message in res.summary["stop_message"], res.summary
+    assert res.summary["sim_time"] < 0.06  # (the condition number: at the 50th control update)
+    assert cw.run("paper", duration=0.01).summary["stop_reason"] == "completed"  # (the defaults: no fault)
+
+
+def test_faults_condition_every_is_the_controllers_check_interval():
+    import contourwalk as cw
+
+    assert cw.simulation(cw.load("paper", duration=0.1)).ctrl.check_condition_every == 50
+    sim = cw.simulation(cw.load("paper", duration=0.1, faults__condition_every=7))
+    assert sim.ctrl.check_condition_every == 7 and sim.faults.condition_interval(40.0) == 7
 
 
 # ---------------------------------------------------------------------- determinism and atomic files

@@ -7,6 +7,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from contourwalk.config.loop_schema import GuardSection
 from contourwalk.hybrid.guard import TouchdownGuard, on_switching_surface, sole_zdot
 from contourwalk.model import coords
 from contourwalk.model.biped import other
@@ -49,7 +50,8 @@ def test_sole_zdot_is_the_swing_sole_vertical_speed(biped, stance):
 
 
 def guard():
-    return TouchdownGuard(touchdown_force=20.0, contact_force_min=1.0, min_step_fraction=0.5, lift_height=0.002)
+    return TouchdownGuard(GuardSection(touchdown_force=20.0, contact_force_min=1.0, min_step_fraction=0.5,
+                                       lift_height=0.002))
 
 
 FALLING, RISING = -0.2, 0.2
@@ -116,3 +118,17 @@ def test_the_loop_runs_this_guard(biped):
             g.new_step()
     assert found == [imp.t for imp in sim.impacts]
     assert surface == [imp.surface_time for imp in sim.impacts]
+
+
+def test_the_guard_keys_of_a_scenario_are_the_loops_settings():
+    """``guard.<key>`` in a scenario (docs/scenario.md) is what the loop's touchdown rule and the landing's
+    settling read; a lift-off height the swing sole never reaches leaves the step unended."""
+    import contourwalk as cw
+
+    keys = {"touchdown_force": 150.0, "contact_force_min": 2.0, "min_step_fraction": 0.6, "lift_height": 0.003}
+    sim = cw.simulation(cw.load("ground_errors", duration=0.7, guard__settle_max=0.01,
+                                **{f"guard__{k}": v for k, v in keys.items()}))
+    assert {k: float(sim.guard.settings[k]) for k in keys} == keys and sim.scenario.guard.settle_max == 0.01
+    assert len(cw.run("ground_errors", duration=0.7).sim.impacts) == 2
+    never = cw.run("ground_errors", duration=0.7, guard__lift_height=0.05)
+    assert never.summary["stop_reason"] == "completed" and never.sim.impacts == []

@@ -132,7 +132,7 @@ class HoldPose(Controller):
 def test_an_own_controller_drives_the_robot():
     sim = build_simulation(paper(0.2), controller=HoldPose).run()
     c = sim.ctrl
-    assert c.calls["reset"] == 1 and c.calls["condition"][0] == sim.opts.faults.condition_every
+    assert c.calls["reset"] == 1 and c.calls["condition"][0] == sim.scenario.faults.condition_every
     assert len(c.rec.t) == sim.log.n
     rows = rows_at(sim, c.rec.t)
     assert np.array_equal(sim.log.u[rows], np.array(c.rec.u))
@@ -193,7 +193,7 @@ def test_held_and_ground_runs_go_through_the_one_step(monkeypatch, support):
     # compiled contact QP)
     scn = cw.load("ground", duration=1.6) if support == "contact" else cw.load("paper", duration=0.4)
     sim = build_simulation(scn)
-    assert sim.opts.support == support
+    assert sim.scenario.support == support
     if support == "contact":
         assert sim.ctrl.wrench_constraint is not None
     for name in ("mj_step", "mj_step1", "mj_step2"):

@@ -59,7 +59,7 @@ def test_contacts_alone_take_mujocos_post_impact_state_after_the_transient():
     log, dt = sim.log, sim.m.opt.timestep
     starts = [seg[0] for seg in log.segments]
     for imp in sim.impacts:
-        assert imp.t < imp.t_settled <= imp.t + sim.opts.settle_max + dt / 2
+        assert imp.t < imp.t_settled <= imp.t + sim.scenario.guard.settle_max + dt / 2
         row = round(imp.t_settled / dt)
         assert np.array_equal(imp.qvel_post_mujoco, log.qvel[row])
         assert row + 1 in starts or row + 2 in starts  # the landing pose noted when the transient ended

@@ -16,7 +16,7 @@ def test_on_a_held_run_the_new_figures_are_todays_to_rounding():
     double-support map, that map is today's rigid map."""
     sim = build_simulation(load_scenario("paper"), duration=4.0).run()
     assert sim.stop_reason == "completed" and len(sim.impacts) >= 3
-    assert sim.opts.lift_tol == 0.0
+    assert sim.reset.lift_tol == 0.0
     lifted = 0
     for im in sim.impacts:
         assert im.assumptions_hold_gait == im.assumptions_hold

@@ -20,7 +20,7 @@ from contourwalk.config.errors import ConfigError, ContourwalkWarning
 from contourwalk.config.scenario_schema import check_duration
 from contourwalk.control.gait import Gait, GaitFamily, load_gait_or_family, resolve_gait_path
 from contourwalk.control.manifold import ManifoldEvaluator
-from contourwalk.hybrid.simulation import SimOptions, Simulation
+from contourwalk.hybrid.simulation import Simulation
 from contourwalk.model.biped import Biped, yaw_state
 
 
@@ -201,7 +201,7 @@ def standing_start(scn: Scenario, plant: Biped, ctrl, gait):
     ctrl.start_standing(ds)
     # lift-off when the trailing foot's normal force falls to the touchdown guard's "firm contact" (20 N,
     # 5 % of the weight): below it the unloading foot stands on its corners and its CoP is its edge
-    return qpos, LiftOffGuard(p.t_lift - p.window, p.t_lift + 0.1, force_max=SimOptions.touchdown_force)
+    return qpos, LiftOffGuard(p.t_lift - p.window, p.t_lift + 0.1, force_max=scn.file.guard.touchdown_force)
 
 
 @dataclass
@@ -345,13 +345,9 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         qvel0 = np.zeros(plant.nv)
     else:
         qpos0, qvel0 = initial_state(scn, plant, getattr(ctrl, "gait", gait))  # (a gait family: the first blend)
-    f = scn.file
-    opts = SimOptions(lift_tol=gait_lift_tol(gait), duration=f.duration, support=f.support,
-                      control_dt=f.controller.control_dt, push=f.disturbances.applied_pushes() or None,
-                      noise_q=f.disturbances.noise.q, noise_qd=f.disturbances.noise.qd, seed=f.noise_seed())
     check_pushes(scn, overridden=duration is not None)  # (after what the files cannot give: that first)
-    return Simulation(plant, ctrl, qpos0, qvel0, "L", scn.s_d, opts, controller_model=cbiped.model,
-                      lift_off=lift_off)
+    return Simulation(plant, ctrl, qpos0, qvel0, "L", scn.s_d, scn.file, lift_tol=gait_lift_tol(gait),
+                      controller_model=cbiped.model, lift_off=lift_off)
 
 
 def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None | bool = None,

@@ -9,7 +9,8 @@ import typing
 from pydantic import BaseModel
 
 from contourwalk.config.gait_schema import GaitFamilyFile, GaitFile, OptimizerFile
-from contourwalk.config.scenario_schema import CONTOUR_FORMS, SD_FORMS, ScenarioFile
+from contourwalk.config.motion_schema import CONTOUR_FORMS, SD_FORMS
+from contourwalk.config.scenario_schema import ScenarioFile
 from contourwalk.config.sweep_schema import SweepFile
 from contourwalk.config.validation import field_type, submodels
 

@@ -1,5 +1,9 @@
 """Scenario files: what ``contourwalk run`` simulates (docs/scenario.md).
 
+The sections with forms, s_d and the contour, are in :mod:`contourwalk.config.motion_schema`; the pushes and
+the noise in :mod:`contourwalk.config.disturbance_schema`; the loop's guard and fault monitor in
+:mod:`contourwalk.config.loop_schema`.
+
 A new key is one field in the section that holds it, e.g. in :class:`ControllerSection`::
 
     my_gain: float = Field(1.0, gt=0, description="what it does (unit)")
@@ -7,21 +11,39 @@ A new key is one field in the section that holds it, e.g. in :class:`ControllerS
 
 from __future__ import annotations
 
-import itertools
 import re
-from typing import Annotated, Literal
+from typing import Literal
 
 import numpy as np
-from pydantic import BaseModel, Discriminator, Field, Tag, create_model, field_validator, model_validator
+from pydantic import BaseModel, Field, create_model, field_validator, model_validator
 
+from contourwalk.config.disturbance_schema import MAX_PUSH, DisturbancesSection, NoiseSection, PushSection
 from contourwalk.config.errors import ConfigError
 from contourwalk.config.gains import gain_vectors, hurwitz_margin, parse_gains
+from contourwalk.config.loop_schema import FaultsSection, GuardSection
 from contourwalk.config.model_params import ModelParams
+from contourwalk.config.motion_schema import (
+    CONTOUR_FORMS,
+    MIN_RADIUS,
+    SD_FORMS,
+    ConstantSd,
+    ContourSection,
+    LineContour,
+    PaperSd,
+    PeriodicSd,
+    PiecewiseSd,
+    SdSection,
+)
 from contourwalk.config.names import ERROR_KEYS, OUTPUT_NAMES, OUTPUT_UNITS
-from contourwalk.config.validation import PlainName, Section, fail, field_at
+from contourwalk.config.validation import MAX_DURATION, PlainName, Section, fail, field_at
 
-MAX_DURATION = 3600.0  # s
-MAX_PUSH = 1e4  # N: a push beyond this is a typo, not an experiment
+__all__ = ["CONTOUR_FORMS", "CONTROLLER_TYPES", "MAX_DURATION", "MAX_PUSH", "MIN_RADIUS", "SD_FORMS", "ConstantSd",
+           "ContourSection", "ControllerSection", "DisturbancesSection", "ErrorsSection", "FaultsSection", "GuardSection",
+           "InitialSection",
+           "NoiseSection", "PaperSd", "PeriodicSd", "PiecewiseSd", "PushSection", "ScenarioFile", "SdSection",
+           "StandingSection", "SteppingSection", "VideoSection", "WrenchConstraintSection", "check_duration",
+           "key_unit"]
+
 CONTROLLER_TYPES = ("contouring", "baseline")
 
 
@@ -109,163 +131,6 @@ class ControllerSection(Section):
         return self
 
 
-# ---------------------------------------------------------------------- s_d(t)
-class PaperSd(Section):
-    """s_d(t) = A e^(-b (t + c)) + v t + d (Sec. VI.B)."""
-
-    type: Literal["paper"] = "paper"
-    A: float = Field(2.3, description="m")
-    b: float = Field(0.3, ge=0, description="1/s")
-    c: float = Field(0.5, description="s")
-    v: float = Field(0.6, description="final speed (m/s)")
-    d: float = Field(-2.2, description="m")
-
-
-class ConstantSd(Section):
-    """s_d(t) = s0 + v t."""
-
-    type: Literal["constant"] = "constant"
-    v: float = Field(0.4, description="m/s")
-    s0: float = Field(0.0, description="m")
-
-
-class PeriodicSd(Section):
-    """ṡ_d(t) = v + amplitude sin(2π t / period), s_d(0) = s0."""
-
-    type: Literal["periodic"] = "periodic"
-    v: float = Field(0.4, description="mean speed (m/s)")
-    amplitude: float = Field(0.1, description="m/s")
-    period: float = Field(4.0, gt=0, description="s")
-    s0: float = Field(0.0, description="m")
-
-
-class PiecewiseSd(Section):
-    """ṡ_d = v_i from t_i on, each change a linear ramp of ``blend`` s; s_d(0) = s0."""
-
-    type: Literal["piecewise"] = "piecewise"
-    speeds: list[Annotated[list[float], Field(min_length=2, max_length=2)]] = Field(
-        ..., min_length=1, description="[[t_0, v_0], [t_1, v_1], ...] (s, m/s); t_0 = 0, increasing")
-    blend: float = Field(0.5, ge=0, description="ramp length (s); at most the shortest segment")
-    s0: float = Field(0.0, description="m")
-
-    @field_validator("speeds", mode="before")
-    @classmethod
-    def _table(cls, v):
-        ok = isinstance(v, list) and v and all(isinstance(p, list) and len(p) == 2 and all(
-            isinstance(x, (int, float)) and not isinstance(x, bool) and np.isfinite(x) for x in p) for p in v)
-        if not ok:
-            fail(f"expected a list of [t, v] pairs (s, m/s), got {v!r}")
-        ts = [p[0] for p in v]
-        if ts[0] != 0:
-            fail(f"expected the first pair to start at t = 0, got {ts[0]!r}")
-        if any(b <= a for a, b in itertools.pairwise(ts)):
-            fail(f"expected increasing times, got {ts}")
-        return [[float(x) for x in p] for p in v]
-
-    @model_validator(mode="after")
-    def _blend(self):
-        gaps = [b[0] - a[0] for a, b in itertools.pairwise(self.speeds)]
-        if gaps and self.blend > min(gaps):
-            fail(f"expected at most the shortest segment ({min(gaps):g} s), got {self.blend:g}", "blend")
-        return self
-
-
-SD_FORMS = {"paper": PaperSd, "constant": ConstantSd, "periodic": PeriodicSd, "piecewise": PiecewiseSd}
-
-
-def type_tag(default: str):
-    """The discriminator of a section with forms: its ``type`` key (``default`` where it is left out)."""
-    def tag(v):
-        if isinstance(v, dict):
-            t = v.get("type", default)
-            return t if isinstance(t, str) else repr(t)
-        return getattr(v, "type", None)
-    return tag
-
-
-_sd_tag = type_tag("paper")
-
-
-SdSection = Annotated[Annotated[PaperSd, Tag("paper")] | Annotated[ConstantSd, Tag("constant")]
-                      | Annotated[PeriodicSd, Tag("periodic")] | Annotated[PiecewiseSd, Tag("piecewise")],
-                      Discriminator(_sd_tag)]
-
-
-# ---------------------------------------------------------------------- the contour (issue 18)
-MIN_RADIUS = 0.5  # m: the tightest curvature accepted (docs/contours.md, "How tight a turn")
-Radius = Annotated[float, Field(description="m; at least MIN_RADIUS")]
-
-
-def _radius(v, key: str = "radius"):
-    if not v >= MIN_RADIUS:
-        fail(f"expected a radius of at least {MIN_RADIUS} m (the robot cannot follow a tighter turn with its "
-             f"0.25 m step, docs/contours.md), got {v!r}", key)
-    return v
-
-
-class LineContour(Section):
-    """The X_w axis: the paper's contour (eq. 5), r_c = y_h, r_m = x_h."""
-
-    type: Literal["line"] = "line"
-
-
-class CircleContour(Section):
-    """A circle from the origin tangent to +X_w, centre (0, +R) turning left, (0, -R) right."""
-
-    type: Literal["circle"] = "circle"
-    radius: float = Field(..., gt=0, description=f"R (m), at least {MIN_RADIUS}")
-    turn: Literal["left", "right"] = "left"
-
-    @model_validator(mode="after")
-    def _tight(self):
-        _radius(self.radius)
-        return self
-
-
-class ArcContour(Section):
-    """An arc from the origin tangent to +X_w, then the straight line on along its end tangent."""
-
-    type: Literal["arc"] = "arc"
-    radius: float = Field(..., gt=0, description=f"m, at least {MIN_RADIUS}")
-    angle: float = Field(..., gt=0, le=2 * np.pi, description="the arc's angle (rad)")
-    turn: Literal["left", "right"] = "left"
-
-    @model_validator(mode="after")
-    def _tight(self):
-        _radius(self.radius)
-        return self
-
-
-class WaypointsContour(Section):
-    """Straight segments through ``points`` joined by arcs of radius ``fillet``; the last segment goes on.
-    The path starts where the robot does: points[0] = [0, 0], points[1] on the +X_w axis."""
-
-    type: Literal["waypoints"] = "waypoints"
-    points: list[Annotated[list[float], Field(min_length=2, max_length=2)]] = Field(
-        ..., min_length=2, description="[[x, y], ...] (m)")
-    fillet: float = Field(..., gt=0, description=f"the joining arcs' radius (m), at least {MIN_RADIUS}")
-
-    @model_validator(mode="after")
-    def _shape(self):
-        p = self.points
-        if p[0] != [0.0, 0.0] or not (p[1][0] > 0 and p[1][1] == 0):
-            fail("expected the path to start where the robot does: points[0] = [0, 0] and points[1] = [x > 0, 0]",
-                 "points")
-        _radius(self.fillet, "fillet")
-        return self
-
-
-CONTOUR_FORMS = {"line": LineContour, "circle": CircleContour, "arc": ArcContour, "waypoints": WaypointsContour}
-
-
-_contour_tag = type_tag("line")
-
-
-ContourSection = Annotated[Annotated[LineContour, Tag("line")] | Annotated[CircleContour, Tag("circle")]
-                           | Annotated[ArcContour, Tag("arc")] | Annotated[WaypointsContour, Tag("waypoints")],
-                           Discriminator(_contour_tag)]
-
-
 # ---------------------------------------------------------------------- initial state
 ErrorsSection = create_model(
     "ErrorsSection", __base__=Section, __doc__="y(0): the outputs' initial errors (m, rad, -); ẏ(0) = 0.",
@@ -298,67 +163,6 @@ class InitialSection(Section):
     def error_vector(self) -> np.ndarray:
         """y(0): ``errors`` as an 11-vector in the order of the outputs (m, rad, -)."""
         return np.array([getattr(self.errors, k) for k in ERROR_KEYS], float)
-
-
-# ---------------------------------------------------------------------- disturbances
-class PushSection(Section):
-    """A push on the trunk: ``force`` or ``magnitude`` with ``direction_deg``."""
-
-    force: Annotated[list[float], Field(min_length=3, max_length=3)] | None = Field(
-        None, description="[Fx, Fy, Fz] (N, world axes); or give magnitude")
-    magnitude: float | None = Field(None, ge=0, le=MAX_PUSH, description="N; with direction_deg, elevation_deg")
-    direction_deg: float = Field(0.0, ge=-360.0, le=360.0, description="deg: in the ground plane from +X_w towards "
-                                                                       "+Y_w (0 forward, 90 to the left)")
-    elevation_deg: float = Field(0.0, ge=-90.0, le=90.0, description="deg: upwards")
-    start: float = Field(..., ge=0, description="s")
-    duration: float = Field(..., ge=0, le=MAX_DURATION, description="s")
-
-    @model_validator(mode="after")
-    def _form(self):
-        if self.force is not None and self.magnitude is not None:
-            fail("expected either force or magnitude (+ direction_deg), not both", "force")
-        if self.force is None and self.magnitude is None:
-            fail("expected force: [Fx, Fy, Fz] or magnitude: N with direction_deg")
-        if self.force is not None and max(abs(f) for f in self.force) > MAX_PUSH:
-            fail(f"expected components of at most {MAX_PUSH:g} N, got {self.force}", "force")
-        return self
-
-    def vector(self) -> list[float]:
-        """The force (N, world axes)."""
-        if self.force is not None:
-            return list(self.force)
-        az, el = np.radians(self.direction_deg), np.radians(self.elevation_deg)
-        m = self.magnitude
-        return [float(m * np.cos(el) * np.cos(az)), float(m * np.cos(el) * np.sin(az)), float(m * np.sin(el))]
-
-
-def _as_list(v):
-    return [v] if isinstance(v, dict) else v
-
-
-class NoiseSection(Section):
-    """Sensor noise on what the controller sees."""
-
-    q: float = Field(0.0, ge=0, le=1.0, description="std on q (rad, m)")
-    qd: float = Field(0.0, ge=0, le=100.0, description="std on q̇ (rad/s, m/s)")
-    seed: int | None = Field(None, ge=0, description="null: the scenario's seed")
-
-
-class DisturbancesSection(Section):
-    """Pushes and noise."""
-
-    push: Annotated[list[PushSection], Field(json_schema_extra={"doc_type": "mapping or list of mappings"})] = Field(
-        default_factory=list, description="one push or a list of pushes")
-    noise: NoiseSection = Field(default_factory=NoiseSection)
-
-    @field_validator("push", mode="before")
-    @classmethod
-    def _one_or_many(cls, v):
-        return _as_list(v)
-
-    def applied_pushes(self) -> list[dict]:
-        """Each push as the loop applies it: ``{"force": [Fx, Fy, Fz] (N, world axes), "start": s, "duration": s}``."""
-        return [{"force": p.vector(), "start": p.start, "duration": p.duration} for p in self.push]
 
 
 class VideoSection(Section):
@@ -398,6 +202,8 @@ class ScenarioFile(Section):
                                     "(docs/contours.md); line: the paper's X_w axis")
     initial: InitialSection = Field(default_factory=InitialSection)
     disturbances: DisturbancesSection = Field(default_factory=DisturbancesSection)
+    guard: GuardSection = Field(default_factory=GuardSection)
+    faults: FaultsSection = Field(default_factory=FaultsSection)
     video: VideoSection = Field(default_factory=VideoSection)
 
     def contact_qp(self) -> WrenchConstraintSection | None:

@@ -9,8 +9,10 @@ A new key is one field in the section that holds it, e.g. in :class:`ControllerS
 
     my_gain: float = Field(1.0, gt=0, description="what it does (unit)")
 
-The ``model`` section is made from :class:`contourwalk.model.biped.ModelParams`: a field added there
-appears here (typed, with its default and its comment as description) without an edit.
+The ``model`` section is :class:`~contourwalk.config.model_params.ModelParams` itself, the parameters the plant is
+built from.  The validated files are the objects the code uses: a run reads its scenario's keys from the
+:class:`ScenarioFile` (``Scenario.file``; the loop its ``guard`` and ``faults``), gait optimize its
+:class:`OptimizerFile`.
 """
 
 from contourwalk.config.gait_schema import (  # noqa: F401
@@ -36,6 +38,8 @@ from contourwalk.config.scenario_schema import (  # noqa: F401
     ControllerSection,
     DisturbancesSection,
     ErrorsSection,
+    FaultsSection,
+    GuardSection,
     InitialSection,
     NoiseSection,
     PaperSd,

@@ -6,8 +6,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, model_validator
 
-from contourwalk.config.scenario_schema import MAX_DURATION
-from contourwalk.config.validation import PlainName, Section, fail
+from contourwalk.config.validation import MAX_DURATION, PlainName, Section, fail
 
 
 class SuccessSection(Section):

@@ -45,6 +45,7 @@ def _plain_name(v):
 
 
 PlainName = Annotated[str | None, AfterValidator(_plain_name)]  # a folder name (runs/<name>/)
+MAX_DURATION = 3600.0  # s: the longest run (a scenario's duration, a push's, a sweep's)
 
 
 def submodels(ann) -> list[type[BaseModel]]:

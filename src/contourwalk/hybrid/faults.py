@@ -1,12 +1,12 @@
 """The fault monitor: when a run must stop (fall, divergence, MuJoCo warning, singular decoupling).
 
 One checker, :func:`fault`, compiled and run by the loop after every step (contourwalk.hybrid.flow), with
-its thresholds in :class:`FaultOptions`; :class:`FaultMonitor` names what it finds.
+its thresholds a scenario's ``faults`` (:class:`~contourwalk.config.loop_schema.FaultsSection`);
+:class:`FaultMonitor` names what it finds.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from math import acos, isfinite
 from typing import NamedTuple
 
@@ -15,6 +15,7 @@ import numpy as np
 from numba import njit
 
 from contourwalk.config.errors import SimulationFault
+from contourwalk.config.loop_schema import FaultsSection
 from contourwalk.control.kernel import condition_interval
 from contourwalk.hybrid.events import FaultCode
 from contourwalk.model.biped import Biped
@@ -25,20 +26,8 @@ FAULT_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BAD
                   mujoco.mjtWarning.mjWARN_CONTACTFULL, mujoco.mjtWarning.mjWARN_BADCTRL)
 
 
-@dataclass
-class FaultOptions:
-    fall_height: float = 0.45  # m: pelvis below this is a fall
-    fall_tilt: float = 1.0  # rad: trunk tilt beyond this is a fall
-    hip_height: float = 0.3  # m: a hip joint below this is a fall
-    max_speed: float = 50.0  # rad/s or m/s: any |qvel| beyond this is divergence
-    condition_max: float = 1e3  # cond([J_st; J_y]) beyond this stops the run (walking: 33-49; ~24/knee angle)
-    condition_every: int = 50  # check the condition number every N control calls, every call above 10 % of max
-
-
-LIMITS = np.dtype([("fall_height", np.float64),  # m: the pelvis below this is a fall
-                   ("fall_tilt", np.float64),  # rad
-                   ("hip_height", np.float64),  # m
-                   ("max_speed", np.float64)])  # rad/s or m/s
+LIMITS = np.dtype([(name, np.float64) for name in ("fall_height", "fall_tilt", "hip_height",
+                                                   "max_speed")])  # the compiled check's part of FaultsSection
 IDS = np.dtype([("pelvis", np.int64), ("trunk", np.int64),  # bodies
                 ("hip_L", np.int64), ("hip_R", np.int64)])  # sites
 
@@ -54,14 +43,14 @@ class FaultChecks(NamedTuple):
     half_lengths: np.ndarray
 
 
-def checks(plant: Biped, o: FaultOptions) -> FaultChecks:
+def checks(plant: Biped, o: FaultsSection) -> FaultChecks:
     """The :class:`FaultChecks` of ``plant`` with the thresholds of ``o``."""
     m = plant.model
     feet = set(plant.foot_geom.values()) | {plant.floor_geom}
     caps = np.array([g for g in range(m.ngeom) if g not in feet and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE
                      and m.geom_bodyid[g] != 0], dtype=np.int64)  # the robot's links
     limits, ids = np.zeros(1, LIMITS).view(np.recarray), np.zeros(1, IDS).view(np.recarray)
-    limits[0] = (o.fall_height, o.fall_tilt, o.hip_height, o.max_speed)
+    limits[0] = tuple(getattr(o, name) for name in LIMITS.names)
     ids[0] = (plant.pelvis, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk"), plant.hip_site["L"],
               plant.hip_site["R"])
     return FaultChecks(limits, ids, np.array([int(w) for w in FAULT_WARNINGS], dtype=np.int64), caps,
@@ -108,9 +97,9 @@ def fault(dat, checks):
 class FaultMonitor:
     """Names the faults that :func:`fault` finds; ``check(d)`` raises :class:`SimulationFault`."""
 
-    def __init__(self, plant: Biped, opts: FaultOptions):
-        self.plant, self.opts, self.m = plant, opts, plant.model
-        self.checks = checks(plant, opts)
+    def __init__(self, plant: Biped, settings: FaultsSection | None = None):
+        self.plant, self.settings, self.m = plant, settings or FaultsSection(), plant.model
+        self.checks = checks(plant, self.settings)
         self._bound: tuple | None = None
 
     def check(self, d: mujoco.MjData) -> None:
@@ -122,7 +111,7 @@ class FaultMonitor:
 
     def fault(self, d: mujoco.MjData, code: int, index: int) -> SimulationFault:
         """The SimulationFault for a code and index of :func:`fault` at the state in ``d``."""
-        o = self.opts
+        o = self.settings
         if code == FaultCode.NOT_FINITE:
             return SimulationFault("diverged", "state, acceleration or positions are not finite")
         if code == FaultCode.TOO_FAST:
@@ -141,8 +130,8 @@ class FaultMonitor:
 
     def condition_interval(self, condition: float) -> int:
         """Raise if cond([J_st; J_y]) is beyond its maximum, else how often the controller should check it."""
-        every = condition_interval(condition, self.opts.condition_max, self.opts.condition_every)
+        o = self.settings
+        every = condition_interval(condition, o.condition_max, o.condition_every)
         if every < 0:
-            raise SimulationFault("singular_decoupling",
-                                  f"cond([J_st; J_y]) = {condition:.3g} > {self.opts.condition_max:g}")
+            raise SimulationFault("singular_decoupling", f"cond([J_st; J_y]) = {condition:.3g} > {o.condition_max:g}")
         return int(every)

@@ -14,10 +14,10 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-SETTINGS = np.dtype([("touchdown_force", np.float64),  # N, with the sole moving down
-                     ("contact_force_min", np.float64),  # N, once the phase has reached theta*
-                     ("min_step_fraction", np.float64),  # touchdown counts only past this fraction of the step
-                     ("lift_height", np.float64)])  # m: the swing sole this high without contact has lifted off
+from contourwalk.config.loop_schema import GuardSection
+
+SETTINGS = np.dtype([(name, np.float64) for name in ("touchdown_force", "contact_force_min", "min_step_fraction",
+                                                     "lift_height")])  # the compiled rule's part of GuardSection
 STATE = np.dtype([("lifted", np.float64),  # 0/1
                   ("surface_time", np.float64)])  # s: when S was first reached in this step (NaN: not yet)
 
@@ -69,12 +69,12 @@ def touchdown(guard, t, z_sw, zdot, force, fraction):
 
 
 class TouchdownGuard:
-    """The touchdown rule's settings and state (see :func:`touchdown`)."""
+    """The touchdown rule's settings (a scenario's ``guard``, :class:`GuardSection`) and state (see :func:`touchdown`)."""
 
-    def __init__(self, touchdown_force: float, contact_force_min: float, min_step_fraction: float,
-                 lift_height: float):
+    def __init__(self, settings: GuardSection | None = None):
+        section = settings or GuardSection()
         settings = np.zeros(1, SETTINGS).view(np.recarray)
-        settings[0] = (touchdown_force, contact_force_min, min_step_fraction, lift_height)
+        settings[0] = tuple(getattr(section, name) for name in SETTINGS.names)
         self.record = GuardRecord(settings, np.zeros(1, STATE).view(np.recarray))
         self.settings = self.record.settings[0]
         self.new_step()

@@ -11,19 +11,19 @@ keeps every step.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
 
 from contourwalk.config.errors import SimulationFault
+from contourwalk.config.scenario_schema import ScenarioFile
 from contourwalk.control import wrench_qp
 from contourwalk.control.kernel import Command
 from contourwalk.control.outputs import work, zero_pattern
 from contourwalk.hybrid import flow
 from contourwalk.hybrid.domains import DOUBLE_SUPPORT, SINGLE_SUPPORT, LiftOffGuard, TrailingFoot
 from contourwalk.hybrid.events import Event
-from contourwalk.hybrid.faults import FaultMonitor, FaultOptions
+from contourwalk.hybrid.faults import FaultMonitor
 from contourwalk.hybrid.guard import TouchdownGuard
 from contourwalk.hybrid.log import STANCE_CODE, Log
 from contourwalk.hybrid.reset import Impact, ImpactReset, LandingTransient
@@ -31,26 +31,7 @@ from contourwalk.hybrid.support import Support
 from contourwalk.model.biped import Biped, other
 from contourwalk.model.kinematics import bind, robot
 
-__all__ = ["Impact", "SimOptions", "Simulation", "SimulationFault"]
-
-
-@dataclass
-class SimOptions:
-    duration: float = 15.0  # s
-    support: str = "held"
-    control_dt: float | None = None  # s; None: every physics step
-    touchdown_force: float = 20.0  # N (≈ 5 % of the weight) of normal contact force on the swing foot that,
-    # with the sole moving down (ż_sw < 0, eq. 3), counts as touchdown; lighter touches are scuffs
-    contact_force_min: float = 1.0  # N: past theta* any contact this firm counts as touchdown
-    min_step_fraction: float = 0.5  # touchdown counts only past this fraction of the step's phase
-    lift_height: float = 0.002  # m: the swing sole this high without contact force has lifted off
-    settle_max: float = 0.03  # s: contacts alone: MuJoCo's q̇⁺ at the landing foot's slowest moment, at most this late
-    faults: FaultOptions = field(default_factory=FaultOptions)
-    push: dict | list | None = None  # {"force": [Fx, Fy, Fz] N, "start": s, "duration": s} on the trunk, or a list
-    noise_q: float = 0.0  # std of sensor noise on q (rad, m)
-    noise_qd: float = 0.0  # std of sensor noise on q̇
-    seed: int = 0
-    lift_tol: float = 0.0  # m/s per m/s: the gait's allowance for the old stance foot's downward corners at touchdown
+__all__ = ["Impact", "Simulation", "SimulationFault"]
 
 
 def s_d_table(s_d, times: np.ndarray) -> np.ndarray:
@@ -79,6 +60,10 @@ class Simulation:
     """Runs a controller against MuJoCo from an initial state.
 
     ``plant`` is the biped that MuJoCo integrates; the controller may hold a different model.
+    ``scenario``: the validated scenario file whose run this is: its ``duration``, ``support``,
+    ``controller.control_dt``, ``disturbances`` (pushes, sensor noise and its seed), ``guard`` and ``faults``.
+    ``lift_tol``: the gait's allowance for the old stance foot's downward corners at touchdown (m/s per m/s;
+    contourwalk.hybrid.reset).
     ``lift_off``: a standing start (contourwalk.hybrid.domains): the run begins in double support, which
     this guard ends (the controller's ``lift_off(t)`` starts single support).
     """
@@ -86,23 +71,24 @@ class Simulation:
     CHUNK = 500  # compiled steps between returns to Python (progress, Ctrl-C)
 
     def __init__(self, plant: Biped, controller, qpos0: np.ndarray, qvel0: np.ndarray,
-                 stance: str, s_d, opts: SimOptions, controller_model: mujoco.MjModel | None = None,
-                 lift_off: LiftOffGuard | None = None):
-        self.plant, self.m, self.ctrl, self.s_d, self.opts, self.stance = plant, plant.model, controller, s_d, opts, stance
+                 stance: str, s_d, scenario: ScenarioFile | None = None, lift_tol: float = 0.0,
+                 controller_model: mujoco.MjModel | None = None, lift_off: LiftOffGuard | None = None):
+        self.scenario = scenario = scenario if scenario is not None else ScenarioFile()
+        self.plant, self.m, self.ctrl, self.s_d, self.stance = plant, plant.model, controller, s_d, stance
         self.d = d = mujoco.MjData(self.m)
         d.qpos[:], d.qvel[:] = qpos0, qvel0
         mujoco.mj_forward(self.m, d)
-        self.support = Support(plant, opts.support)
-        self.guard = TouchdownGuard(opts.touchdown_force, opts.contact_force_min, opts.min_step_fraction,
-                                    opts.lift_height)
-        self.reset = ImpactReset(plant, opts.lift_tol)
-        self.faults = FaultMonitor(plant, opts.faults)
-        self.n_steps = round(opts.duration / self.m.opt.timestep) + 1
+        self.support = Support(plant, scenario.support)
+        self.guard = TouchdownGuard(scenario.guard)
+        self.reset = ImpactReset(plant, lift_tol)
+        self.faults = FaultMonitor(plant, scenario.faults)
+        self.n_steps = round(scenario.duration / self.m.opt.timestep) + 1
         self.log = Log(plant, self.n_steps, plant.nv - 6)
         self.impacts: list[Impact] = []
         self.stop_reason, self.stop_message, self.wall_time = "completed", "", 0.0
         self.compile_time = 0.0  # s: compiling the loop (or loading it from the cache) before the run, not in wall_time
-        self.rng = np.random.default_rng(opts.seed)
+        noise = scenario.disturbances.noise
+        self.rng = np.random.default_rng(scenario.noise_seed())
         self._landing: LandingTransient | None = None
         self._s_d: np.ndarray | None = None  # s_d at each row's time (advance() fills it)
         self.stop_traceback: str | None = None  # an exception that ended the run: its traceback, and where
@@ -112,7 +98,7 @@ class Simulation:
         # differs from the plant's (model mismatch: its inertia and bias forces come from its model)
         own = controller_model is not None and controller_model is not self.m
         ctrl_model = controller_model if own else self.m
-        self._sensor = mujoco.MjData(ctrl_model) if (own or opts.noise_q or opts.noise_qd) else None
+        self._sensor = mujoco.MjData(ctrl_model) if (own or noise.q or noise.qd) else None
         self._plant_data = bind(self.m, d)
         self._sensor_data = bind(ctrl_model, self._sensor) if self._sensor is not None else self._plant_data
         self._robot = robot(plant)
@@ -134,23 +120,25 @@ class Simulation:
         if lift_off:
             self.support.mark_landing(d, other(stance))  # (the trailing foot's slip and rotation from here)
         controller.reset(d, stance, self.x_st, self.y_st, 0.0)
-        controller.set_condition_check(opts.faults.condition_every)
+        controller.set_condition_check(scenario.faults.condition_every)
         self._new_segment(0)
 
     def _make_loop(self) -> flow.Loop:
-        o, m, log = self.opts, self.m, self.log
-        pushes = [o.push] if isinstance(o.push, dict) else list(o.push or [])
-        push = np.array([[float(p.get("start", 0.0)), float(p.get("start", 0.0)) + float(p.get("duration", 0.0)),
-                          *np.asarray(p.get("force", [0, 0, 0]), float)] for p in pushes]).reshape(-1, 5)
+        scenario, m, log = self.scenario, self.m, self.log
+        sensor_noise, control_dt = scenario.disturbances.noise, scenario.controller.control_dt
+        push = np.array([[p.start, p.start + p.duration, *p.vector()] for p in scenario.disturbances.push],
+                        float).reshape(-1, 5)  # rows [start, end (s), force (N, world axes)]
         self.times = np.zeros(self.n_steps)  # each row's time, as MuJoCo advances it (time += timestep)
         for i in range(1, self.n_steps):
             self.times[i] = self.times[i - 1] + m.opt.timestep
-        width = (m.nq - 7) * (o.noise_q > 0) + (m.nv - 6) * (o.noise_qd > 0)  # one row per control update
+        width = (m.nq - 7) * (sensor_noise.q > 0) + (m.nv - 6) * (sensor_noise.qd > 0)  # a row per control update
         noise = self.rng.standard_normal((self.n_steps + 2000, width)) if width else np.zeros((0, 0))
         settings = flow.record(
-            flow.SETTINGS, n_steps=self.n_steps, control_every=1 if not o.control_dt else max(1, round(o.control_dt / m.opt.timestep)),
-            trunk=mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk"), noise_q=o.noise_q, noise_qd=o.noise_qd,
-            condition_max=o.faults.condition_max, condition_every=o.faults.condition_every,
+            flow.SETTINGS, n_steps=self.n_steps,
+            control_every=1 if not control_dt else max(1, round(control_dt / m.opt.timestep)),
+            trunk=mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk"), noise_q=sensor_noise.q,
+            noise_qd=sensor_noise.qd,
+            condition_max=scenario.faults.condition_max, condition_every=scenario.faults.condition_every,
             has_sensor=int(self._sensor is not None))
         state = flow.record(flow.STATE, control_now=1, condition=np.nan)
         log_arrays = flow.LogArrays(log.state, log.y, log.ydot, log.v, log.qacc, log.wrench_needed, log.ydd, log.wrench,
@@ -238,7 +226,7 @@ class Simulation:
             self.log.derive(self.support, s_d)
         self.wall_time += time.perf_counter() - t0  # (the derived columns included)
         if progress is not None:
-            progress(self.d.time, self.opts.duration, len(self.impacts), done=True)
+            progress(self.d.time, self.scenario.duration, len(self.impacts), done=True)
         return self
 
     def _flow(self, progress, probe, until: int) -> bool:
@@ -260,7 +248,7 @@ class Simulation:
                 raise self.faults.fault(self.d, code, index)
             if event == Event.SINGULAR:
                 raise SimulationFault("singular_decoupling", f"cond([J_st; J_y]) = {self.ctrl.diagnostics.condition:.3g}"
-                                                             f" > {self.opts.faults.condition_max:g}")
+                                                             f" > {self.scenario.faults.condition_max:g}")
             if event == Event.SINGULAR_MATRIX:
                 raise np.linalg.LinAlgError("singular decoupling matrix [J_st; J_y]")
             if event == Event.CONTACT_QP_FAILED:  # (as WrenchConstraint.project)
@@ -277,7 +265,7 @@ class Simulation:
             if i >= until:
                 return False
             if progress is not None:
-                progress(self.d.time, self.opts.duration, len(self.impacts))
+                progress(self.d.time, self.scenario.duration, len(self.impacts))
 
     def _steps(self, n: int):
         """Up to n physics steps through the compiled step, flow.advance, with the controller's compiled
@@ -350,11 +338,11 @@ class Simulation:
         self.x_st, self.y_st = float(sole[0]), float(sole[1])
         sup.mark_landing(d, new)
         self.ctrl.set_stance(new, self.x_st, self.y_st, d.time)
-        if self.opts.support == "held":  # MuJoCo's contact arrested the foot within the step: hold it now
+        if self.scenario.support == "held":  # MuJoCo's contact arrested the foot within the step: hold it now
             imp.qvel_post_mujoco, imp.t_settled = d.qvel.copy(), d.time
             sup.hold(d, new)
         else:
-            self._landing = LandingTransient(imp, self.opts.settle_max)
+            self._landing = LandingTransient(imp, self.scenario.guard.settle_max)
         self._loop.state[0].control_now = 1  # recompute the control now (event-triggered)
         self.guard.new_step()
         self._new_segment(i + 1)
