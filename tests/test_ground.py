@@ -186,3 +186,30 @@ def test_gait_check_of_the_family_checks_every_member(capsys):
     assert rc == 0 and err.strip() == ""
     fine = [float(ln.split()[1]) for ln in out.splitlines() if ln.startswith("contact.cop_margin_min_fine")]
     assert len(fine) == 7 and sorted(fine)[:2] == pytest.approx([0.0092, 0.0094], abs=1e-4)
+
+
+def test_the_small_foot_stands_and_steps_within_the_foot_bounds(tmp_path):
+    """Issue 16's aim: the paper's scenario on a 0.22 x 0.12 m foot (scenarios/ground_small_foot.yaml, the
+    family re-made for it). Its double support (lift-off near 1.0 s) and first two steps keep every foot
+    bound of the issue: the measured CoP inside the sole (settled), rotation <= 10 mrad, slip <= 2 mm,
+    friction <= mu."""
+    scn = load_scenario(SCENARIO_DIR / "ground_small_foot.yaml")
+    assert (scn.model.foot_length, scn.model.foot_width) == (0.22, 0.12)
+    run_scenario(scn, out_dir=tmp_path, video=False, figures=False, progress=False, duration=1.9)
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["stop_reason"] == "completed" and s["steps"] >= 2
+    assert 0.9 <= s["double_support_time"] <= 1.0 and not s["lift_off_forced"]
+    assert s["cop_margin_min_settled"] >= 0.0  # (the trailing foot's, docs/ground.md: 0.05 mm outside at 22 ms)
+    assert s["stance_rotation_max"] <= 10e-3 and s["stance_slip_max"] <= 2e-3
+    assert s["friction_ratio_max"] <= scn.model.friction
+
+
+def test_gait_check_of_the_small_foot_family_holds(capsys):
+    """`gait check ground_small`: each of its 7 members holds every residual and margin of the settings it
+    was made with (controllers/gaits/optimize_ground_small.yaml, found beside the family)."""
+    from contourwalk.app.cli import main
+
+    rc = main(["gait", "check", "ground_small"])
+    out, err = capsys.readouterr()
+    assert out.count("made for ") == 7
+    assert rc == 0 and err.strip() == "", out[-2000:]
