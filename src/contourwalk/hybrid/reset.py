@@ -15,7 +15,8 @@ import numpy as np
 
 from contourwalk.model.biped import Biped, other
 from contourwalk.model.coords import paper_q, q11_dofs
-from contourwalk.model.impact import double_support_impact, rigid_impact
+from contourwalk.model.impact import double_support_impact, mass_matrix, rigid_impact
+from contourwalk.model.kinematics import Kinematics
 
 
 @dataclass
@@ -70,6 +71,9 @@ class ImpactReset:
         move down at touchdown (its optimizer's bound, gaitopt's lift_tol)."""
         self.plant, self.lift_tol = plant, lift_tol
         self._scratch = mujoco.MjData(plant.model)
+        # (one forward pass, one set of points and frames and one M for both maps: made once, reused)
+        self._kin = Kinematics(plant)
+        self._M = np.zeros((plant.model.nv, plant.model.nv))
 
     def __call__(self, t: float, qpos: np.ndarray, qvel_pre: np.ndarray, stance: str,
                  surface_time: float | None = None) -> Impact:
@@ -77,10 +81,16 @@ class ImpactReset:
         an :class:`Impact` whose ``landing`` leg is the new stance leg."""
         d = self._scratch
         d.qpos[:], d.qvel[:] = qpos, qvel_pre
-        mujoco.mj_forward(self.plant.model, d)
+        m = self.plant.model
+        # the stages the maps read (points, frames, Jacobians, M): no collision, no constraint solve
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        mujoco.mj_makeM(m, d)
+        mujoco.mj_comVel(m, d)
+        kin, M = self._kin.update(d), mass_matrix(self.plant, d, self._M)
         new = other(stance)
-        res = rigid_impact(self.plant, d, landing=new)
-        ds = double_support_impact(self.plant, d, new, single=res)
+        res = rigid_impact(self.plant, d, landing=new, kin=kin, M=M)
+        ds = double_support_impact(self.plant, d, new, kin=kin, single=res, M=M)
         # the old stance foot's corners may move down at lift_tol per m/s of the hip's speed (the gait's bound)
         tol = max(1e-6, self.lift_tol * abs(float(qvel_pre[0])))
         gait_ok = [v for v in res.violations if not (v.startswith("old stance") and res.old_stance_vz_min >= -tol)]

@@ -60,19 +60,28 @@ def impulse_map(M: np.ndarray, J: np.ndarray, qvel: np.ndarray) -> tuple[np.ndar
     return qvel + MinvJT @ lam, lam
 
 
+def mass_matrix(biped: Biped, data: mujoco.MjData, out: np.ndarray | None = None) -> np.ndarray:
+    """M (nv, nv) at the state in ``data`` (its position stage current), into ``out`` if given."""
+    nv = biped.model.nv
+    M = np.zeros((nv, nv)) if out is None else out
+    mujoco.mj_fullM(biped.model, data, M)
+    return M
+
+
 def rigid_impact(biped: Biped, data: mujoco.MjData, landing: str, mu: float | None = None,
-                 kin: Kinematics | None = None) -> ImpactResult:
+                 kin: Kinematics | None = None, M: np.ndarray | None = None) -> ImpactResult:
     """The rigid impact map at the state in ``data`` (kinematics must be current).
 
-    ``landing`` is the foot that touches down; mu defaults to the model's friction.
+    ``landing`` is the foot that touches down; mu defaults to the model's friction.  ``kin`` (a
+    :class:`Kinematics` updated on ``data``) and ``M`` (:func:`mass_matrix` of ``data``) may be
+    given, else they are computed (``kin`` with an mj_forward first).
     """
     m = biped.model
     mu = biped.params.friction if mu is None else mu
     if kin is None:
         mujoco.mj_forward(m, data)
         kin = Kinematics(biped).update(data)
-    M = np.zeros((m.nv, m.nv))
-    mujoco.mj_fullM(m, data, M)
+    M = mass_matrix(biped, data) if M is None else M
     J, _ = kin.foot_jacobian(landing)
     qv = data.qvel.copy()
     qpost, lam = impulse_map(M, J, qv)
@@ -93,7 +102,10 @@ def rigid_impact(biped: Biped, data: mujoco.MjData, landing: str, mu: float | No
     mujoco.mj_jacBody(m, data, Jold, Jr, biped.foot[old])
     vb, wb = Jold @ qpost, Jr @ qpost
     Rold = data.xmat[biped.foot[old]].reshape(3, 3)
-    vz = [float((vb + np.cross(wb, Rold @ c))[2]) for c in sole_corners(biped, old)]
+    vz = []
+    for c in sole_corners(biped, old):  # the corner's z velocity: (v + ω × R c)_z
+        r = Rold @ c
+        vz.append(float(vb[2] + (wb[0] * r[1] - wb[1] * r[0])))
     res.old_stance_vz_min = min(vz)
     if F[2] <= 0:
         res.violations.append("normal impulse not positive")
@@ -120,17 +132,17 @@ class DoubleSupportImpact:
 
 
 def double_support_impact(biped: Biped, data: mujoco.MjData, landing: str, kin: Kinematics | None = None,
-                          single: ImpactResult | None = None) -> DoubleSupportImpact:
+                          single: ImpactResult | None = None, M: np.ndarray | None = None) -> DoubleSupportImpact:
     """The double-support impact map at the state in ``data``: Λ = −(J M⁻¹ Jᵀ)⁺ J q̇⁻ with J both feet's
     6 × nv Jacobians at their soles, q̇⁺ = q̇⁻ + M⁻¹ Jᵀ Λ; if the trailing foot's normal impulse is not
-    positive, the single-support map (``single``, else computed) instead."""
+    positive, the single-support map (``single``, else computed) instead.  ``kin`` and ``M`` as for
+    :func:`rigid_impact`."""
     m = biped.model
     if kin is None:
         mujoco.mj_forward(m, data)
         kin = Kinematics(biped).update(data)
     old = other(landing)
-    M = np.zeros((m.nv, m.nv))
-    mujoco.mj_fullM(m, data, M)
+    M = mass_matrix(biped, data) if M is None else M
     J = np.vstack([kin.foot_jacobian(landing)[0], kin.foot_jacobian(old)[0]])
     qv = data.qvel.copy()
     MinvJT = np.linalg.solve(M, J.T)
