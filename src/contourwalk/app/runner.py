@@ -339,6 +339,8 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         ctrl, cbiped = controller, plant
     if scn.file.controller.stepping_law():  # stepping to recover (contourwalk.control.stepping)
         start_stepping(scn, ctrl)
+    if scn.file.controller.observer() is not None and not hasattr(ctrl, "work"):  # (contourwalk.control.disturbance)
+        raise ConfigError(scn.source, "controller.disturbance_observer", "the observer needs the contouring controller")
     lift_off = None
     if scn.file.initial.standing is not None:  # both feet on the ground, double support first
         qpos0, lift_off = standing_start(scn, plant, ctrl, gait)

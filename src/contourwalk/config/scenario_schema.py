@@ -75,6 +75,16 @@ class SteppingSection(Section):
     freeze: float = Field(0.75, gt=0.0, le=1.0, description="the phase fraction from which the offset is held")
 
 
+class DisturbanceObserverSection(Section):
+    """The disturbance observer (contourwalk.control.disturbance): the external generalized force estimated
+    from the measured state, torques and the feet's contact wrenches, put into the stance solve (eq. 12) and
+    the contact QP."""
+
+    time_constant: float = Field(0.002, gt=0.0, le=1.0, description="s: the estimate's first-order low-pass filter")
+    deadband: float = Field(5.0, ge=0.0, le=1000.0, description="N: the net external force estimated below this "
+                                                              "is ignored (beyond it, the excess is used)")
+
+
 class ControllerSection(Section):
     """The controller: the paper's contouring controller, the baseline, or your own class."""
 
@@ -93,6 +103,9 @@ class ControllerSection(Section):
                           "default: on with support: contact, off with support: held (the paper's law)")
     stepping: bool | SteppingSection = Field(False, description="stepping to recover: true, false or its settings "
                                                                 "(the contouring controller; docs/ground.md)")
+    disturbance_observer: bool | DisturbanceObserverSection = Field(
+        False, description="the external force (a push) estimated and put into the controller's model: true, false "
+                           "or its settings (the contouring controller; docs/ground.md)")
 
     @field_validator("type", mode="after")
     @classmethod
@@ -118,6 +131,11 @@ class ControllerSection(Section):
     def stepping_law(self) -> SteppingSection | None:
         """``stepping``'s settings (true: the defaults), None when off."""
         return SteppingSection() if self.stepping is True else (self.stepping or None)
+
+    def observer(self) -> DisturbanceObserverSection | None:
+        """``disturbance_observer``'s settings (true: the defaults), None when off."""
+        d = self.disturbance_observer
+        return DisturbanceObserverSection() if d is True else (d or None)
 
     @model_validator(mode="after")
     def _hurwitz(self):

@@ -70,8 +70,9 @@ def stance_forces(data, robot, work, tau, wrench, u):
 @njit(cache=True)
 def stance_solve(data, robot, work):
     """eq. (12) with the stance foot fixed: [J_st; J_y] q̈ = [-J̇_st q̇; v - drift] (J_y and drift
-    from the outputs, v in work.v), then M q̈ + bias = [0; u] + J_stᵀ λ (:func:`stance_forces`):
-    work.qacc, work.u, work.wrench.  False where [J_st; J_y] is singular."""
+    from the outputs, v in work.v), then M q̈ + bias = [0; u] + J_stᵀ λ + τ_ext (:func:`stance_forces`;
+    τ_ext = work.disturbance, a disturbance observer's estimate of the external generalized force, zero
+    without one): work.qacc, work.u, work.wrench.  False where [J_st; J_y] is singular."""
     stance_rows(work)
     for i in range(work.v.shape[0]):
         work.b[6 + i] = work.v[i] - work.drift[i]
@@ -79,8 +80,8 @@ def stance_solve(data, robot, work):
         return False
     tau = work.tau
     mj_mulM(data.m, data.d, tau.ctypes.data, work.qacc.ctypes.data)
-    for j in range(robot.nv):
-        tau[j] += data.qfrc_bias[j]
+    for j in range(robot.nv):  # (minus the estimated external force: M q̈ + bias = [0; u] + J_stᵀ λ + τ_ext)
+        tau[j] += data.qfrc_bias[j] - work.disturbance[j]
     stance_forces(data, robot, work, tau, work.wrench, work.u)
     return True
 

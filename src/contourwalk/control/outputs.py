@@ -94,13 +94,16 @@ class Work(NamedTuple):
     pattern: np.ndarray  # (3, 8) [sigma, phi] and their first and second derivatives at theta
     LU: np.ndarray  # (6 + ny, nv) scratch
     piv: np.ndarray
+    # (nv,) the external generalized force the stance solve assumes (N, N·m; eq. 12 with it), zero unless a
+    # disturbance observer (contourwalk.control.disturbance) writes its estimate here
+    disturbance: np.ndarray
 
 
 def work(nv: int, nu: int | None = None, ny: int = N_OUTPUTS) -> Work:
     z = np.zeros
     nu = nv - 6 if nu is None else nu
     return Work(step_record(), points_and_frames(nv), z(ny), z(ny), z(ny), z(ny), z((6 + ny, nv)), z(6 + ny), z(nv),
-                z(nv), z(nu), z(6), z((3, 1 + len(PATTERN_ROWS))), z((6 + ny, nv)), np.zeros(6 + ny, dtype=np.int64))
+                z(nv), z(nu), z(6), z((3, 1 + len(PATTERN_ROWS))), z((6 + ny, nv)), np.zeros(6 + ny, dtype=np.int64), z(nv))
 
 
 # ---------------------------------------------------------------------- rows shared by every contour

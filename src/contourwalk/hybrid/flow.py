@@ -25,7 +25,7 @@ import mujoco
 import numpy as np
 from numba import njit
 
-from contourwalk.control import kernel, wrench_qp
+from contourwalk.control import disturbance, kernel, wrench_qp
 from contourwalk.control.dynamics import stance_solve
 from contourwalk.hybrid.events import Event, FaultCode
 from contourwalk.hybrid.faults import fault
@@ -113,6 +113,7 @@ class Loop(NamedTuple):
     noise: np.ndarray  # (k, nq - 7 + nv - 6) standard normal draws, used in order
     log: LogArrays
     time: np.ndarray  # scratch (1,)
+    observer: object  # contourwalk.control.disturbance.Observer (a disabled one without controller.disturbance_observer)
 
 
 class ControllerParts(NamedTuple):
@@ -269,8 +270,13 @@ def step_end(plant, robot, work, faults, guard, loop):
                 for k in range(3):
                     plant.xfrc_applied[trunk, k] += loop.pushes[p, 2 + k]
     mj_getState(plant.m, plant.d, log.state[i].ctypes.data, LOG_STATE)  # [t, qpos, qvel, ctrl] at the step's start
+    observing = loop.observer.enabled[0] != 0.0
+    if observing:
+        disturbance.before_step(plant, loop.observer)
     mj_step2(plant.m, plant.d)
     # MjData still holds the step's starting kinematics and velocities, and this step's forces
+    if observing:  # the external force's estimate for the next control update (eq. 12 with it)
+        disturbance.update(plant, robot, loop.observer)
     mj_rnePostConstraint(plant.m, plant.d)  # cfrc_ext: contacts + weld on the stance foot
     for dst, src in ((log.y, work.y), (log.ydot, work.ydot), (log.v, work.v), (log.wrench_needed, work.wrench)):
         copy(dst[i], src)

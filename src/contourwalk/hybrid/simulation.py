@@ -17,7 +17,7 @@ import numpy as np
 
 from contourwalk.config.errors import SimulationFault
 from contourwalk.config.scenario_schema import ScenarioFile
-from contourwalk.control import wrench_qp
+from contourwalk.control import disturbance, wrench_qp
 from contourwalk.control.kernel import Command
 from contourwalk.control.outputs import work, zero_pattern
 from contourwalk.hybrid import flow
@@ -143,7 +143,18 @@ class Simulation:
         state = flow.record(flow.STATE, control_now=1, condition=np.nan)
         log_arrays = flow.LogArrays(log.state, log.y, log.ydot, log.v, log.qacc, log.wrench_needed, log.ydd, log.wrench,
                                     log.theta, log.swing_force, log.raw)
-        return flow.Loop(settings, state, push, np.zeros((self.n_steps, 3)), noise, log_arrays, np.zeros(1))
+        return flow.Loop(settings, state, push, np.zeros((self.n_steps, 3)), noise, log_arrays, np.zeros(1),
+                         self._observer())
+
+    def _observer(self) -> disturbance.Observer:
+        """The scenario's disturbance observer (controller.disturbance_observer: time_constant s, deadband N),
+        writing into the controller's Work.disturbance (the contouring controller's); else a disabled one."""
+        settings = self.scenario.controller.observer()
+        if settings is None:
+            return disturbance.disabled(self.m, self.d)
+        if not hasattr(self.ctrl, "work"):
+            raise ValueError("controller.disturbance_observer needs the contouring controller (its work record)")
+        return disturbance.make(self.m, self.d, self.ctrl.work.disturbance, settings.time_constant, settings.deadband)
 
     # ------------------------------------------------------------------ the hybrid loop, eq. (4)
     def run(self, progress=None, probe=None) -> Simulation:

@@ -50,6 +50,7 @@ _SIGNATURES = {
     "mj_jacDot": (types.void, (P, P, P, P, P, I)),  # m, d, jacp, jacr, point (3), body
     "mj_mulM": (types.void, (P, P, P, P)),  # m, d, res (nv), vec (nv)
     "mj_contactForce": (types.void, (P, P, I, P)),  # m, d, contact id, result (6): contact frame
+    "mj_applyFT": (types.void, (P, P, P, P, P, I, P)),  # m, d, force (3), torque (3), point (3), body, qfrc (nv)
     "mj_getState": (types.void, (P, P, P, I)),  # m, d, state, signature
     "mju_copy": (types.void, (P, P, I)),  # res, vec, n (doubles)
 }
@@ -75,6 +76,7 @@ mj_step1, mj_step2 = _f["mj_step1"], _f["mj_step2"]
 mj_fwdPosition, mj_fwdVelocity = _f["mj_fwdPosition"], _f["mj_fwdVelocity"]
 mj_rnePostConstraint, mj_jacSite, mj_jacDot = _f["mj_rnePostConstraint"], _f["mj_jacSite"], _f["mj_jacDot"]
 mj_mulM, mj_contactForce, mj_getState, mju_copy = _f["mj_mulM"], _f["mj_contactForce"], _f["mj_getState"], _f["mju_copy"]
+mj_applyFT = _f["mj_applyFT"]
 
 
 # ---------------------------------------------------------------------- d->ncon and d->contact

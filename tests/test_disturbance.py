@@ -1,0 +1,101 @@
+"""The disturbance observer (issue 16, contourwalk.control.disturbance): the external generalized force
+estimated from the measured state, the torques and the feet's contact wrenches, put into the stance solve
+(eq. 12) and the contact QP; switched by controller.disturbance_observer."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from contourwalk.app.runner import build_simulation
+from contourwalk.app.scenario import SCENARIO_DIR, load_scenario
+from contourwalk.config.errors import ConfigError
+
+PUSH = {"force": [120.0, 0.0, 0.0], "start": 0.3, "duration": 0.1}  # N, s: 12 N·s forward, mid-step
+
+
+def _sim(observer, push=None, duration=0.6, **over):
+    if push:
+        over["disturbances"] = {"push": push}
+    scn = load_scenario(SCENARIO_DIR / "ground_push.yaml", duration=duration,
+                        controller__disturbance_observer=observer, **over)
+    return build_simulation(scn)
+
+
+def test_the_estimate_is_the_applied_push():
+    """A 120 N push on the trunk: the estimate's base force rows converge to it within a few filter time
+    constants (to 1 mN: the residual is exact for MuJoCo's step), its hinge rows to J_trunkᵀ F, the
+    feet's measured wrenches give MuJoCo's own constraint force, and before the push the controller is
+    given exactly zero (the deadband)."""
+    sim = _sim({"time_constant": 0.002, "deadband": 5.0}, PUSH)
+    obs = sim._loop.observer
+    m = sim.m
+    trunk = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk")
+    seen = {"before": 0, "during": 0}
+
+    def probe(s, i):
+        t = s.times[i]
+        np.testing.assert_allclose(obs.contact, s.d.qfrc_constraint, atol=1e-6 * max(1.0, np.abs(obs.contact).max()))
+        if t < PUSH["start"]:
+            assert not np.any(obs.used) and np.abs(obs.estimate[:3]).max() < 1e-6
+            seen["before"] += 1
+        elif PUSH["start"] + 0.04 <= t < PUSH["start"] + PUSH["duration"]:  # (20 time constants on)
+            np.testing.assert_allclose(obs.estimate[:3], PUSH["force"], atol=1e-3)
+            # J_trunkᵀ F at the step's state (the probe's data is one step on: O(dt) apart)
+            d = mujoco.MjData(m)
+            d.qpos[:], d.qvel[:] = s.log.qpos[i], s.log.qvel[i]
+            mujoco.mj_forward(m, d)
+            expected = np.zeros(m.nv)
+            mujoco.mj_applyFT(m, d, np.array(PUSH["force"]), np.zeros(3), d.xipos[trunk], trunk, expected)
+            # (the filter's lag on a J that moves: ~ q̇ T, a fraction of a per cent)
+            np.testing.assert_allclose(obs.estimate, expected, atol=1e-2 * np.abs(expected).max())
+            np.testing.assert_allclose(obs.used, obs.estimate * (1 - 5.0 / np.linalg.norm(obs.estimate[:3])), atol=1e-9)
+            np.testing.assert_array_equal(sim.ctrl.work.disturbance, obs.used)  # what eq. 12 subtracts
+            seen["during"] += 1
+
+    sim.run(probe=probe)
+    assert sim.stop_reason == "completed" and seen["before"] > 200 and seen["during"] > 50
+
+
+def test_without_a_push_the_observer_changes_nothing():
+    """No push: the estimate stays below the deadband (it is the residual's rounding), the controller is
+    given zero, and the ground run equals the run without the observer."""
+    a, b = _sim(False, duration=1.5).run(), _sim(True, duration=1.5).run()
+    assert a.stop_reason == b.stop_reason == "completed" and len(a.impacts) == len(b.impacts) >= 4
+    assert np.abs(b._loop.observer.estimate[:3]).max() < 1e-3 and not np.any(b.ctrl.work.disturbance)
+    n = a.log.n
+    np.testing.assert_allclose(b.log.qpos[:n], a.log.qpos[:n], rtol=0, atol=1e-6)
+    assert not np.any(a._loop.observer.enabled)  # (off: the loop's observer is a disabled one)
+
+
+def test_the_standing_start_run_is_unchanged_by_the_observer():
+    """The ground scenario (a standing start in double support, then walking): the same run with the
+    observer on, to 1e-6."""
+    scn = [load_scenario(SCENARIO_DIR / "ground.yaml", duration=1.2, controller__disturbance_observer=o)
+           for o in (False, True)]
+    a, b = (build_simulation(s).run() for s in scn)
+    assert a.stop_reason == b.stop_reason == "completed"
+    n = a.log.n
+    np.testing.assert_allclose(b.log.qpos[:n], a.log.qpos[:n], rtol=0, atol=1e-6)
+
+
+def test_the_observer_recovers_a_push_that_falls_without_it():
+    """10 N·s forward at 3.06 s (mid-step): without the observer the robot falls at the next touchdown;
+    with it (the push in eq. 12 and the contact QP's wrench model) it walks on."""
+    push = {"magnitude": 100.0, "direction_deg": 0.0, "start": 3.06, "duration": 0.1}
+    plain = _sim(False, push, duration=4.0).run()
+    assert plain.stop_reason != "completed" and plain.d.time < 3.5
+    sim = _sim(True, push, duration=4.0).run()
+    assert sim.stop_reason == "completed"
+
+
+def test_the_key_is_checked():
+    with pytest.raises(ConfigError, match="controller.disturbance_observer.time_constant"):
+        load_scenario(SCENARIO_DIR / "ground_push.yaml", controller__disturbance_observer={"time_constant": -1})
+    scn = load_scenario(SCENARIO_DIR / "ground_push.yaml", controller__disturbance_observer=True)
+    assert scn.file.controller.observer().model_dump() == {"time_constant": 0.002, "deadband": 5.0}
+    assert load_scenario(SCENARIO_DIR / "ground_push.yaml").file.controller.observer() is None
+    sim = build_simulation(load_scenario(SCENARIO_DIR / "ground_push.yaml", duration=0.1,
+                                         controller__disturbance_observer={"deadband": 2.0}))
+    assert sim._loop.observer.settings.tolist() == [0.002, 2.0, 0.001]  # T (s), deadband (N), dt (s)
