@@ -154,7 +154,7 @@ def test_an_interrupted_sweep_keeps_its_rows(tmp_path, monkeypatch):
 
 
 def test_success_plot_axes_have_units():
-    from contourwalk.app.sweep import axis_label
+    from contourwalk.analysis.sweep_plot import axis_label
 
     assert axis_label("disturbances.push.magnitude") == "disturbances.push.magnitude (N)"
     assert axis_label("disturbances.push.0.start") == "disturbances.push.0.start (s)"

@@ -15,17 +15,16 @@ from __future__ import annotations
 
 import copy
 import itertools
-import json
-import math
 import os
 import signal
 import time
 from concurrent.futures import Executor, as_completed
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from contourwalk.analysis.sweep_plot import write_success_plot
 from contourwalk.app.progress import SweepProgress
 from contourwalk.app.scenario import set_path
 from contourwalk.app.sweep_results import ROW_FIELDS, ResultsFile, columns, read_results, resume_rows, write_results
@@ -40,32 +39,40 @@ __all__ = ["ROW_FIELDS", "Sweep", "SweepResult", "load_sweep", "read_results", "
 DEFAULT_SUCCESS = SuccessSection().model_dump()
 
 
-@dataclass
+@dataclass(frozen=True)
 class Sweep:
-    """A validated sweep file."""
+    """A sweep: its validated file and what it expands to.
 
-    name: str
-    source: str | None
-    base_path: Path
-    base: dict  # the base scenario's mapping
-    parameters: dict  # path -> spec mapping
+    ``file`` is the :class:`~contourwalk.config.schema.SweepFile` itself (``sweep.file.duration``,
+    ``sweep.file.success.window``, ...).  Beside it the base scenario's mapping (the file's ``set:`` applied)
+    and the points, one mapping of key path -> value per run.
+    """
+
+    file: SweepFile
+    source: str | None  # the sweep file (None: a mapping)
+    name: str  # runs/sweeps/<name>/: the file's ``name``, else the file's stem
+    base_path: Path  # the base scenario's file
+    base: dict  # the base scenario's mapping, with the file's ``set:``
     points: list[dict]  # path -> value, one per run
-    duration: float | None = None
-    success: dict = field(default_factory=lambda: dict(DEFAULT_SUCCESS))
-    plot: tuple[str, ...] = ()
-    sample: str = "grid"
-    seed: int = 0
+
+    @property
+    def parameters(self) -> dict[str, dict]:
+        """Each swept key path and how it varies, as written (results.csv's columns, summary.json)."""
+        return {p: spec.model_dump(exclude_none=True) for p, spec in self.file.parameters.items()}
+
+    @property
+    def plot(self) -> tuple[str, ...]:
+        """success.png's axes: the file's ``plot``, else the first two parameters."""
+        axes = tuple(a for a in (self.file.plot.x, self.file.plot.y) if a is not None)
+        return axes or tuple(self.file.parameters)[:2]
 
     def tasks(self) -> list[dict]:
+        success = self.file.success.model_dump()
         return [{"index": i, "scenario": apply_point(self.base, p), "source": str(self.base_path), "params": p,
-                 "duration": self.duration, "success": self.success} for i, p in enumerate(self.points)]
+                 "duration": self.file.duration, "success": success} for i, p in enumerate(self.points)]
 
 
 # ---------------------------------------------------------------------- sweep files
-def _is_number(x) -> bool:
-    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
-
-
 def apply_point(base: dict, point: dict) -> dict:
     data = copy.deepcopy(base)
     for path, value in point.items():
@@ -120,7 +127,6 @@ def sweep_from_dict(data: dict, source: str | None = None) -> Sweep:
         samplers = {path: _random_sampler(spec) for path, spec in f.parameters.items()}
         rng = np.random.default_rng(f.seed)
         points = [{path: fn(rng) for path, fn in samplers.items()} for _ in range(f.samples)]
-    plot = tuple(a for a in (f.plot.x, f.plot.y) if a is not None)
     base = load_yaml(base_path)
     scenario_from_dict(copy.deepcopy(base), str(base_path))  # the base must be valid on its own
     for path, value in f.set.items():
@@ -143,11 +149,7 @@ def sweep_from_dict(data: dict, source: str | None = None) -> Sweep:
                     "unknown key" in exc.message:
                 raise ConfigError(source, f"parameters.{path}", f"not a scenario key: {exc}") from None
     _validate_points(points, base, f.duration, source, str(base_path))
-    success = f.success.model_dump()
-    return Sweep(name=name, source=source, base_path=base_path, base=base,
-                 parameters={p: spec.model_dump(exclude_none=True) for p, spec in f.parameters.items()},
-                 points=points, duration=f.duration, success=success, plot=plot or tuple(paths[:2]),
-                 sample=f.sample, seed=f.seed)
+    return Sweep(file=f, source=source, name=name, base_path=base_path, base=base, points=points)
 
 
 def _validate_points(points: list[dict], base: dict, duration: float | None, source: str | None,
@@ -371,7 +373,7 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, workers: int | No
     summary["resumed"] = len(kept)  # rows kept from an earlier results.csv (--resume)
     if rows:
         try:
-            write_success_plot(out / "success.png", sweep, rows)
+            write_success_plot(out / "success.png", rows, sweep.name, sweep.plot, sweep.file.success)
             files.append(out / "success.png")
         except KeyboardInterrupt:
             summary["interrupted"] = True
@@ -398,9 +400,10 @@ def _summary(sweep: Sweep, rows: list[dict], ran: list[dict], wall: float, worke
     ok = sum(bool(r["success"]) for r in rows)
     sim_s = sum(r.get("sim_time") or 0.0 for r in ran)
     cpu_s = sum(r.get("cpu_time") or 0.0 for r in ran)
-    return {"sweep": sweep.name, "source": sweep.source, "base": str(sweep.base_path), "sample": sweep.sample,
-            "seed": sweep.seed, "parameters": sweep.parameters, "duration": sweep.duration,
-            "success_criteria": sweep.success, "runs": total, "runs_done": len(rows), "successes": ok,
+    f = sweep.file
+    return {"sweep": sweep.name, "source": sweep.source, "base": str(sweep.base_path), "sample": f.sample,
+            "seed": f.seed, "parameters": sweep.parameters, "duration": f.duration,
+            "success_criteria": f.success.model_dump(), "runs": total, "runs_done": len(rows), "successes": ok,
             "failures": len(rows) - ok, "success_rate": ok / len(rows) if rows else None,
             "stop_reasons": reasons, "interrupted": interrupted, "wall_time": wall,
             "runs_per_minute": len(ran) / wall * 60 if wall > 0 else None,
@@ -408,69 +411,3 @@ def _summary(sweep: Sweep, rows: list[dict], ran: list[dict], wall: float, worke
             "sim_seconds": sim_s, "cpu_seconds": cpu_s,
             "sim_seconds_per_cpu_second": sim_s / cpu_s if cpu_s > 0 else None,
             "workers": workers, "scheduler": scheduler or "local processes"}
-
-
-# ---------------------------------------------------------------------- the success plot
-OUTCOME_STYLE = {"success": ("tab:green", "o"), "completed": ("gold", "s"), "fell": ("tab:red", "x"),
-                 "diverged": ("tab:purple", "^"), "singular_decoupling": ("tab:brown", "v"),
-                 "mujoco_warning": ("tab:pink", "D"), "config_error": ("0.5", "."), "interrupted": ("0.7", "+")}
-
-
-def _outcome(r: dict) -> str:
-    if r["success"]:
-        return "success"
-    return r["stop_reason"]  # "completed" here: it ran to the end but missed the error bounds
-
-
-def _axis(values: list):
-    """Numeric values as they are; anything else as categories (positions + labels)."""
-    if all(_is_number(v) for v in values):
-        return np.array(values, float), None
-    cats = sorted({json.dumps(v) if not isinstance(v, str) else v for v in values})
-    idx = {c: i for i, c in enumerate(cats)}
-    return np.array([idx[json.dumps(v) if not isinstance(v, str) else v] for v in values], float), cats
-
-
-def axis_label(path: str) -> str:
-    """A parameter's axis label: its key path and its unit (from the schema), e.g. ``disturbances.push.start (s)``."""
-    from contourwalk.config.schema import key_unit
-
-    unit = key_unit(path)
-    return f"{path} ({unit})" if unit else path
-
-
-def write_success_plot(path: Path, sweep: Sweep, rows: list[dict]) -> None:
-    import matplotlib.pyplot as plt
-
-    from contourwalk.analysis.figures import save_figure
-
-    fig, ax = plt.subplots(figsize=(8.5, 5))
-    xs = sweep.plot[0]
-    xv, xcats = _axis([r.get(xs) for r in rows])
-    if len(sweep.plot) > 1:
-        ys = sweep.plot[1]
-        yv, ycats = _axis([r.get(ys) for r in rows])
-        ylabel = axis_label(ys)
-    else:  # one parameter: the final contour error against it
-        yv = np.array([r.get("contour_error_max_window") or np.nan for r in rows], float) * 1e3
-        ycats, ylabel = None, f"max |y_h| over the last {sweep.success['window']:g} s (mm)"
-    outcomes = [_outcome(r) for r in rows]
-    for oc in sorted(set(outcomes), key=lambda o: (o != "success", o)):
-        sel = np.array([o == oc for o in outcomes])
-        color, marker = OUTCOME_STYLE.get(oc, ("tab:orange", "*"))
-        label = {"success": "success", "completed": "completed, errors above bounds"}.get(oc, oc)
-        ax.scatter(xv[sel], yv[sel], c=color, marker=marker, s=42, label=f"{label} ({int(sel.sum())})")
-    if xcats:
-        ax.set_xticks(range(len(xcats)), xcats)
-    if ycats:
-        ax.set_yticks(range(len(ycats)), ycats)
-    ax.set_xlabel(axis_label(xs))
-    ax.set_ylabel(ylabel)
-    ok = sum(o == "success" for o in outcomes)
-    ax.set_title(f"sweep {sweep.name}: {ok}/{len(rows)} runs succeed "
-                 f"(|y_h| <= {sweep.success['contour_error'] * 1e3:g} mm, "
-                 f"|x_h - s_d| <= {sweep.success['position_error'] * 1e3:g} mm)", fontsize=9)
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), title="outcome", title_fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    save_figure(fig, path, dpi=110)
