@@ -94,7 +94,8 @@ def test_printed_figures_hold(tmp_path, capsys):
     rc, out, _ = run_cli(capsys, "run", "--config", path, "--out", tmp_path / "o", "--no-video", "--no-figures",
                          "--quiet", "--duration", "0.3")
     assert rc == 0, out
-    assert "last 0.3 s:" in out and "decay rate n/a (designed 20)" in out and "29" not in out
+    figures = next(line for line in out.splitlines() if "decay rate" in line)  # (not the paths: pytest-29x)
+    assert "last 0.3 s:" in figures and "decay rate n/a (designed 20)" in figures and "29" not in figures
 
 
 def test_view_without_a_display(tmp_path, capsys, monkeypatch):
