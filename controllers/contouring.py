@@ -169,15 +169,14 @@ class ContouringController(Controller):
         return -c.kp * (y - c.y_ref) - c.kd * yd + c.v_residual
 
     def compiled(self) -> kernel.Compiled | None:
-        """The compiled parts (the contact QP's with them), unless something in Python computes: a
-        subclass's own ``command``, ``compute`` or ``phase_fraction``, double support
-        (contourwalk.control.double_support) or stepping (contourwalk.control.stepping)."""
-        if self._own_command or self._own_compute or self._own_phase or self.double_support is not None \
-                or self.stepping is not None:
+        """The compiled parts (the contact QP's and, while both feet stand, double support's with them,
+        contourwalk.control.double_support), unless something in Python computes: a subclass's own
+        ``command``, ``compute`` or ``phase_fraction``, or stepping (contourwalk.control.stepping)."""
+        if self._own_command or self._own_compute or self._own_phase or self.stepping is not None:
             return None
-        wc = self.wrench_constraint
+        wc, ds = self.wrench_constraint, self.double_support
         return kernel.Compiled(self.robot, self.pattern, self.terms, self.work, self.s_d,
-                               wc.compiled if wc is not None else None)
+                               wc.compiled if wc is not None else None, ds.compiled if ds is not None else None)
 
     def _data(self, data):
         if self._bound[0] is not data:

@@ -189,8 +189,8 @@ def test_held_and_ground_runs_go_through_the_one_step(monkeypatch, support):
         rows["calls"] += 1
         return out
 
-    # (the ground scenario starts standing: double support in Python, lift-off at ≈ 1.25 s, then the
-    # compiled contact QP)
+    # (the ground scenario starts standing: double support compiled, lift-off at ≈ 0.77 s, then the
+    # compiled contact QP; neither calls the controller from Python)
     scn = cw.load("ground", duration=1.6) if support == "contact" else cw.load("paper", duration=0.4)
     sim = build_simulation(scn)
     assert sim.scenario.support == support
@@ -201,9 +201,15 @@ def test_held_and_ground_runs_go_through_the_one_step(monkeypatch, support):
     for name in ("step_begin", "step_end", "step_control"):
         monkeypatch.setattr(flow, name, forbidden)
     monkeypatch.setattr(flow, "advance", counting)
+    monkeypatch.setattr(type(sim.ctrl), "compute", forbidden)  # (a controller called from Python would raise)
+    if support == "contact":
+        monkeypatch.setattr(type(sim.ctrl.double_support), "compute", forbidden)
+        ds = sim.ctrl.double_support.qp
     sim.run()
     assert sim.stop_reason == "completed", sim.stop_message
-    assert rows["advanced"] == sim.log.n == sim.n_steps - 1 and rows["calls"] >= 1
-    if support == "contact":  # both domains ran: the controller in Python, then compiled with its contact QP
-        assert sim.lift_off_time is not None and sim.ctrl.compiled() is not None
+    assert rows["advanced"] == sim.log.n == sim.n_steps - 1 and 1 <= rows["calls"] <= 20  # (in chunks, not per step)
+    if support == "contact":  # both domains ran compiled: double support's split, then the contact QP
+        lift_row = round(sim.lift_off_time / sim.m.opt.timestep) - 1
+        assert ds.calls == lift_row + 1  # (a control update per step of double support, the lift-off step's too)
+        assert sim.ctrl.compiled() is not None
         assert sim.ctrl.wrench_constraint.compiled.stats[wrench_qp.CALLS] > 0

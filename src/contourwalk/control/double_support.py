@@ -20,29 +20,44 @@ wrench within its own bounds (CoP inside its sole by cop_margin, the friction py
 torsion F_z, F_z ≥ normal_min; the trailing foot's F_z ≤ an upper bound that falls to zero over the
 unloading window): first v = v_PD (eq. 13) and the split nearest even loads; where no split holds the
 bounds, the feasible v nearest v_PD (weighted) as contact_qp.WrenchConstraint does in single support.
+
+Compiled: :func:`control` (the outputs, the references, the PD law, contourwalk.control.two_foot_qp's
+split and the torques) runs inside the compiled loop (contourwalk.hybrid.flow) while both feet stand,
+from the :class:`DoubleSupportParts` record; :class:`DoubleSupport` is its view for Python callers.
+:meth:`DoubleSupportQP.solve` (numpy's SVD and pinv, daqp.solve) is the specification the tests hold
+the compiled split to.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import daqp
 import mujoco
 import numpy as np
+from numba import njit
 
-from contourwalk.control import kernel
-from contourwalk.control.outputs import Work, pattern
+from contourwalk.config.names import Output
+from contourwalk.control import two_foot_qp
+from contourwalk.control.outputs import Work, linearize, pattern
 from contourwalk.control.standing import StandingPlan
 from contourwalk.model import foot
 from contourwalk.model.biped import Biped
 from contourwalk.model.kinematics import Data, Frame, Point, robot
+from contourwalk.model.mjapi import mj_mulM
 
-ROWS = (0, 1, 3, 4, 8)  # the rows of the single-support outputs that double support tracks
+# the rows of the single-support outputs that double support tracks
+ROWS = (int(Output.X_H), int(Output.Y_H), int(Output.THETA_RH), int(Output.THETA_PH), int(Output.Z_H))
+Y_ROW, Z_ROW = int(Output.Y_H), int(Output.Z_H)  # the rows whose references are the standing plan's
 NAMES = ("x_h - s_d", "y_h - y_d", "theta_rh", "theta_ph", "z_h - z_d")
 WEIGHTS = (1.0, 1.0, 30.0, 30.0, 30.0)  # (as contact_qp.DEFAULT_WEIGHTS: the hip's rows give way first)
-STRONG = 11  # the contact wrench lies in the range of the 11 strongest constraint directions
+STRONG = two_foot_qp.STRONG
+TRAILING_SCALE = 1.5  # the trailing foot's normal force bound before unloading, in weights
+UNLOADED_BEFORE = 0.02  # s: the trailing foot's bound reaches zero this long before the planned lift-off
 
 
+@njit(cache=True)
 def _smoothstep(x: float) -> float:
     x = min(max(x, 0.0), 1.0)
     return x * x * x * (10.0 - 15.0 * x + 6.0 * x * x)
@@ -53,7 +68,9 @@ class DoubleSupportQP:
     """Bounds on both feet's ground wrenches, and the two-stage QP (DAQP) that enforces them.
 
     cop_margin (m), mu (−, the pyramid's), torsion (m) as contact_qp.WrenchConstraint; normal_min (N):
-    each foot's smallest normal force while it is loaded; weights: w_i of ROWS."""
+    each foot's smallest normal force while it is loaded; weights: w_i of ROWS.  ``compiled``: the same
+    QP for the compiled loop (contourwalk.control.two_foot_qp); its stats are this object's
+    diagnostics (active, slack, slack_max, calls, active_calls)."""
 
     biped: Biped
     cop_margin: float = 0.01
@@ -62,12 +79,6 @@ class DoubleSupportQP:
     normal_min: float = 38.0
     weights: tuple[float, ...] = WEIGHTS
     slack_weight: float = 1e7  # (wrenches in units of the weight)
-    # per-call diagnostics
-    active: bool = False  # the last call changed v from v_PD
-    slack: float = 0.0  # the largest bound violation of the last call (N)
-    slack_max: float = 0.0
-    calls: int = 0
-    active_calls: int = 0
     _G: dict = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
@@ -78,6 +89,14 @@ class DoubleSupportQP:
             self._G[side] = np.vstack([np.array(G, float), foot.cop_rows(self.biped.params, side, self.cop_margin)])
         self.W = np.asarray(self.weights, float)
         self.weight = self.biped.total_mass * self.biped.params.gravity
+        self.compiled = two_foot_qp.make(np.stack([self._G["L"], self._G["R"]]), self.W, self.slack_weight,
+                                         self.weight, self.biped.nv)
+
+    active = property(lambda self: bool(self.compiled.stats[0].active), doc="the last call changed v from v_PD")
+    slack = property(lambda self: float(self.compiled.stats[0].slack), doc="the last call's largest bound violation (N)")
+    slack_max = property(lambda self: float(self.compiled.stats[0].slack_max))
+    calls = property(lambda self: int(self.compiled.stats[0].calls))
+    active_calls = property(lambda self: int(self.compiled.stats[0].active_calls))
 
     def rows(self, data: mujoco.MjData, normal_min: tuple, trailing_max: float) -> tuple[np.ndarray, np.ndarray]:
         """(G, h) with G λ ≤ h for λ = [λ_L; λ_R] (world axes): each foot's bounds with its smallest
@@ -96,7 +115,7 @@ class DoubleSupportQP:
         """min ½xᵀHx + fᵀx s.t. A x ≤ b; where no x satisfies it, with a penalized slack s ≥ 0 on every
         row.  Returns (x, s)."""
         n, nc = H.shape[0], A.shape[0]
-        H = H + 1e-10 * np.eye(n)
+        H = H + two_foot_qp.REGULARIZATION * np.eye(n)
         x, _, flag, _ = daqp.solve(H, f.copy(), A.copy(), b.copy(), np.full(nc, -1e30), np.zeros(nc, dtype=np.int32))
         if flag >= 1:
             return x, np.zeros(nc)
@@ -112,9 +131,9 @@ class DoubleSupportQP:
 
     def solve(self, data: mujoco.MjData, Jc: np.ndarray, dc: np.ndarray, J: np.ndarray, drift: np.ndarray,
               v_pd: np.ndarray, M: np.ndarray, bias: np.ndarray, normal_min: tuple, trailing_max: float):
-        """(q̈, λ, v) for the feet's Jacobian Jc (12, nv) at their sole points with drift dc = J̇_c q̇, the
-        outputs' rows J (5, nv) and drift, the PD law's v_pd, the inertia M and bias forces."""
-        self.calls += 1
+        """The specification of the compiled split (numpy's SVD and pinv, daqp.solve): (q̈, λ, ÿ,
+        active, slack (N)) for the feet's Jacobian Jc (12, nv) at their sole points with drift dc =
+        J̇_c q̇, the outputs' rows J (5, nv) and drift, the PD law's v_pd, the inertia M and bias forces."""
         U, S, Vt = np.linalg.svd(Jc)
         N = Vt[12:].T  # the 5 degrees of freedom the two flat feet leave
         qacc_p = -Vt[:12].T @ ((U.T @ dc) / S)
@@ -129,24 +148,21 @@ class DoubleSupportQP:
         k, ne = N.shape[1], Nl.shape[1]
         G, h = self.rows(data, normal_min, trailing_max)
         h = h / Wt
-        D2 = np.diag(np.tile([1.0, 1.0, 1.0, 100.0, 100.0, 100.0], 2))  # |F/W|² + |T/(0.1 m W)|²
+        D2 = np.diag(np.tile(two_foot_qp.WRENCH_WEIGHTS, 2))  # |F/W|² + |T/(0.1 m W)|²
         xi = np.linalg.solve(E, v_pd - c)
         lam_pd = lam0 + L[:, :k] @ xi
         eta, s = self._qp(2 * Nl.T @ D2 @ Nl, 2 * Nl.T @ D2 @ lam_pd, G @ Nl, h - G @ lam_pd)
-        self.active = bool(np.max(s) > 1e-9)
-        if self.active:  # the feasible v nearest v_PD, and the split with it
-            self.active_calls += 1
+        active = bool(np.max(s) > 1e-9)
+        if active:  # the feasible v nearest v_PD, and the split with it
             Hq = np.zeros((k + ne, k + ne))
             Hq[:k, :k] = 2 * E.T @ np.diag(self.W) @ E
             fq = np.r_[2 * E.T @ (self.W * (c - v_pd)), np.zeros(ne)]
-            Hq += 2e-3 * L.T @ D2 @ L
-            fq += 2e-3 * L.T @ D2 @ lam0
+            Hq += 2 * two_foot_qp.SPLIT_WEIGHT * L.T @ D2 @ L
+            fq += 2 * two_foot_qp.SPLIT_WEIGHT * L.T @ D2 @ lam0
             x, s = self._qp(Hq, fq, G @ L, h - G @ lam0)
             xi, eta = x[:k], x[k:]
-        self.slack = float(np.max(s)) * Wt
-        self.slack_max = max(self.slack_max, self.slack)
         lam = (lam0 + L @ np.r_[xi, eta]) * Wt
-        return qacc_p + N @ xi, lam, E @ xi + c
+        return qacc_p + N @ xi, lam, E @ xi + c, active, float(np.max(s)) * Wt
 
 
 def feet_jacobian(wk: Work) -> tuple[np.ndarray, np.ndarray]:
@@ -160,11 +176,171 @@ def feet_jacobian(wk: Work) -> tuple[np.ndarray, np.ndarray]:
     return Jc, dc
 
 
+# ---------------------------------------------------------------------- compiled
+SETTINGS = np.dtype([("enabled", np.int64),  # 1 while both feet stand (the loop runs :func:`control`)
+                     ("x_st", np.float64),  # m: the stance (left) foot's x_st of eq. (11)
+                     ("t_lift", np.float64),  # s: the planned lift-off
+                     ("window", np.float64),  # s: the trailing foot unloads over the last window before it
+                     ("normal_min", np.float64),  # N: each loaded foot's smallest normal force
+                     ("weight", np.float64)])  # N: the robot's weight
+
+
+class DoubleSupportParts(NamedTuple):
+    """Double support as the compiled loop reads it: settings, the hip's references (polynomial
+    coefficients in t, increasing powers), the gains of ROWS, the two-foot QP and scratch."""
+
+    settings: np.recarray
+    y_ref: np.ndarray  # (k,) y_d(t), m
+    z_ref: np.ndarray  # (k,) z_d(t), m
+    derivative: np.ndarray  # (k,) scratch: the coefficients of a derivative
+    reference: np.ndarray  # (2, 3) [y_d, ẏ_d, ÿ_d; z_d, ż_d, z̈_d] at the last call
+    kp: np.ndarray  # (5,) 1/s²
+    kd: np.ndarray  # (5,) 1/s
+    qp: two_foot_qp.TwoFootQP
+    y: np.ndarray  # (5,) the outputs of ROWS at the last call
+    v_pd: np.ndarray  # (5,) the PD law's v (eq. 13)
+    J: np.ndarray  # (5, nv) the rows of ROWS
+    drift: np.ndarray  # (5,)
+    Jc: np.ndarray  # (12, nv) both feet at their sole points, [left; right], each [linear; angular]
+    dc: np.ndarray  # (12,) J̇_c q̇
+    M6: np.ndarray  # (6, nv) the inertia's base rows
+    unit: np.ndarray  # (nv,) scratch
+    tau: np.ndarray  # (nv,) M q̈ + bias
+    qacc: np.ndarray  # (nv,) the model's q̈
+    lam: np.ndarray  # (12,) [λ_L; λ_R] (N, N·m; world axes, about each sole point)
+    ydd: np.ndarray  # (5,) the model's ÿ of ROWS
+
+
+def parts(plan: StandingPlan, kp: np.ndarray, kd: np.ndarray, qp: DoubleSupportQP, nv: int) -> DoubleSupportParts:
+    """The compiled double support of ``plan`` with the gains of ROWS and the QP ``qp``."""
+    k = max(len(plan.y_ref), len(plan.z_ref))
+    settings = np.zeros(1, SETTINGS).view(np.recarray)
+    s = settings[0]
+    s.enabled, s.x_st, s.t_lift, s.window, s.normal_min, s.weight = 1, plan.x_st, plan.t_lift, plan.window, \
+        qp.normal_min, qp.weight
+    z = np.zeros
+    return DoubleSupportParts(settings, np.ascontiguousarray(plan.y_ref, float), np.ascontiguousarray(plan.z_ref, float),
+                              z(k), z((2, 3)), np.ascontiguousarray(kp, float), np.ascontiguousarray(kd, float),
+                              qp.compiled, z(5), z(5), z((5, nv)), z(5), z((12, nv)), z(12), z((6, nv)), z(nv), z(nv),
+                              z(nv), z(12), z(5))
+
+
+def disabled(biped: Biped) -> DoubleSupportParts:
+    """No double support: the same types as :func:`parts`' (one compiled loop serves every run)."""
+    qp = DoubleSupportQP(biped)
+    plan = StandingPlan(None, 0.0, 1.0, 0.1, np.zeros(1), np.zeros(1), np.zeros(biped.model.nq))
+    ds = parts(plan, np.zeros(5), np.zeros(5), qp, biped.nv)
+    ds.settings[0].enabled = 0
+    return ds
+
+
+@njit(cache=True)
+def polynomial(c, t, T, derivative, out):
+    """(x, ẋ, ẍ) of the polynomial c (increasing powers) at t clamped to [0, T], into out (3,), as
+    numpy.polynomial's polyval of c and of polyder(c, 1 and 2) compute them."""
+    t = min(max(t, 0.0), T)
+    n = c.shape[0]
+    for j in range(n):
+        derivative[j] = c[j]
+    for order in range(3):
+        m = n - order
+        if m <= 0:
+            out[order] = 0.0
+            continue
+        x = derivative[m - 1]  # Horner
+        for i in range(2, m + 1):
+            x = derivative[m - i] + x * t
+        out[order] = x
+        for j in range(1, m):  # the next derivative's coefficients
+            derivative[j - 1] = j * derivative[j]
+
+
+@njit(cache=True)
+def trailing_max(settings, t):
+    """The trailing foot's largest normal force (N) at t (s): unbounded (1.5 × the weight) until the
+    unloading window, then down to zero 20 ms before the planned lift-off."""
+    s = (t - (settings.t_lift - settings.window)) / max(settings.window - UNLOADED_BEFORE, 1e-3)
+    return TRAILING_SCALE * settings.weight * (1.0 - _smoothstep(s))
+
+
+@njit(cache=True)
+def control(data, robot, pattern, ds, s_d, t, work):
+    """The double-support controller at time t (s): every row of eq. (11) at this state, ROWS' y_h and
+    z_h against the standing plan's references, the PD law (eq. 13) on ROWS, the two-foot split
+    (eq. 12 with both feet) and the torques into work.u; work also gets the model's q̈ and ÿ (v, on
+    ROWS the split's) and the stance (left) foot's wrench.  False where the split failed."""
+    settings = ds.settings[0]
+    step = work.step[0]
+    step.stance, step.x_st = 0, settings.x_st
+    linearize(data, robot, pattern, s_d, work)
+    kin, J = work.kinematics, work.A[6:]
+    H = Point.HIP
+    polynomial(ds.y_ref, t, settings.t_lift, ds.derivative, ds.reference[0])
+    polynomial(ds.z_ref, t, settings.t_lift, ds.derivative, ds.reference[1])
+    for k in range(2):  # y_h − y_d, z_h − z_d
+        r, axis = (Y_ROW, 1) if k == 0 else (Z_ROW, 2)
+        ref = ds.reference[k]
+        work.y[r] = kin.position[H, axis] - ref[0]
+        work.ydot[r], work.drift[r] = kin.velocity[H, axis] - ref[1], kin.drift[H, axis] - ref[2]
+        for j in range(robot.nv):
+            J[r, j] = kin.jacobian[H, axis, j]
+    nv = robot.nv
+    for k in range(5):
+        r = ROWS[k]
+        ds.y[k] = work.y[r]
+        ds.v_pd[k] = -ds.kp[k] * ds.y[k] - ds.kd[k] * work.ydot[r]  # eq. (13)
+        ds.drift[k] = work.drift[r]
+        for j in range(nv):
+            ds.J[k, j] = J[r, j]
+    for side in range(2):  # J_c, J̇_c q̇
+        point, frame = (Point.SOLE_L, Frame.FOOT_L) if side == 0 else (Point.SOLE_R, Frame.FOOT_R)
+        for a in range(3):
+            ds.dc[6 * side + a] = kin.drift[point, a]
+            ds.dc[6 * side + 3 + a] = kin.rotation_drift[frame, a]
+            for j in range(nv):
+                ds.Jc[6 * side + a, j] = kin.jacobian[point, a, j]
+                ds.Jc[6 * side + 3 + a, j] = kin.rotation_jacobian[frame, a, j]
+    for a in range(6):
+        ds.unit[:] = 0.0
+        ds.unit[a] = 1.0
+        mj_mulM(data.m, data.d, ds.M6[a].ctypes.data, ds.unit.ctypes.data)  # M e_a = M's row a (M symmetric)
+    loaded = t < settings.t_lift - settings.window
+    two_foot_qp.bounds(ds.qp, data.xmat[robot.feet[0]], data.xmat[robot.feet[1]], settings.normal_min,
+                       settings.normal_min if loaded else 0.0, trailing_max(settings, t))
+    if not two_foot_qp.split(ds.qp, ds.Jc, ds.dc, ds.J, ds.drift, ds.v_pd, ds.M6, data.qfrc_bias, ds.qacc, ds.lam,
+                             ds.ydd):
+        return False
+    mj_mulM(data.m, data.d, ds.tau.ctypes.data, ds.qacc.ctypes.data)
+    for j in range(nv):
+        ds.tau[j] += data.qfrc_bias[j]
+        work.qacc[j] = ds.qacc[j]
+    for r in range(work.v.shape[0]):  # the model's ÿ (on ROWS: the split's v)
+        s = work.drift[r]
+        for j in range(nv):
+            s += J[r, j] * ds.qacc[j]
+        work.v[r] = s
+    for a in range(6):
+        work.wrench[a] = ds.lam[a]
+    for i in range(work.u.shape[0]):  # u = τ[6:] − J_c[:, 6:]ᵀ λ
+        s = ds.tau[6 + i]
+        for a in range(12):
+            s -= ds.Jc[a, 6 + i] * ds.lam[a]
+        work.u[i] = s
+    return True
+
+
+@njit(cache=True)
+def control_entry(data, robot, pattern, ds, s_d, t, work):
+    """:func:`control` for Python callers."""
+    return control(data, robot, pattern, ds, s_d, t, work)
+
+
 class DoubleSupport:
     """The double-support domain's controller: outputs, the PD law (its own gains on the hip's position
-    rows, the paper's on the rest), the two-foot QP and the torques.  It writes its numbers into the
-    contouring controller's Work (the loop logs them): y, ẏ, v, drift, J for ROWS, the
-    model's q̈, u, and the stance (left) foot's wrench."""
+    rows, the paper's on the rest), the two-foot QP and the torques, compiled (:func:`control`, from
+    ``compiled``: the loop runs it).  It writes its numbers into the contouring controller's Work (the
+    loop logs them): y, ẏ, v, drift, J for ROWS, the model's q̈, u, and the stance (left) foot's
+    wrench; ``y``, ``v_pd`` and ``lam`` are views of the last call's."""
 
     def __init__(self, biped: Biped, plan: StandingPlan, s_d, kp: np.ndarray, kd: np.ndarray,
                  qp: DoubleSupportQP, pole: float = 8.0):
@@ -175,50 +351,22 @@ class DoubleSupport:
         self.pole = pole
         self.robot = robot(biped)
         self.pattern = pattern(plan.gait.phis(), plan.gait.sigmas() if plan.gait.has_sway else None)
-        self.M = np.zeros((biped.nv, biped.nv))
-        self.lam = np.zeros(12)
-        self.y = np.zeros(len(ROWS))
-        self.v_pd = np.zeros(len(ROWS))
+        self.compiled = parts(plan, self.kp, self.kd, qp, biped.nv)
+        self.y, self.v_pd, self.lam = self.compiled.y, self.compiled.v_pd, self.compiled.lam
 
     def trailing_max(self, t: float) -> float:
         """The trailing foot's largest normal force (N) at t: unbounded (1.5 × the weight) until the
         unloading window, then down to zero 20 ms before the planned lift-off."""
-        p = self.plan
-        s = (t - (p.t_lift - p.window)) / max(p.window - 0.02, 1e-3)
-        return 1.5 * self.qp.weight * (1.0 - _smoothstep(s))
+        return float(trailing_max(self.compiled.settings[0], t))
 
     @property
     def unloaded_from(self) -> float:
         """When the trailing foot's planned load reaches zero (s)."""
-        return self.plan.t_lift - 0.02
+        return self.plan.t_lift - UNLOADED_BEFORE
 
     def compute(self, t: float, data: mujoco.MjData, dat: Data, wk: Work) -> np.ndarray:
         """The torques u (11,) at time t; wk holds the outputs (eq. 11's rows, ROWS replaced)."""
-        sd = np.array(self.s_d(t))
-        step = wk.step[0]
-        step.stance, step.x_st = 0, self.plan.x_st
-        kernel.linearize_entry(dat, self.robot, self.pattern, sd, wk)  # every row of eq. (11) at this state
-        kin = wk.kinematics
-        (yr, ydr, yddr), (zr, zdr, zddr) = self.plan.hip_reference(t)
-        J, H = wk.A[6:], Point.HIP
-        for r, axis, ref in ((1, 1, (yr, ydr, yddr)), (8, 2, (zr, zdr, zddr))):  # y_h − y_d, z_h − z_d
-            wk.y[r] = kin.position[H, axis] - ref[0]
-            wk.ydot[r], wk.drift[r] = kin.velocity[H, axis] - ref[1], kin.drift[H, axis] - ref[2]
-            J[r] = kin.jacobian[H, axis]
-        rows = list(ROWS)
-        self.y = wk.y[rows].copy()
-        self.v_pd = -self.kp * self.y - self.kd * wk.ydot[rows]  # eq. (13)
-        Jc, dc = feet_jacobian(wk)
-        mujoco.mj_fullM(self.biped.model, data, self.M)
-        bias = np.array(data.qfrc_bias)
-        loaded = t < self.plan.t_lift - self.plan.window
-        normal_min = (self.qp.normal_min, self.qp.normal_min if loaded else 0.0)
-        qacc, lam, _ = self.qp.solve(data, Jc, dc, J[rows], wk.drift[rows], self.v_pd, self.M, bias,
-                                     normal_min, self.trailing_max(t))
-        self.lam = lam
-        tau = self.M @ qacc + bias
-        wk.qacc[:] = qacc
-        wk.v[:] = J @ qacc + wk.drift  # the model's ÿ (on ROWS: the QP's v)
-        wk.wrench[:] = lam[:6]
-        wk.u[:] = tau[6:] - Jc[:, 6:].T @ lam
+        if not control_entry(dat, self.robot, self.pattern, self.compiled, np.array(self.s_d(t), float), t, wk):
+            flag = int(self.qp.compiled.stats[0].exit_flag)
+            raise np.linalg.LinAlgError(f"double-support QP failed (DAQP exit flag {flag})")
         return wk.u

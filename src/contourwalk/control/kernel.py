@@ -46,6 +46,7 @@ class Compiled(NamedTuple):
     work: Work
     s_d: object  # the Trajectory: s_d(t) -> (s_d, ṡ_d, s̈_d)
     contact: object = None  # a contourwalk.control.wrench_qp.WrenchQP (the contact QP), or None
+    double_support: object = None  # contourwalk.control.double_support.DoubleSupportParts while both feet stand, or None
 
 
 @njit(cache=True, inline="always")

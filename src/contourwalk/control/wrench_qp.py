@@ -15,6 +15,7 @@ between two feet) is another builder for the same solver.
 
 from __future__ import annotations
 
+from enum import IntEnum
 from typing import NamedTuple
 
 import numpy as np
@@ -26,7 +27,17 @@ from contourwalk.model.mjapi import mj_mulM
 
 # stats: [calls, active calls, active (0/1), violation (N or N m), slack (N or N m), slack max, exit flag]
 CALLS, ACTIVE_CALLS, ACTIVE, VIOLATION, SLACK, SLACK_MAX, EXIT_FLAG = range(7)
-KEPT, REPLACED, FAILED = 0, 1, -1  # what project() did to v
+
+
+class Projection(IntEnum):
+    """What :func:`project` did to v (compiled code returns the plain int)."""
+
+    KEPT = 0  # v_PD's wrench is inside every bound
+    REPLACED = 1  # v is the QP's: the caller solves eq. (12) again for it
+    FAILED = -1  # DAQP failed (its exit flag in stats) or A is singular
+
+
+KEPT, REPLACED, FAILED = int(Projection.KEPT), int(Projection.REPLACED), int(Projection.FAILED)
 
 
 class WrenchQP(NamedTuple):
@@ -154,8 +165,8 @@ def build(wrench, v_pd, wq):
 def project(m, d, stance, R_foot, wrench, v, A, wq):
     """The feasible v closest to the PD law's (as WrenchConstraint.project): v (the PD law's, in and
     out) is kept when the wrench it needs, ``wrench`` (world axes, about the stance sole), is inside
-    every bound (KEPT), else replaced by the QP's (REPLACED: the caller re-solves eq. 12 for it);
-    FAILED where DAQP fails (its exit flag in wq.stats) or A is singular.  stance: 0 (L) or 1 (R);
+    every bound (Projection.KEPT), else replaced by the QP's (REPLACED: the caller re-solves eq. 12
+    for it); FAILED where DAQP fails (its exit flag in wq.stats) or A is singular (the plain ints).  stance: 0 (L) or 1 (R);
     R_foot: the stance foot's rotation (row-major 9); A = [J_st; J_y]; m, d: MjModel's and MjData's
     addresses (the state of the stance solve)."""
     st = wq.stats

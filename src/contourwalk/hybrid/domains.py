@@ -17,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from contourwalk.config.names import OUTPUT_NAMES
 from contourwalk.control.double_support import NAMES as DOUBLE_SUPPORT_OUTPUTS
@@ -44,40 +45,78 @@ def domain_graph(standing_start: bool) -> list[Domain]:
     return [DOUBLE_SUPPORT, SINGLE_SUPPORT] if standing_start else [SINGLE_SUPPORT]
 
 
+LIFT_OFF = np.dtype([("active", np.int64),  # 1 while both feet stand (the compiled loop tests the guard)
+                     ("armed_from", np.float64),  # s
+                     ("force_by", np.float64),  # s
+                     ("force_max", np.float64),  # N
+                     ("forced", np.int64)])  # 1: fired at force_by, the trailing foot still loaded
+
+
+@njit(cache=True)
+def lifts_off(guard, t, normal_force):
+    """Whether the step that ended at t (s), with the trailing foot's normal contact force (N), ends
+    double support (``guard``: a LIFT_OFF record, see :class:`LiftOffGuard`)."""
+    g = guard[0]
+    if t >= g.armed_from and normal_force <= g.force_max:
+        return True
+    if t >= g.force_by:
+        g.forced = 1
+        return True
+    return False
+
+
 class LiftOffGuard:
     """Double support ends when the trailing foot's normal contact force is at most ``force_max`` (N, the
     touchdown guard's firm contact: below it the unloading foot stands on its edge) once its planned
     unloading has begun (from ``armed_from``, s).  If it has not by ``force_by`` (s), the trailing foot is
-    lifted anyway (``forced``)."""
+    lifted anyway (``forced``).  ``record``: its settings and state, which the compiled loop tests
+    (:func:`lifts_off`)."""
 
     def __init__(self, armed_from: float, force_by: float, force_max: float = 20.0):
-        self.armed_from, self.force_by, self.force_max = armed_from, force_by, force_max
-        self.forced = False
+        self.record = np.zeros(1, LIFT_OFF).view(np.recarray)
+        r = self.record[0]
+        r.active, r.armed_from, r.force_by, r.force_max = 1, armed_from, force_by, force_max
+
+    armed_from = property(lambda self: float(self.record[0].armed_from))
+    force_by = property(lambda self: float(self.record[0].force_by))
+    force_max = property(lambda self: float(self.record[0].force_max))
+    forced = property(lambda self: bool(self.record[0].forced))
 
     def __call__(self, t: float, normal_force: float) -> bool:
         """Whether the step that ended at t (s), with the trailing foot's normal force (N), ends double support."""
-        if t >= self.armed_from and normal_force <= self.force_max:
-            return True
-        if t >= self.force_by:
-            self.forced = True
-            return True
-        return False
+        return bool(lifts_off(self.record, t, normal_force))
+
+
+def no_lift_off() -> np.recarray:
+    """The record of a run without double support (the compiled loop's argument: never active)."""
+    return np.zeros(1, LIFT_OFF).view(np.recarray)
 
 
 @dataclass
 class TrailingFoot:
     """The trailing foot while both feet stand: per row its slip (m) and rotation (rad) from its pose at
-    the start, the centre of pressure's margin in its sole (m, NaN when unloaded) and friction ratio."""
+    the start, the centre of pressure's margin in its sole (m, NaN when unloaded), friction ratio and
+    normal force (N), from the log's rows (:meth:`measure`)."""
 
-    slip: list = field(default_factory=list)
-    rotation: list = field(default_factory=list)
-    cop_margin: list = field(default_factory=list)
-    friction_ratio: list = field(default_factory=list)
-    normal_force: list = field(default_factory=list)
+    slip: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    rotation: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    cop_margin: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    friction_ratio: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    normal_force: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
-    def add(self, measure: dict) -> None:
-        for k in ("slip", "rotation", "cop_margin", "friction_ratio", "normal_force"):
-            getattr(self, k).append(float(measure[k]))
+    def measure(self, support, side: int, wrench: np.ndarray, foot: dict, landing_pos: np.ndarray,
+                landing_quat: np.ndarray) -> None:
+        """The measures of the rows given: the trailing foot ``side`` (0 = L, 1 = R), its ground contacts'
+        wrench per row (world axes, about its sole point), its raw log columns ``foot`` (name:
+        (n, width), log.FOOT_FIELDS) and its pose at the start (support.measure_rows computes them)."""
+        n = wrench.shape[0]
+        m = support.measure_rows(np.full(n, side, np.int8), wrench, foot["cfrc"], foot["com"], foot["sole"],
+                                 foot["pos"], foot["quat"], foot["mat"], np.tile(landing_pos, (n, 1)),
+                                 np.tile(landing_quat, (n, 1)))
+        self.slip, self.rotation = m["slip"], m["rotation"]
+        self.cop_margin, self.friction_ratio = m["cop_margin"], m["friction_ratio"]
+        R = foot["mat"].reshape(-1, 3, 3)
+        self.normal_force = np.einsum("nj,nj->n", R[:, :, 2], wrench[:, :3])  # (Rᵀ F)_z
 
     def summary(self, dt: float, settle: float = 0.02) -> dict:
         """summary.json's double_support_trailing_* keys (dt: the rows' timestep, s); the centre of

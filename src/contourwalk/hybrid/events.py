@@ -15,6 +15,8 @@ class Event(IntEnum):
     SINGULAR_MATRIX = 5  # [J_st; J_y] is singular (the stance solve failed)
     CONTACT_QP_FAILED = 6  # the contact QP failed (DAQP's exit flag in its stats)
     CONTROL = 7  # a controller in Python is due: compute, then call advance again to finish the step
+    LIFT_OFF = 8  # double support: the lift-off guard fired in the step just logged
+    DOUBLE_SUPPORT_FAILED = 9  # the double-support split failed (DAQP's exit flag in its stats)
 
 
 class FaultCode(IntEnum):

@@ -14,7 +14,12 @@ state and the log's arrays are one :class:`Loop` of named records; the controlle
 :class:`ControllerParts`.
 
 For the contact QP compiled into the step: :func:`step_control` calls the controller's command stage
-(``kernel.control``), then ``wrench_qp.project`` where ``controller.contact.enabled``.
+(``kernel.control``), then ``wrench_qp.project`` where ``controller.contact.enabled``.  While both feet
+stand (a standing start: ``controller.double_support.settings.enabled``) it runs the double-support
+controller instead (contourwalk.control.double_support.control: its outputs, the two-foot split, the
+torques), and :func:`step_end` tests the lift-off guard (contourwalk.hybrid.domains.lifts_off, on
+``loop.lift_off``) and logs the trailing foot's contact wrench (``loop.trailing``): the whole standing
+start, lift-off, single support and the touchdowns run in the compiled loop.
 """
 
 from __future__ import annotations
@@ -25,8 +30,10 @@ import mujoco
 import numpy as np
 from numba import njit
 
-from contourwalk.control import disturbance, kernel, wrench_qp
+from contourwalk.control import disturbance, double_support, kernel, wrench_qp
 from contourwalk.control.dynamics import stance_solve
+from contourwalk.control.wrench_qp import Projection
+from contourwalk.hybrid.domains import lifts_off
 from contourwalk.hybrid.events import Event, FaultCode
 from contourwalk.hybrid.faults import fault
 from contourwalk.hybrid.guard import sole_zdot, touchdown
@@ -48,9 +55,11 @@ from contourwalk.model.mjapi import (
 
 # the codes as plain ints in compiled code (a boxed IntEnum member returned to Python runs Python code,
 # which a Ctrl-C could interrupt half-way)
-END, FAULT, RUNNING, SINGULAR, SINGULAR_MATRIX, TOUCHDOWN, CONTACT_QP_FAILED, CONTROL = (int(e) for e in (
-    Event.END, Event.FAULT, Event.RUNNING, Event.SINGULAR, Event.SINGULAR_MATRIX, Event.TOUCHDOWN,
-    Event.CONTACT_QP_FAILED, Event.CONTROL))
+END, FAULT, RUNNING, SINGULAR, SINGULAR_MATRIX, TOUCHDOWN, CONTACT_QP_FAILED, CONTROL, LIFT_OFF, \
+    DOUBLE_SUPPORT_FAILED = (int(e) for e in (
+        Event.END, Event.FAULT, Event.RUNNING, Event.SINGULAR, Event.SINGULAR_MATRIX, Event.TOUCHDOWN,
+        Event.CONTACT_QP_FAILED, Event.CONTROL, Event.LIFT_OFF, Event.DOUBLE_SUPPORT_FAILED))
+PROJECTION_FAILED, PROJECTION_REPLACED = int(Projection.FAILED), int(Projection.REPLACED)
 OK = int(FaultCode.OK)
 LOG_STATE = int(mujoco.mjtState.mjSTATE_TIME | mujoco.mjtState.mjSTATE_QPOS | mujoco.mjtState.mjSTATE_QVEL
                 | mujoco.mjtState.mjSTATE_CTRL)
@@ -114,18 +123,22 @@ class Loop(NamedTuple):
     log: LogArrays
     time: np.ndarray  # scratch (1,)
     observer: object  # contourwalk.control.disturbance.Observer (a disabled one without controller.disturbance_observer)
+    lift_off: np.recarray  # the lift-off guard's record (contourwalk.hybrid.domains.LIFT_OFF; active while both feet stand)
+    trailing: np.ndarray  # (n_steps, 6) while both feet stand: the trailing foot's contact wrench per row
 
 
 class ControllerParts(NamedTuple):
     """The controller as the compiled step reads it (kernel.Compiled without s_d): the model's ids,
     the walking pattern, eq. (13)'s command, the work record (its results), the contact QP (or a
-    disabled one).  A controller in Python gets the simulation's own parts of the same types."""
+    disabled one), the double-support controller (or a disabled one).  A controller in Python gets the
+    simulation's own parts of the same types."""
 
     robot: object
     pattern: object
     command: object
     work: object
     contact: object
+    double_support: object
 
 
 # ---------------------------------------------------------------------- contacts
@@ -225,17 +238,23 @@ def step_control(plant, sensor, controller, loop):
     maximum), or CONTACT_QP_FAILED.  With the contact QP on (controller.contact.enabled), v is the
     feasible command nearest the PD law's (contourwalk.control.wrench_qp) and the torques are solved
     for it."""
-    robot, work, contact = controller.robot, controller.work, controller.contact
-    if not kernel.control(sensor, robot, controller.pattern, controller.command, loop.s_d[loop.state[0].rows], work):
-        return SINGULAR_MATRIX
-    if contact.enabled[0] != 0.0:
-        stance = work.step[0].stance
-        status = wrench_qp.project(sensor.m, sensor.d, stance, sensor.xmat[robot.feet[stance]], work.wrench, work.v,
-                                   work.A, contact)
-        if status == wrench_qp.FAILED:
-            return CONTACT_QP_FAILED
-        if status == wrench_qp.REPLACED and not stance_solve(sensor, robot, work):  # (A and its condition: unchanged)
+    robot, work, contact, ds = controller.robot, controller.work, controller.contact, controller.double_support
+    state = loop.state[0]
+    if ds.settings[0].enabled != 0:  # both feet stand
+        if not double_support.control(sensor, robot, controller.pattern, ds, loop.s_d[state.rows], state.step_time,
+                                      work):
+            return DOUBLE_SUPPORT_FAILED
+    else:
+        if not kernel.control(sensor, robot, controller.pattern, controller.command, loop.s_d[state.rows], work):
             return SINGULAR_MATRIX
+        if contact.enabled[0] != 0.0:
+            stance = work.step[0].stance
+            status = wrench_qp.project(sensor.m, sensor.d, stance, sensor.xmat[robot.feet[stance]], work.wrench,
+                                       work.v, work.A, contact)
+            if status == PROJECTION_FAILED:
+                return CONTACT_QP_FAILED
+            if status == PROJECTION_REPLACED and not stance_solve(sensor, robot, work):  # (A, its condition: unchanged)
+                return SINGULAR_MATRIX
     copy(plant.ctrl, work.u)
     return watch_condition(work, loop)
 
@@ -298,6 +317,11 @@ def step_end(plant, robot, work, faults, guard, loop):
     if code != OK:
         return FAULT, code, index
     swing = 1 - stance
+    if loop.lift_off[0].active != 0:  # both feet stand: the lift-off guard at the step's end time
+        mj_getState(plant.m, plant.d, loop.time.ctypes.data, STATE_TIME)
+        if lifts_off(loop.lift_off, loop.time[0], force):
+            return LIFT_OFF, OK, 0
+        foot_contacts(plant, robot, swing, loop.trailing[i])  # (the trailing foot's measures, derived after the run)
     sole, foot = robot.sites[SOLE[swing]], robot.feet[swing]
     zdot = sole_zdot(plant.cvel[foot], plant.site_xpos[sole], plant.subtree_com[robot.roots[swing]])
     if touchdown(guard, t, plant.site_xpos[sole, 2], zdot, force, step.phase_fraction):

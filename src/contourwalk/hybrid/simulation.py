@@ -17,18 +17,18 @@ import numpy as np
 
 from contourwalk.config.errors import SimulationFault
 from contourwalk.config.scenario_schema import ScenarioFile
-from contourwalk.control import disturbance, wrench_qp
+from contourwalk.control import disturbance, double_support, wrench_qp
 from contourwalk.control.kernel import Command
 from contourwalk.control.outputs import work, zero_pattern
 from contourwalk.hybrid import flow
-from contourwalk.hybrid.domains import DOUBLE_SUPPORT, SINGLE_SUPPORT, LiftOffGuard, TrailingFoot
+from contourwalk.hybrid.domains import DOUBLE_SUPPORT, SINGLE_SUPPORT, LiftOffGuard, TrailingFoot, no_lift_off
 from contourwalk.hybrid.events import Event
 from contourwalk.hybrid.faults import FaultMonitor
 from contourwalk.hybrid.guard import TouchdownGuard
-from contourwalk.hybrid.log import STANCE_CODE, Log
+from contourwalk.hybrid.log import RAW_COLUMNS, STANCE_CODE, Log
 from contourwalk.hybrid.reset import Impact, ImpactReset, LandingTransient
 from contourwalk.hybrid.support import Support
-from contourwalk.model.biped import Biped, other
+from contourwalk.model.biped import SIDES, Biped, other
 from contourwalk.model.kinematics import bind, robot
 
 __all__ = ["Impact", "Simulation", "SimulationFault"]
@@ -40,20 +40,45 @@ def s_d_table(s_d, times: np.ndarray) -> np.ndarray:
     return table(times) if table is not None else np.array([s_d(t) for t in times.tolist()])
 
 
+def _structure(value):
+    """What Numba's type of ``value`` depends on, for the loop's arguments (NamedTuples of arrays and
+    scalars): each array's class, dtype, dimensions, layout, writeability and alignment, each scalar's
+    class.  Far cheaper than ``numba.typeof`` of the nested records (~15 ms for the loop's arguments)."""
+    if isinstance(value, np.ndarray):
+        flags = value.flags
+        layout = "C" if flags.c_contiguous else ("F" if flags.f_contiguous else "A")
+        return type(value), value.dtype, value.ndim, layout, flags.writeable, flags.aligned
+    if isinstance(value, tuple):
+        return type(value), tuple(_structure(v) for v in value)
+    return type(value)
+
+
+_VERSIONS: dict = {}  # (function, the arguments' structure) -> its compiled version
+
+
 def _compiled_version(function, args):
     """The compiled version of the Numba function ``function`` for these arguments' types, to call directly:
     the dispatcher's type resolution of the loop's nested records costs ~20 µs a call, a tenth of a 10-step
-    chunk (contourwalk.envs steps in such chunks).  The function itself without JIT, or when not found."""
+    chunk (contourwalk.envs steps in such chunks).  Found once per structure of the arguments (a new gait's
+    pattern at each touchdown of a gait family has the same).  The function itself without JIT, or when
+    not found."""
     overloads = getattr(function, "overloads", None)
     if overloads is None:  # NUMBA_DISABLE_JIT=1
         return function
+    key = (function, _structure(args[:-1]))
+    found = _VERSIONS.get(key)
+    if found is not None:
+        return found
     import numba
 
     sig = tuple(numba.typeof(a) for a in args)
     if sig not in overloads:
         function(*args[:-1], 0)  # compile (or load from the cache) for these types: zero steps change nothing
     found = overloads.get(sig)
-    return found.entry_point if found is not None else function
+    if found is None:
+        return function
+    _VERSIONS[key] = found.entry_point
+    return found.entry_point
 
 
 class Simulation:
@@ -104,26 +129,30 @@ class Simulation:
         self._robot = robot(plant)
         self._work = work(self.m.nv, self.m.nu, self.m.nu)  # the diagnostics of a controller that runs in Python
         # (full actuation: as many outputs as hinges, 11, or 13 for the hip-yaw biped)
-        self._no_contact_qp = wrench_qp.disabled(self.m.nv)  # (the compiled loop's argument without one)
+        self._no_contact_qp = wrench_qp.disabled(self.m.nv)  # (the compiled loop's arguments without one)
+        self._no_double_support = double_support.disabled(plant)
         # a controller in Python: the compiled step's parts of the same types, its results copied in
         self._python_parts = flow.ControllerParts(self._robot, zero_pattern(), Command(*(np.zeros(self._work.y.shape[0])
                                                                                       for _ in range(4))),
-                                                  self._work, self._no_contact_qp)
+                                                  self._work, self._no_contact_qp, self._no_double_support)
         self._condition_every_sent = 0
-        self._loop = self._make_loop()
+        self._loop = self._make_loop(lift_off)
         sole = d.site_xpos[plant.sole[stance]]
         self.x_st, self.y_st = float(sole[0]), float(sole[1])
         self.support.hold(d, stance)
         # the domain (eq. 4 and its standing start): double support until the lift-off guard fires
         self.domain, self.lift_off, self.lift_off_time = (DOUBLE_SUPPORT if lift_off else SINGLE_SUPPORT), lift_off, None
         self.trailing = TrailingFoot() if lift_off else None
+        self._trailing_rows = None  # the rows of double support that count for the trailing foot's measures
         if lift_off:
             self.support.mark_landing(d, other(stance))  # (the trailing foot's slip and rotation from here)
+            self._trailing_side = trailing = other(stance)
+            self._trailing_pose = (self.support.landing_pos[trailing].copy(), self.support.landing_quat[trailing].copy())
         controller.reset(d, stance, self.x_st, self.y_st, 0.0)
         controller.set_condition_check(scenario.faults.condition_every)
         self._new_segment(0)
 
-    def _make_loop(self) -> flow.Loop:
+    def _make_loop(self, lift_off: LiftOffGuard | None) -> flow.Loop:
         scenario, m, log = self.scenario, self.m, self.log
         sensor_noise, control_dt = scenario.disturbances.noise, scenario.controller.control_dt
         push = np.array([[p.start, p.start + p.duration, *p.vector()] for p in scenario.disturbances.push],
@@ -144,7 +173,8 @@ class Simulation:
         log_arrays = flow.LogArrays(log.state, log.y, log.ydot, log.v, log.qacc, log.wrench_needed, log.ydd, log.wrench,
                                     log.theta, log.swing_force, log.raw)
         return flow.Loop(settings, state, push, np.zeros((self.n_steps, 3)), noise, log_arrays, np.zeros(1),
-                         self._observer())
+                         self._observer(), lift_off.record if lift_off is not None else no_lift_off(),
+                         np.zeros((self.n_steps if lift_off is not None else 0, 6)))
 
     def _observer(self) -> disturbance.Observer:
         """The scenario's disturbance observer (controller.disturbance_observer: time_constant s, deadband N),
@@ -231,14 +261,24 @@ class Simulation:
         t0 = time.perf_counter()
         s_d = self._s_d if self._s_d is not None else self.s_d
         try:
-            self.log.derive(self.support, s_d)
+            self._derive(s_d)
         except KeyboardInterrupt:  # (an interrupt in these few ms: finish them, the run ends as interrupted)
             self._stop("interrupted", "interrupted by the user")
-            self.log.derive(self.support, s_d)
+            self._derive(s_d)
         self.wall_time += time.perf_counter() - t0  # (the derived columns included)
         if progress is not None:
             progress(self.d.time, self.scenario.duration, len(self.impacts), done=True)
         return self
+
+    def _derive(self, s_d) -> None:
+        """The log's derived columns, and the trailing foot's measures while both feet stood."""
+        self.log.derive(self.support, s_d)
+        if self.trailing is not None:
+            n = self._trailing_rows if self._trailing_rows is not None else self.log.n
+            side = self._trailing_side
+            raw = self.log.raw[:n]
+            foot = {name: raw[:, RAW_COLUMNS[f"{name}_{side}"]] for name in ("cfrc", "com", "sole", "pos", "quat", "mat")}
+            self.trailing.measure(self.support, SIDES.index(side), self._loop.trailing[:n], foot, *self._trailing_pose)
 
     def _flow(self, progress, probe, until: int) -> bool:
         """Physics steps with the controller until the guard fires (True), or the run ends or the log
@@ -246,7 +286,7 @@ class Simulation:
         while True:
             # Python looks at every step (each call then ends at most one step, and a controller in Python
             # is called at the next step's begin, after these looks: the order of the former Python step)
-            one = probe is not None or self._landing is not None or self.domain is DOUBLE_SUPPORT
+            one = probe is not None or self._landing is not None
             before = self.log.n
             event, code, index = self._steps(1 if one else min(self.CHUNK, until - before))
             i = self.log.n = int(self._loop.state[0].rows)
@@ -256,6 +296,8 @@ class Simulation:
                 self._control_from_python()
                 continue
             if event == Event.FAULT:
+                if self.domain is DOUBLE_SUPPORT:  # (the trailing foot's measures end before the fault's row)
+                    self._trailing_rows = i - 1
                 raise self.faults.fault(self.d, code, index)
             if event == Event.SINGULAR:
                 raise SimulationFault("singular_decoupling", f"cond([J_st; J_y]) = {self.ctrl.diagnostics.condition:.3g}"
@@ -265,11 +307,12 @@ class Simulation:
             if event == Event.CONTACT_QP_FAILED:  # (as WrenchConstraint.project)
                 flag = int(self.ctrl.compiled().contact.stats[wrench_qp.EXIT_FLAG])
                 raise np.linalg.LinAlgError(f"contact QP failed (DAQP exit flag {flag})")
+            if event == Event.DOUBLE_SUPPORT_FAILED:  # (as DoubleSupport.compute)
+                flag = int(self.ctrl.compiled().double_support.qp.stats[0].exit_flag)
+                raise np.linalg.LinAlgError(f"double-support QP failed (DAQP exit flag {flag})")
             if self._landing is not None and i > before:
                 self._settle(i - 1)
-            if self.domain is DOUBLE_SUPPORT and i > before and event != Event.END and self._lifts_off(i - 1):
-                return True
-            if event == Event.TOUCHDOWN:
+            if event in (Event.LIFT_OFF, Event.TOUCHDOWN):
                 return True
             if event == Event.END:
                 return False
@@ -286,11 +329,12 @@ class Simulation:
         self._loop.settings[0].python_control = int(c is None)
         if c is not None:
             parts = flow.ControllerParts(c.robot, c.pattern, c.command, c.work,
-                                         c.contact if c.contact is not None else self._no_contact_qp)
+                                         c.contact if c.contact is not None else self._no_contact_qp,
+                                         c.double_support if c.double_support is not None else self._no_double_support)
         else:
             parts = self._python_parts
         args = (self._plant_data, self._sensor_data, parts, self.guard.record, self.faults.checks, self._loop, n)
-        key = (id(parts.robot), id(parts.pattern), id(parts.command), id(parts.work), id(parts.contact))
+        key = tuple(id(part) for part in parts)
         if self._advance_key != key:  # (a new gait's pattern at a touchdown: look the compiled version up again)
             self._advance_key, self._advance = key, _compiled_version(flow.advance, args)
         return self._advance(*args)
@@ -321,14 +365,6 @@ class Simulation:
             self._loop.s_d[:] = self._s_d if compiled.s_d is self.s_d else \
                 s_d_table(compiled.s_d, self.times)
 
-    def _lifts_off(self, i: int) -> bool:
-        """Double support, the step of row i: the lift-off guard on the trailing foot's normal contact force
-        (the loop's swing_force column), else the trailing foot's measures of the row."""
-        if self.lift_off(self.d.time, float(self._loop.log.swing_force[i])):
-            return True
-        self.trailing.add(self.support.measure(self.d, other(self.stance)))
-        return False
-
     def _jump(self) -> None:
         """The guard that fired in the step just logged: lift-off (double support -> single support,
         the identity reset) or the touchdown: the swap of eq. (2) (the landing leg becomes the
@@ -336,8 +372,9 @@ class Simulation:
         i, d, sup = self.log.n - 1, self.d, self.support
         if self.domain is DOUBLE_SUPPORT:
             self.domain, self.lift_off_time = SINGLE_SUPPORT, d.time
+            self._trailing_rows = i  # (the row the guard fired in is single support's)
+            self._loop.lift_off[0].active = 0
             self.ctrl.lift_off(d.time)
-            self._compiled_s_d()  # (single support may run compiled, double support does not)
             self._loop.state[0].control_now = 1  # single support's control now
             self.guard.new_step()
             return

@@ -116,3 +116,82 @@ def condition_number(A, U):
             norm += U[i, j] * U[i, j]
         smax, smin = max(smax, sqrt(norm)), min(smin, sqrt(norm))
     return smax / smin if smin > 0.0 else np.inf
+
+
+@njit(cache=True)
+def svd_columns(A, B, V, sigma, order, warm=False):
+    """The singular value decomposition A = U Σ Vᵀ of A (m, n) by one-sided Jacobi rotations of its
+    columns (Hestenes): B = A V (m, n) with orthogonal columns, V (n, n) orthogonal, the column norms
+    σ into ``sigma`` (n,) and ``order`` (n,) the columns by decreasing σ.  Column j = order[k] gives
+    σ_k, v_k = V[:, j] and, where σ_k > 0, u_k = B[:, j] / σ_k; the columns beyond rank(A) span A's
+    null space (B's column there is zero to rounding).  ``warm``: start from the V given (the last
+    call's, for a matrix that changed little; made orthonormal again first) instead of the identity:
+    a sweep or two instead of several.  False if the rotations did not converge."""
+    m, n = A.shape
+    if warm:
+        for j in range(n):  # modified Gram-Schmidt on V's columns
+            for k in range(j):
+                g = 0.0
+                for i in range(n):
+                    g += V[i, k] * V[i, j]
+                for i in range(n):
+                    V[i, j] -= g * V[i, k]
+            norm = 0.0
+            for i in range(n):
+                norm += V[i, j] * V[i, j]
+            norm = sqrt(norm)
+            for i in range(n):
+                V[i, j] /= norm
+    else:
+        for i in range(n):
+            for j in range(n):
+                V[i, j] = 1.0 if i == j else 0.0
+    for i in range(m):
+        for j in range(n):
+            s = 0.0
+            for k in range(n):
+                s += A[i, k] * V[k, j]
+            B[i, j] = s
+    tiny = 0.0  # columns this small (1e-14 of A's Frobenius norm, squared) are A's null space
+    for i in range(m):
+        for j in range(n):
+            tiny += A[i, j] * A[i, j]
+    tiny *= 1e-28
+    converged = False
+    for _ in range(60):
+        rotated = False
+        for p in range(n - 1):
+            for q in range(p + 1, n):
+                a, b, g = 0.0, 0.0, 0.0
+                for i in range(m):
+                    a += B[i, p] * B[i, p]
+                    b += B[i, q] * B[i, q]
+                    g += B[i, p] * B[i, q]
+                if abs(g) <= 1e-15 * sqrt(a * b) or min(a, b) <= tiny:
+                    continue
+                rotated = True
+                zeta = (b - a) / (2.0 * g)
+                t = (1.0 if zeta >= 0.0 else -1.0) / (abs(zeta) + sqrt(1.0 + zeta * zeta))
+                c = 1.0 / sqrt(1.0 + t * t)
+                s = c * t
+                for i in range(m):
+                    bp, bq = B[i, p], B[i, q]
+                    B[i, p], B[i, q] = c * bp - s * bq, s * bp + c * bq
+                for i in range(n):
+                    vp, vq = V[i, p], V[i, q]
+                    V[i, p], V[i, q] = c * vp - s * vq, s * vp + c * vq
+        if not rotated:
+            converged = True
+            break
+    for j in range(n):
+        norm = 0.0
+        for i in range(m):
+            norm += B[i, j] * B[i, j]
+        sigma[j] = sqrt(norm)
+        order[j] = j
+    for k in range(1, n):  # insertion sort by decreasing sigma
+        j = k
+        while j > 0 and sigma[order[j - 1]] < sigma[order[j]]:
+            order[j - 1], order[j] = order[j], order[j - 1]
+            j -= 1
+    return converged
