@@ -91,10 +91,8 @@ def test_the_compiled_split_equals_its_specification_on_seeded_states(seed):
 
 def test_both_stages_of_the_split_are_held_to_the_specification():
     """From zero errors at rest v = v_PD (stage 1 alone); with the paper's errors the QP changes v (stage 2)."""
-    for errors, active in ((np.zeros(11), False), (None, True)):
-        scn = load_scenario(SCENARIO_DIR / "ground.yaml")
-        if errors is not None:
-            scn.errors = errors
+    for overrides, active in (({"initial__errors": {}}, False), ({}, True)):
+        scn = load_scenario(SCENARIO_DIR / "ground.yaml", **overrides)
         sim = build_simulation(scn, duration=0.1)
         ds = sim.ctrl.double_support
         mujoco.mj_forward(sim.m, sim.d)
