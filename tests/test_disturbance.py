@@ -56,6 +56,10 @@ def test_the_estimate_is_the_applied_push():
 
     sim.run(probe=probe)
     assert sim.stop_reason == "completed" and seen["before"] > 200 and seen["during"] > 50
+    pushed = sum(bool(np.any(sim.push_at(t))) for t in sim.times[:sim.log.n])  # steps the push acted
+    impulse = np.array(PUSH["force"]) * pushed * m.opt.timestep  # N·s (the estimate's filter keeps the integral)
+    np.testing.assert_allclose(sim.observer.totals[1:], impulse, atol=1e-3)
+    assert abs(sim.observer.totals[0] - 120.0) < 1e-3 and pushed in (99, 100, 101)
 
 
 def test_without_a_push_the_observer_changes_nothing():

@@ -394,6 +394,9 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     if stepping is not None:  # how often and how far the landing moved
         summary["stepping_steps"] = stepping.steps
         summary["stepping_offset_max"] = [float(x) for x in stepping.largest]
+    if sim.observer.enabled[0]:  # the disturbance observer: the largest force it saw and its impulse
+        summary["disturbance_force_max"] = float(sim.observer.totals[0])
+        summary["disturbance_impulse"] = [float(x) for x in sim.observer.totals[1:]]
     wc = getattr(ctrl, "wrench_constraint", None)
     if wc is not None:  # the contact QP: how often v_PD needed more than the foot can give
         summary["contact_constraint_active_fraction"] = wc.active_calls / wc.calls if wc.calls else 0.0

@@ -56,6 +56,7 @@ class Observer(NamedTuple):
     wrench: np.ndarray  # (2, 6) each foot's measured contact wrench [F (N); T (N·m) about the foot's origin], world
     qfrc_actuator: np.ndarray  # (nv,) view of the plant's MjData.qfrc_actuator (Bᵀ u)
     qfrc_passive: np.ndarray  # (nv,) view of its qfrc_passive (the model's own springs and dampers)
+    totals: np.ndarray  # (4,) over the run: the largest |tau_hat[:3]| (N), the estimate's impulse ∫ tau_hat[:3] dt (N·s)
 
 
 def make(model: mujoco.MjModel, data: mujoco.MjData, used: np.ndarray, time_constant: float = 0.002,
@@ -66,7 +67,7 @@ def make(model: mujoco.MjModel, data: mujoco.MjData, used: np.ndarray, time_cons
         raise ValueError(f"expected time_constant > 0 and deadband >= 0, got {time_constant}, {deadband}")
     nv, z = model.nv, np.zeros
     return Observer(np.ones(1), np.array([time_constant, deadband, model.opt.timestep]), z(nv), used, z(nv), z(nv),
-                    z(nv), z(nv), z((2, 6)), data.qfrc_actuator, data.qfrc_passive)
+                    z(nv), z(nv), z((2, 6)), data.qfrc_actuator, data.qfrc_passive, z(4))
 
 
 def disabled(model: mujoco.MjModel, data: mujoco.MjData) -> Observer:
@@ -141,6 +142,9 @@ def update(plant, robot, obs):
         obs.estimate[j] += alpha * (r - obs.estimate[j])
     e = obs.estimate
     force = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])  # N: the net external force
+    obs.totals[0] = max(obs.totals[0], force)
+    for k in range(3):
+        obs.totals[1 + k] += e[k] * dt
     scale = 1.0 - settings[DEADBAND] / force if force > settings[DEADBAND] else 0.0
     for j in range(nv):
         obs.used[j] = scale * e[j]

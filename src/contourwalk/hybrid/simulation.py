@@ -176,6 +176,13 @@ class Simulation:
                          self._observer(), lift_off.record if lift_off is not None else no_lift_off(),
                          np.zeros((self.n_steps if lift_off is not None else 0, 6)))
 
+    @property
+    def observer(self) -> disturbance.Observer:
+        """The loop's disturbance observer (``enabled[0]`` 0 without controller.disturbance_observer): its
+        estimate (N, N·m), what the controller was given, and ``totals`` (the largest force, N; the
+        estimate's impulse, N·s)."""
+        return self._loop.observer
+
     def _observer(self) -> disturbance.Observer:
         """The scenario's disturbance observer (controller.disturbance_observer: time_constant s, deadband N),
         writing into the controller's Work.disturbance (the contouring controller's); else a disabled one."""
