@@ -50,6 +50,25 @@ def test_load_from_file_name_mapping_and_overrides(tmp_path):
         cw.load(a, initial__errors__contuor=0.1)
 
 
+def test_a_scenario_is_its_validated_file_and_what_a_run_builds():
+    """README: ``scn.file`` is the validated ScenarioFile (defaults filled in); beside it the built objects only;
+    ``scn.replace`` validates a changed copy and leaves the scenario as it was."""
+    from contourwalk.config.schema import ScenarioFile
+    from contourwalk.control.contour import Contour
+    from contourwalk.control.trajectory import Trajectory
+
+    scn = cw.load("circle")
+    assert type(scn.file) is ScenarioFile and scn.file.controller.control_dt is None and scn.file.duration > 0
+    assert scn.name == "circle" and scn.file.contour.type == "circle" and isinstance(scn.contour, Contour)
+    assert isinstance(scn.s_d, Trajectory) and scn.s_d(0.0) == scn.replace().s_d(0.0)
+    assert scn.model.robot == "yaw" and "robot" not in scn.file.model.model_fields_set  # (resolved for the curve)
+    short = scn.replace(duration=0.5, controller__control_dt=0.002)
+    assert short.file.duration == 0.5 and short.file.controller.control_dt == 0.002
+    assert scn.file.duration != 0.5 and scn.file.controller.control_dt is None
+    with pytest.raises(cw.ConfigError, match="circle.yaml: controller.control_dt: expected a positive number, got -1.0"):
+        scn.replace(controller__control_dt=-1.0)
+
+
 def test_run_result_log_names_are_log_npz_names(tmp_path):
     res = cw.run(scenario(**NO_PUSH), duration=0.2, out_dir=tmp_path / "r")
     on_disk = np.load(tmp_path / "r" / "log.npz")

@@ -32,7 +32,8 @@ __all__ = ["Stepper", "load", "run", "simulation"]
 def load(source: str | Path | dict | Scenario | None = None, /, **overrides: Any) -> Scenario:
     """A validated scenario from a file, a shipped scenario's name (``"paper"``, ``"compare"``, ...), a mapping
     with the file's keys, or None (the paper's).  ``overrides`` by dotted key path, ``__`` for the dots:
-    ``load("paper", duration=2.0, initial__errors__contour=0.0)``.  ConfigError names a bad key."""
+    ``load("paper", duration=2.0, initial__errors__contour=0.0)``.  ConfigError names a bad key.  The keys are
+    in ``scn.file`` (the validated :class:`~contourwalk.config.schema.ScenarioFile`)."""
     if isinstance(source, Scenario):
         if not overrides:
             return source
