@@ -160,6 +160,11 @@ def test_a_friction_the_qp_cannot_bound_is_refused(tmp_path, capsys):
     rc = main(["run", "--config", str(path), "--out", str(tmp_path / "o"), "--no-video", "--duration", "0.01"])
     err = capsys.readouterr().err.strip()
     assert rc == 2 and err.startswith(f"contourwalk: {path}: controller.wrench_constraint.mu_margin: expected less")
+    import contourwalk as cw
+
+    with pytest.raises(cw.ConfigError, match="mu_margin: expected less than the friction mu = 0.2"):
+        cw.load(str(path))  # (the schema's rule: on load, before any model is built)
+    assert cw.load(str(path), controller__wrench_constraint=False).file.contact_qp() is None  # (no QP: no cone)
 
 
 def test_from_zero_errors_the_unconstrained_law_walks_the_ground_gaits(tmp_path):

@@ -83,11 +83,7 @@ def make_controller(scn: Scenario, plant: Biped, gait: Gait, cls: type | None = 
     if wc is not None and _accepts(cls, "wrench_constraint"):  # the contact QP (contourwalk.control.contact_qp)
         from contourwalk.control.contact_qp import WrenchConstraint
 
-        weight = cbiped.total_mass * cbiped.params.gravity
-        if cbiped.params.friction - wc.mu_margin <= 0:
-            raise ConfigError(scn.source, "controller.wrench_constraint.mu_margin",
-                              f"expected less than the friction mu = {cbiped.params.friction:g} "
-                              f"(the QP bounds the friction ratio by mu - mu_margin), got {wc.mu_margin:g}")
+        weight = cbiped.total_mass * cbiped.params.gravity  # (mu - mu_margin > 0: the schema's _friction_cone)
         kw["wrench_constraint"] = WrenchConstraint(
             cbiped, cop_margin=wc.cop_margin, mu=cbiped.params.friction - wc.mu_margin,
             torsion=wc.torsion, normal_min=wc.normal_min * weight)

@@ -245,6 +245,14 @@ class ScenarioFile(Section):
         return self
 
     @model_validator(mode="after")
+    def _friction_cone(self):
+        wc = self.contact_qp()
+        if wc is not None and self.model.friction - wc.mu_margin <= 0:
+            fail(f"expected less than the friction mu = {self.model.friction:g} (the QP bounds the friction ratio by "
+                 f"mu - mu_margin), got {wc.mu_margin:g}", "controller.wrench_constraint.mu_margin")
+        return self
+
+    @model_validator(mode="after")
     def _control_dt(self):
         dt = self.controller.control_dt
         if dt is not None and dt < self.model.timestep * 0.999:

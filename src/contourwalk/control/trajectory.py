@@ -172,11 +172,3 @@ def trajectory_from_section(section, duration: float, source: str | None = None)
           "piecewise": PiecewiseSpeed}[section.type](**kw)
     tr.check(duration, source, "s_d")
     return tr
-
-
-def trajectory_from_config(data, source: str | None, duration: float) -> Trajectory:
-    """Build and check s_d from a scenario's ``s_d`` mapping (None: the paper's)."""
-    from contourwalk.config.schema import ScenarioFile, validate
-
-    f = validate(ScenarioFile, {"s_d": data if data is not None else {}}, source)
-    return trajectory_from_section(f.s_d, duration, source)
