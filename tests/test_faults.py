@@ -364,12 +364,17 @@ def test_ctrl_c_keeps_a_whole_summary_and_log(tmp_path):
     p, tty = _on_a_terminal([sys.executable, "-m", "contourwalk.app.cli", "run", "--config", str(path), "--out",
                              str(out), "--no-video", "--no-figures"], env)
     # wait until the simulation runs (the progress bar shows simulated time), then interrupt
+    # (a cold Numba cache compiles for minutes under load before the first step: wait for it, and fail
+    # plainly if the simulation never starts, rather than interrupt the compiler)
     buf = b""
     t0 = time.time()
-    while time.time() - t0 < 60:
+    started = False
+    while time.time() - t0 < 600 and p.poll() is None:
         buf += os.read(tty, 4096)
         if b"  sim |" in buf and b"steps" in buf and b" 0.00/" not in buf.split(b"\r")[-1]:
+            started = True
             break
+    assert started, buf[-2000:]
     time.sleep(0.5)
     p.send_signal(signal.SIGINT)
     stdout, _ = p.communicate(timeout=60)
