@@ -340,18 +340,40 @@ def _on_a_terminal(cmd, env):
     return p, master
 
 
-def _read_rest(fd) -> bytes:
-    out = b""
-    while True:
-        try:
-            chunk = os.read(fd, 4096)
-        except OSError:  # the other end closed
-            break
-        if not chunk:
-            break
-        out += chunk
-    os.close(fd)
-    return out.replace(b"\r\n", b"\n")
+class _Terminal:
+    """Reads a pseudo-terminal's output continuously in a thread, so that the process never blocks on a
+    full terminal buffer (its progress bar writes while the test waits on stdout)."""
+
+    def __init__(self, fd: int):
+        import threading
+
+        self.fd, self.data = fd, b""
+        self.thread = threading.Thread(target=self._read, daemon=True)
+        self.thread.start()
+
+    def _read(self) -> None:
+        while True:
+            try:
+                chunk = os.read(self.fd, 4096)
+            except OSError:  # the other end closed
+                break
+            if not chunk:
+                break
+            self.data += chunk
+
+    def wait_for(self, ready, timeout: float, p) -> bool:
+        t0 = time.time()
+        while time.time() - t0 < timeout and p.poll() is None:
+            if ready(self.data):
+                return True
+            time.sleep(0.05)
+        return ready(self.data)
+
+    def rest(self) -> bytes:
+        """Everything the process wrote, once it has ended."""
+        self.thread.join(timeout=30)
+        os.close(self.fd)
+        return self.data.replace(b"\r\n", b"\n")
 
 
 def test_ctrl_c_keeps_a_whole_summary_and_log(tmp_path):
@@ -366,20 +388,15 @@ def test_ctrl_c_keeps_a_whole_summary_and_log(tmp_path):
     # wait until the simulation runs (the progress bar shows simulated time), then interrupt
     # (a cold Numba cache compiles for minutes under load before the first step: wait for it, and fail
     # plainly if the simulation never starts, rather than interrupt the compiler)
-    buf = b""
-    t0 = time.time()
-    started = False
-    while time.time() - t0 < 600 and p.poll() is None:
-        buf += os.read(tty, 4096)
-        if b"  sim |" in buf and b"steps" in buf and b" 0.00/" not in buf.split(b"\r")[-1]:
-            started = True
-            break
-    assert started, buf[-2000:]
+    term = _Terminal(tty)
+    started = term.wait_for(lambda b: b"  sim |" in b and b"steps" in b and b" 0.00/" not in b.split(b"\r")[-1],
+                            600, p)
+    assert started, term.data[-2000:]
     time.sleep(0.5)
     p.send_signal(signal.SIGINT)
-    stdout, _ = p.communicate(timeout=60)
-    stderr = _read_rest(tty)
-    assert p.returncode == 130, (stdout, buf + stderr)
+    stdout, _ = p.communicate(timeout=120)
+    stderr = term.rest()
+    assert p.returncode == 130, (stdout, stderr)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["stop_reason"] == "interrupted"
     assert 0.0 < summary["sim_time"] < 600.0
@@ -400,15 +417,13 @@ def test_ctrl_c_while_the_video_renders(tmp_path):
     out, video = tmp_path / "out", tmp_path / "v.mp4"
     p, tty = _on_a_terminal([sys.executable, "-m", "contourwalk.app.cli", "run", "--config", str(path), "--out",
                              str(out), "--video", str(video), "--no-figures"], {**os.environ, "PYTHONUNBUFFERED": "1"})
-    buf = b""
-    t0 = time.time()
-    while time.time() - t0 < 120 and b"frame" not in buf.split(b"video:")[-1]:
-        buf += os.read(tty, 4096)
+    term = _Terminal(tty)
+    assert term.wait_for(lambda b: b"frame" in b.split(b"video:")[-1], 600, p), term.data[-2000:]
     time.sleep(0.3)
     p.send_signal(signal.SIGINT)
-    stdout, _ = p.communicate(timeout=60)
-    stderr = _read_rest(tty)
-    assert p.returncode == 130, (stdout, buf + stderr)
+    stdout, _ = p.communicate(timeout=120)
+    stderr = term.rest()
+    assert p.returncode == 130, (stdout, stderr)
     assert stderr.decode().strip().splitlines()[-1] == "contourwalk: interrupted"
     assert b"Error writing" not in stderr and b"Traceback" not in stderr
     assert json.loads((out / "summary.json").read_text())["stop_reason"] == "completed"
