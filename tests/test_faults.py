@@ -335,7 +335,10 @@ def _on_a_terminal(cmd, env):
 
     master, slave = pty.openpty()
     fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))  # (a new pty is 0 columns wide)
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=slave, env=env)
+    # SIGINT's default disposition, as a shell's foreground job has: a test run started in the background
+    # (`pytest &`) ignores SIGINT, its children inherit that, and Python then installs no handler for it
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=slave, env=env,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     os.close(slave)
     return p, master
 

@@ -79,7 +79,8 @@ def test_view_replay_of_a_log_opens_advances_and_exits_0(display, tmp_path):
 
 def _start(args, display, tmp_path):
     proc = subprocess.Popen([*CLI, "view", *args], cwd=tmp_path, env=_env(display), stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True,  # SIGINT's default, even under `pytest &`:
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     line = ""
     deadline = time.monotonic() + 120
     while "viewer open" not in line and time.monotonic() < deadline and proc.poll() is None:
