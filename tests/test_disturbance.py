@@ -103,3 +103,27 @@ def test_the_key_is_checked():
     sim = build_simulation(load_scenario(SCENARIO_DIR / "ground_push.yaml", duration=0.1,
                                          controller__disturbance_observer={"deadband": 2.0}))
     assert sim._loop.observer.settings.tolist() == [0.002, 2.0, 0.001]  # T (s), deadband (N), dt (s)
+
+
+def test_a_controller_in_python_gets_the_estimate_too():
+    """With stepping the controller runs in Python (the loop's callback point): the observer, in the compiled
+    step, writes into that controller's own work record, which its stance solve reads, and the torques hold
+    the outputs against the push: 12 N·s forward drives the trunk row q9 to 14.7 mrad without the observer
+    and 1.6 mrad with it (the compiled controller: 14.5 and 1.6)."""
+    peaks = {}
+    for observer in (False, True):
+        sim = _sim(observer, PUSH, duration=0.5, controller__stepping=True)
+        seen = []
+
+        def probe(s, i, observer=observer, seen=seen):
+            if PUSH["start"] + 0.02 <= s.times[i] < PUSH["start"] + PUSH["duration"]:
+                assert s.ctrl.work.disturbance is s.observer.used or not observer
+                seen.append(s.observer.used[0])
+
+        sim.run(probe=probe)
+        assert sim.ctrl.compiled() is None and sim.stop_reason == "completed"
+        n, t = sim.log.n, sim.log.t[:sim.log.n]
+        during = (t >= PUSH["start"]) & (t < PUSH["start"] + PUSH["duration"])
+        peaks[observer] = np.abs(sim.log.y[:n][during, 2]).max()
+        assert len(seen) > 50 and (min(seen) > 100.0 if observer else max(seen) == 0.0)  # N: 120 less the deadband
+    assert peaks[False] > 10e-3 and peaks[True] < 3e-3, peaks  # rad
