@@ -20,8 +20,9 @@ fi
 [ -x .venv/bin/python ] || python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
 .venv/bin/python -m pip install -q -e '.[dev,dask,gym]'
-# 0.05 s of the paper run and of the ground run compile the loop (held and ground runs share it) and the
-# ground run's double-support entry points into Numba's cache: the first real run then compiles nothing
+# 0.05 s of the paper run and of the ground run compile the loop (held and ground runs share it, the
+# standing start's double support included) and the ground run's set-up entry points (the standing
+# plan's keyframe) into Numba's cache: the first real run then compiles nothing
 out="$(mktemp -d)"
 start=$EPOCHREALTIME
 for cfg in paper ground; do

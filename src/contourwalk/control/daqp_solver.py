@@ -6,9 +6,9 @@ A QP  min 0.5 xᵀHx + fᵀx  s.t.  blower <= A x <= bupper  lives in a :class:`
 (H row-major, A row-major, the first ``ms`` bounds simple bounds on x, as daqp.solve takes them),
 the solution and multipliers, and the two C structs DAQPProblem and DAQPResult as byte buffers that
 point at them (the arrays never move).  A builder fills the arrays in compiled code and calls
-:func:`solve`; the contact QP is one (contourwalk.control.wrench_qp), and a double-support QP (the
-wrench split between the feet) would be another: make its Problem with :func:`problem` and call
-:func:`solve` the same way.
+:func:`solve`; the contact QP is one (contourwalk.control.wrench_qp), the double-support QP (the
+wrench split between the feet, contourwalk.control.two_foot_qp) another: each makes its Problems with
+:func:`problem` and calls :func:`solve`.
 
 The structs' layout (DAQP 0.11's types.h and api.h) is checked at import against the Python
 bindings' own ``daqp.solve`` (compiled with the real header) on probe problems: a daqp whose layout
