@@ -22,7 +22,8 @@ unloading window): first v = v_PD (eq. 13) and the split nearest even loads; whe
 bounds, the feasible v nearest v_PD (weighted) as contact_qp.WrenchConstraint does in single support.
 
 Compiled: :func:`control` (the outputs, the references, the PD law, contourwalk.control.two_foot_qp's
-split and the torques) runs inside the compiled loop (contourwalk.hybrid.flow) while both feet stand,
+split and the torques) runs inside the compiled loop (contourwalk.hybrid.flow) while both feet stand
+(the loop's lift-off guard is active),
 from the :class:`DoubleSupportParts` record; :class:`DoubleSupport` is its view for Python callers.
 :meth:`DoubleSupportQP.solve` (numpy's SVD and pinv, daqp.solve) is the specification the tests hold
 the compiled split to.
@@ -177,8 +178,7 @@ def feet_jacobian(wk: Work) -> tuple[np.ndarray, np.ndarray]:
 
 
 # ---------------------------------------------------------------------- compiled
-SETTINGS = np.dtype([("enabled", np.int64),  # 1 while both feet stand (the loop runs :func:`control`)
-                     ("x_st", np.float64),  # m: the stance (left) foot's x_st of eq. (11)
+SETTINGS = np.dtype([("x_st", np.float64),  # m: the stance (left) foot's x_st of eq. (11)
                      ("t_lift", np.float64),  # s: the planned lift-off
                      ("window", np.float64),  # s: the trailing foot unloads over the last window before it
                      ("normal_min", np.float64),  # N: each loaded foot's smallest normal force
@@ -216,8 +216,7 @@ def parts(plan: StandingPlan, kp: np.ndarray, kd: np.ndarray, qp: DoubleSupportQ
     k = max(len(plan.y_ref), len(plan.z_ref))
     settings = np.zeros(1, SETTINGS).view(np.recarray)
     s = settings[0]
-    s.enabled, s.x_st, s.t_lift, s.window, s.normal_min, s.weight = 1, plan.x_st, plan.t_lift, plan.window, \
-        qp.normal_min, qp.weight
+    s.x_st, s.t_lift, s.window, s.normal_min, s.weight = plan.x_st, plan.t_lift, plan.window, qp.normal_min, qp.weight
     z = np.zeros
     return DoubleSupportParts(settings, np.ascontiguousarray(plan.y_ref, float), np.ascontiguousarray(plan.z_ref, float),
                               z(k), z((2, 3)), np.ascontiguousarray(kp, float), np.ascontiguousarray(kd, float),
@@ -226,12 +225,11 @@ def parts(plan: StandingPlan, kp: np.ndarray, kd: np.ndarray, qp: DoubleSupportQ
 
 
 def disabled(biped: Biped) -> DoubleSupportParts:
-    """No double support: the same types as :func:`parts`' (one compiled loop serves every run)."""
+    """No double support (a run without a standing start, whose loop never runs it): the same types
+    as :func:`parts`' (one compiled loop serves every run)."""
     qp = DoubleSupportQP(biped)
     plan = StandingPlan(None, 0.0, 1.0, 0.1, np.zeros(1), np.zeros(1), np.zeros(biped.model.nq))
-    ds = parts(plan, np.zeros(5), np.zeros(5), qp, biped.nv)
-    ds.settings[0].enabled = 0
-    return ds
+    return parts(plan, np.zeros(5), np.zeros(5), qp, biped.nv)
 
 
 @njit(cache=True)

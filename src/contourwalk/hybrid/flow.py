@@ -14,12 +14,12 @@ state and the log's arrays are one :class:`Loop` of named records; the controlle
 :class:`ControllerParts`.
 
 For the contact QP compiled into the step: :func:`step_control` calls the controller's command stage
-(``kernel.control``), then ``wrench_qp.project`` where ``controller.contact.enabled``.  While both feet
-stand (a standing start: ``controller.double_support.settings.enabled``) it runs the double-support
-controller instead (contourwalk.control.double_support.control: its outputs, the two-foot split, the
-torques), and :func:`step_end` tests the lift-off guard (contourwalk.hybrid.domains.lifts_off, on
-``loop.lift_off``) and logs the trailing foot's contact wrench (``loop.trailing``): the whole standing
-start, lift-off, single support and the touchdowns run in the compiled loop.
+(``kernel.control``), then ``wrench_qp.project`` where ``contact.enabled``.  While both feet stand (a
+standing start: ``loop.lift_off.active``) :func:`advance` runs :func:`step_double_support` instead
+(contourwalk.control.double_support.control: its outputs, the two-foot split, the torques), and
+:func:`step_end` tests the lift-off guard (contourwalk.hybrid.domains.lifts_off, on ``loop.lift_off``)
+and logs the trailing foot's contact wrench (``loop.trailing``): the whole standing start, lift-off,
+single support and the touchdowns run in the compiled loop.
 """
 
 from __future__ import annotations
@@ -232,29 +232,34 @@ def sense(plant, sensor, loop):
 
 
 @njit(cache=True, inline="always")
-def step_control(plant, sensor, controller, loop):
-    """The compiled controller's update at this step (the controller reads ``sensor``: the plant's
-    data, or its own); RUNNING, or SINGULAR_MATRIX, or SINGULAR (cond([J_st; J_y]) beyond its
-    maximum), or CONTACT_QP_FAILED.  With the contact QP on (controller.contact.enabled), v is the
-    feasible command nearest the PD law's (contourwalk.control.wrench_qp) and the torques are solved
-    for it."""
-    robot, work, contact, ds = controller.robot, controller.work, controller.contact, controller.double_support
-    state = loop.state[0]
-    if ds.settings[0].enabled != 0:  # both feet stand
-        if not double_support.control(sensor, robot, controller.pattern, ds, loop.s_d[state.rows], state.step_time,
-                                      work):
-            return DOUBLE_SUPPORT_FAILED
-    else:
-        if not kernel.control(sensor, robot, controller.pattern, controller.command, loop.s_d[state.rows], work):
+def step_control(plant, sensor, robot, pattern, command, work, contact, loop):
+    """The compiled controller's update at this step in single support (the controller reads
+    ``sensor``: the plant's data, or its own); RUNNING, or SINGULAR_MATRIX, or SINGULAR (cond([J_st;
+    J_y]) beyond its maximum), or CONTACT_QP_FAILED.  With the contact QP on (contact.enabled), v is
+    the feasible command nearest the PD law's (contourwalk.control.wrench_qp) and the torques are
+    solved for it.  (The controller's parts come one by one: binding the whole ControllerParts in an
+    inlined call counts a reference to each of its arrays, double support's too, every step.)"""
+    if not kernel.control(sensor, robot, pattern, command, loop.s_d[loop.state[0].rows], work):
+        return SINGULAR_MATRIX
+    if contact.enabled[0] != 0.0:
+        stance = work.step[0].stance
+        status = wrench_qp.project(sensor.m, sensor.d, stance, sensor.xmat[robot.feet[stance]], work.wrench, work.v,
+                                   work.A, contact)
+        if status == PROJECTION_FAILED:
+            return CONTACT_QP_FAILED
+        if status == PROJECTION_REPLACED and not stance_solve(sensor, robot, work):  # (A, its condition: unchanged)
             return SINGULAR_MATRIX
-        if contact.enabled[0] != 0.0:
-            stance = work.step[0].stance
-            status = wrench_qp.project(sensor.m, sensor.d, stance, sensor.xmat[robot.feet[stance]], work.wrench,
-                                       work.v, work.A, contact)
-            if status == PROJECTION_FAILED:
-                return CONTACT_QP_FAILED
-            if status == PROJECTION_REPLACED and not stance_solve(sensor, robot, work):  # (A, its condition: unchanged)
-                return SINGULAR_MATRIX
+    copy(plant.ctrl, work.u)
+    return watch_condition(work, loop)
+
+
+@njit(cache=True, inline="always")
+def step_double_support(plant, sensor, robot, pattern, ds, work, loop):
+    """The double-support controller's update at this step (contourwalk.control.double_support.control:
+    both feet stand); RUNNING, DOUBLE_SUPPORT_FAILED or SINGULAR."""
+    state = loop.state[0]
+    if not double_support.control(sensor, robot, pattern, ds, loop.s_d[state.rows], state.step_time, work):
+        return DOUBLE_SUPPORT_FAILED
     copy(plant.ctrl, work.u)
     return watch_condition(work, loop)
 
@@ -352,7 +357,12 @@ def advance(plant, sensor, controller, guard, faults, loop, n):
                 if settings.python_control != 0:
                     state.awaiting_control = 1
                     return CONTROL, OK, 0
-                status = step_control(plant, sensor, controller, loop)
+                if loop.lift_off[0].active != 0:  # both feet stand (a standing start's double support)
+                    status = step_double_support(plant, sensor, controller.robot, controller.pattern,
+                                                 controller.double_support, controller.work, loop)
+                else:
+                    status = step_control(plant, sensor, controller.robot, controller.pattern, controller.command,
+                                          controller.work, controller.contact, loop)
                 if status != RUNNING:
                     return status, OK, 0
         event, code, index = step_end(plant, controller.robot, controller.work, faults, guard, loop)
