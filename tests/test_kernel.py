@@ -24,7 +24,7 @@ from contourwalk.config.yamlio import load_yaml
 from contourwalk.control.bezier import Bezier
 from contourwalk.control.gait import GAIT_DIR, Gait
 from contourwalk.control.trajectory import PaperTrajectory
-from contourwalk.model.linalg import condition_number, solve
+from contourwalk.model.linalg import condition_number, jacobi_condition_number, solve
 
 RTOL = 1e-9
 
@@ -125,12 +125,29 @@ def test_linear_solve_and_condition_number_equal_numpy():
     rng = np.random.default_rng(4)
     for n in (6, 17):
         A, b = rng.normal(size=(n, n)), rng.normal(size=n)
-        x, LU, piv = np.zeros(n), np.zeros((n, n)), np.zeros(n, dtype=np.int64)
+        x, LU, piv, v = np.zeros(n), np.zeros((n, n)), np.zeros(n, dtype=np.int64), np.zeros((3, n))
         assert solve(A, b, x, LU, piv)
         assert np.allclose(x, np.linalg.solve(A, b), rtol=1e-12, atol=1e-12)
-        assert condition_number(A, LU) == pytest.approx(np.linalg.cond(A), rel=1e-10)
+        assert condition_number(A, LU, v) == pytest.approx(np.linalg.cond(A), rel=1e-10)
     A[3] = 0.0
     assert not solve(A, b, x, LU, piv)
+    assert condition_number(A, LU, v) > 1e15  # (singular: inf, or about 1/eps from rounding)
+
+
+def test_condition_number_at_known_singular_values():
+    """A = Q1 diag(s) Q2 with orthogonal Q1, Q2: cond = s_max / s_min exactly.  The documented
+    accuracy: 2e-10 relative at every size, from AᵀA's eigenvalues up to 1e3 (eps·cond²) and from the
+    Jacobi SVD beyond (eps·cond), which equals numpy's there."""
+    rng = np.random.default_rng(5)
+    n = 17
+    Q1, Q2 = np.linalg.qr(rng.normal(size=(n, n)))[0], np.linalg.qr(rng.normal(size=(n, n)))[0]
+    LU, U, v = np.zeros((n, n)), np.zeros((n, n)), np.zeros((3, n))
+    for cond in (1.0, 30.0, 999.0, 1.001e3, 1e4, 1e5):
+        s = np.logspace(0.0, np.log10(cond), n)
+        rng.shuffle(s)
+        A = Q1 @ np.diag(s) @ Q2
+        assert condition_number(A, LU, v) == pytest.approx(cond, rel=2e-10), cond
+        assert jacobi_condition_number(A, U) == pytest.approx(np.linalg.cond(A), rel=1e-10), cond
 
 
 def paper_data(**changes):

@@ -96,7 +96,7 @@ def solve_for(data, robot, work):
     step.calls += 1
     every = step.condition_every
     if every > 0 and step.calls % every == 0:
-        step.condition = condition_number(work.A, work.LU)
+        step.condition = condition_number(work.A, work.LU, work.eigen)
     return True
 
 

@@ -92,18 +92,20 @@ class Work(NamedTuple):
     u: np.ndarray  # (nu,) hinge torques (N·m)
     wrench: np.ndarray  # (6,) [F; T about the stance sole point], world axes: the λ of eq. (12)
     pattern: np.ndarray  # (3, 8) [sigma, phi] and their first and second derivatives at theta
-    LU: np.ndarray  # (6 + ny, nv) scratch
+    LU: np.ndarray  # (6 + ny, nv) scratch (the solve's LU factors; the condition number's AᵀA)
     piv: np.ndarray
     # (nv,) the external generalized force the stance solve assumes (N, N·m; eq. 12 with it), zero unless a
     # disturbance observer (contourwalk.control.disturbance) writes its estimate here
     disturbance: np.ndarray
+    eigen: np.ndarray  # (3, nv) scratch of the condition number
 
 
 def work(nv: int, nu: int | None = None, ny: int = N_OUTPUTS) -> Work:
     z = np.zeros
     nu = nv - 6 if nu is None else nu
     return Work(step_record(), points_and_frames(nv), z(ny), z(ny), z(ny), z(ny), z((6 + ny, nv)), z(6 + ny), z(nv),
-                z(nv), z(nu), z(6), z((3, 1 + len(PATTERN_ROWS))), z((6 + ny, nv)), np.zeros(6 + ny, dtype=np.int64), z(nv))
+                z(nv), z(nu), z(6), z((3, 1 + len(PATTERN_ROWS))), z((6 + ny, nv)), np.zeros(6 + ny, dtype=np.int64), z(nv),
+                z((3, nv)))
 
 
 # ---------------------------------------------------------------------- rows shared by every contour

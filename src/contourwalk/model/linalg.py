@@ -82,9 +82,121 @@ def solve(A, b, x, LU, piv):
 
 
 @njit(cache=True)
-def condition_number(A, U):
+def tridiagonal(S, d, e, w):
+    """Householder reduction of the symmetric S (n x n; only its lower triangle is read, S is
+    destroyed) to a tridiagonal matrix with the same eigenvalues: its diagonal into d (n,), its
+    off-diagonal into e[:n-1] (w: scratch (n,))."""
+    n = S.shape[0]
+    for k in range(n - 2):
+        norm = 0.0
+        for i in range(k + 1, n):
+            norm += S[i, k] * S[i, k]
+        d[k] = S[k, k]
+        if norm == 0.0:
+            e[k] = 0.0
+            continue
+        norm = sqrt(norm)
+        alpha = -norm if S[k + 1, k] >= 0.0 else norm
+        e[k] = alpha
+        S[k + 1, k] -= alpha  # the reflector's v = x - alpha e_1, in S[k+1:, k]
+        vv = 0.0
+        for i in range(k + 1, n):
+            vv += S[i, k] * S[i, k]
+        beta = 2.0 / vv
+        for i in range(k + 1, n):  # w = beta S v (the lower triangle, column by column)
+            w[i] = 0.0
+        for j in range(k + 1, n):
+            vj = S[j, k]
+            s = S[j, j] * vj
+            for i in range(j + 1, n):
+                w[i] += S[i, j] * vj
+                s += S[i, j] * S[i, k]
+            w[j] += s
+        K = 0.0
+        for i in range(k + 1, n):
+            w[i] *= beta
+            K += S[i, k] * w[i]
+        K *= 0.5 * beta
+        for i in range(k + 1, n):  # q = w - K v
+            w[i] -= K * S[i, k]
+        for j in range(k + 1, n):  # S <- S - v qᵀ - q vᵀ (= H S H)
+            vj, qj = S[j, k], w[j]
+            for i in range(j, n):
+                S[i, j] -= S[i, k] * qj + w[i] * vj
+    d[n - 2], d[n - 1] = S[n - 2, n - 2], S[n - 1, n - 1]
+    e[n - 2] = S[n - 1, n - 2]
+
+
+@njit(cache=True)
+def extreme_eigenvalues(d, e):
+    """(λ_min, λ_max) of the symmetric tridiagonal matrix with diagonal d (n,) and off-diagonal
+    e[:n-1] (e is overwritten), to an absolute error of a few eps·max|λ|: bisection on Sturm counts
+    (the number of negative pivots of T - x I is the number of eigenvalues below x), both at once,
+    from Gershgorin's bounds and the diagonal (a Rayleigh quotient of each unit vector)."""
+    n = d.shape[0]
+    low, high, dmin, dmax = np.inf, -np.inf, np.inf, -np.inf
+    for i in range(n):
+        r = (abs(e[i - 1]) if i > 0 else 0.0) + (abs(e[i]) if i < n - 1 else 0.0)
+        low, high = min(low, d[i] - r), max(high, d[i] + r)
+        dmin, dmax = min(dmin, d[i]), max(dmax, d[i])
+    for i in range(n - 1):
+        e[i] = e[i] * e[i]
+    a0, b0, a1, b1 = low, dmin, dmax, high  # λ_min in [a0, b0], λ_max in [a1, b1]
+    tol = 2.3e-16 * max(abs(low), abs(high))
+    while b0 - a0 > tol or b1 - a1 > tol:
+        m0, m1 = 0.5 * (a0 + b0), 0.5 * (a1 + b1)
+        q0, q1 = d[0] - m0, d[0] - m1
+        some, every = q0 < 0.0, q1 < 0.0  # some pivot negative at m0: λ_min < m0; all at m1: λ_max < m1
+        for i in range(1, n):
+            if q0 == 0.0:
+                q0 = -1e-300
+            if q1 == 0.0:
+                q1 = -1e-300
+            q0 = d[i] - m0 - e[i - 1] / q0
+            q1 = d[i] - m1 - e[i - 1] / q1
+            some |= q0 < 0.0
+            every &= q1 < 0.0
+        if some:
+            b0 = m0
+        else:
+            a0 = m0
+        if every:
+            b1 = m1
+        else:
+            a1 = m1
+    return 0.5 * (a0 + b0), 0.5 * (a1 + b1)
+
+
+CONDITION_SQUARED_UP_TO = 1e3  # condition_number: AᵀA's route below this, the Jacobi SVD beyond
+
+
+@njit(cache=True)
+def condition_number(A, S, v):
+    """The 2-norm condition number σ_max / σ_min of A (m x n, m >= n; as numpy.linalg.cond) to a
+    relative error of about 2e-10 or better: from the extreme eigenvalues of AᵀA (:func:`tridiagonal`,
+    :func:`extreme_eigenvalues`), whose relative error is about eps·cond² (forming AᵀA costs accuracy
+    at the small end: 1.5e-10 at cond 1e3), and beyond 1e3 (near a singular A) from the singular
+    values themselves (:func:`jacobi_condition_number`, eps·cond); inf where A is singular.  S:
+    scratch (n, n), v: scratch (3, n)."""
+    n = A.shape[1]
+    for i in range(n):  # the lower triangle of AᵀA
+        for j in range(i + 1):
+            s = 0.0
+            for k in range(A.shape[0]):
+                s += A[k, i] * A[k, j]
+            S[i, j] = s
+    tridiagonal(S, v[0], v[1], v[2])
+    smallest, largest = extreme_eigenvalues(v[0], v[1])
+    if smallest > 0.0 and largest < (CONDITION_SQUARED_UP_TO * CONDITION_SQUARED_UP_TO) * smallest:
+        return sqrt(largest / smallest)
+    return jacobi_condition_number(A, S)
+
+
+@njit(cache=True)
+def jacobi_condition_number(A, U):
     """The 2-norm condition number σ_max / σ_min of A (as numpy.linalg.cond), from its singular
-    values by one-sided Jacobi rotations of the columns of U (scratch, A's shape)."""
+    values by one-sided Jacobi rotations of the columns of U (scratch, A's shape): accurate to about
+    eps·cond, 7-8 x the cost of :func:`condition_number`'s AᵀA route, which calls it beyond 1e3."""
     n = A.shape[1]
     for i in range(A.shape[0]):
         copy(U[i], A[i])
