@@ -167,15 +167,19 @@ def foot_contacts(data, robot, stance, wrench):
         if not on_stance:
             normal += f[0]
             continue
-        F = np.zeros(3)
-        for k in range(3):  # to world axes: F = Rᵀ f, the contact frame's rows being R's
-            F[k] = s * (frame[k] * f[0] + frame[3 + k] * f[1] + frame[6 + k] * f[2])
-            wrench[k] += F[k]
+        # to world axes: F = Rᵀ f, the contact frame's rows being R's (scalars: no allocation per contact)
+        F0 = s * (frame[0] * f[0] + frame[3] * f[1] + frame[6] * f[2])
+        F1 = s * (frame[1] * f[0] + frame[4] * f[1] + frame[7] * f[2])
+        F2 = s * (frame[2] * f[0] + frame[5] * f[1] + frame[8] * f[2])
+        wrench[0] += F0
+        wrench[1] += F1
+        wrench[2] += F2
+        for k in range(3):
             wrench[3 + k] += s * (frame[k] * f[3] + frame[3 + k] * f[4] + frame[6 + k] * f[5])
         r0, r1, r2 = pos[0] - sole[0], pos[1] - sole[1], pos[2] - sole[2]  # τ about the sole: + r × F
-        wrench[3] += r1 * F[2] - r2 * F[1]
-        wrench[4] += r2 * F[0] - r0 * F[2]
-        wrench[5] += r0 * F[1] - r1 * F[0]
+        wrench[3] += r1 * F2 - r2 * F1
+        wrench[4] += r2 * F0 - r0 * F2
+        wrench[5] += r0 * F1 - r1 * F0
     return normal
 
 

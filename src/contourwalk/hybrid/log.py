@@ -86,6 +86,10 @@ class Log:
         """From ``row`` on, the stance leg, its landing pose and (x_st, y_st) are these."""
         self.segments.append((row, STANCE_CODE[stance], np.array(landing_pos), np.array(landing_quat), x_st, y_st))
 
+    def prepare(self) -> None:
+        """Load the compiled function :meth:`derive` calls (ż_sw of the rows) for its argument types."""
+        sole_zdot_rows(np.zeros((0, 6)), np.zeros((0, 3)), np.zeros((0, 3)), self.zdot_sw[:0])
+
     def derive(self, support, s_d) -> None:
         """The columns nothing in the loop decides on, for all rows at once: the stance measures
         (``support.measure_rows``), the same for the wrench the controller needed, the switching

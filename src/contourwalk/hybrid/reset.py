@@ -75,18 +75,28 @@ class ImpactReset:
         self._kin = Kinematics(plant)
         self._M = np.zeros((plant.model.nv, plant.model.nv))
 
+    def prepare(self) -> None:
+        """Load the compiled functions a touchdown calls (the points and frames), at the model's qpos0."""
+        d, m = self._scratch, self.plant.model
+        d.qpos[:], d.qvel[:] = m.qpos0, 0.0
+        self._forward(d)
+        self._kin.update(d)
+
+    def _forward(self, d: mujoco.MjData) -> None:
+        """The stages the maps read (points, frames, Jacobians, M): no collision, no constraint solve."""
+        m = self.plant.model
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        mujoco.mj_makeM(m, d)
+        mujoco.mj_comVel(m, d)
+
     def __call__(self, t: float, qpos: np.ndarray, qvel_pre: np.ndarray, stance: str,
                  surface_time: float | None = None) -> Impact:
         """The touchdown of the swing leg at the pre-impact state (qpos, qvel_pre) of stance ``stance``:
         an :class:`Impact` whose ``landing`` leg is the new stance leg."""
         d = self._scratch
         d.qpos[:], d.qvel[:] = qpos, qvel_pre
-        m = self.plant.model
-        # the stages the maps read (points, frames, Jacobians, M): no collision, no constraint solve
-        mujoco.mj_kinematics(m, d)
-        mujoco.mj_comPos(m, d)
-        mujoco.mj_makeM(m, d)
-        mujoco.mj_comVel(m, d)
+        self._forward(d)
         kin, M = self._kin.update(d), mass_matrix(self.plant, d, self._M)
         new = other(stance)
         res = rigid_impact(self.plant, d, landing=new, kin=kin, M=M)

@@ -241,9 +241,13 @@ class Simulation:
 
     def _compile(self) -> float:
         """Compile the compiled step for this run's arguments (or load it from Numba's cache) without
-        stepping; the seconds it took.  (A controller in Python compiles what it calls when it calls it.)"""
+        stepping, and the compiled functions that the touchdowns' reset and the log's derived columns
+        call from Python (a first call loads each from the cache: 10-20 ms); the seconds it took.  (A
+        controller in Python compiles what it calls when it calls it.)"""
         t0 = time.perf_counter()
         self._steps(0)  # (zero steps: nothing changes)
+        self.reset.prepare()
+        self.log.prepare()
         return time.perf_counter() - t0
 
     def _note_exception(self, exc: BaseException) -> None:
