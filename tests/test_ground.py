@@ -18,6 +18,7 @@ from contourwalk.control.trajectory import ConstantSpeed
 from contourwalk.gaitopt.check import check
 from contourwalk.gaitopt.constraints import Evaluator
 from contourwalk.gaitopt.settings import load_settings, settings_biped
+from contourwalk.model import foot
 
 GROUND_OPT = GAIT_DIR / "optimize_ground.yaml"
 
@@ -147,6 +148,34 @@ def test_a_short_ground_run_keeps_the_feet_put(ground_run):
     assert s["double_support_trailing_friction_ratio_max"] <= 0.8
     assert s["contour_error_time_to_1pct"] <= 1.0 and s["position_error_time_to_1pct"] <= 1.0  # s
     assert (out / "footprints.png").stat().st_size > 20_000
+
+
+def test_footprints_draw_the_trailing_foot_in_double_support(ground_run):
+    """footprints.png of a standing start: the trailing foot, which stands beside the stance foot until lift-off
+    and is no stance foot of the log, gets its own outline, where MuJoCo puts its sole in the first row; a run
+    without double support gets none."""
+    from contourwalk.analysis.footprints import stance_geometry
+    from contourwalk.model.biped import Biped
+
+    out, s = ground_run
+    log = dict(np.load(out / "log.npz"))
+    scn = load_scenario(SCENARIO_DIR / "ground.yaml")
+    plant = Biped(scn.model, support=scn.support)
+    assert s["double_support_time"] > 0.5 and int(log["stance"][0]) == 0  # L stands, R trails
+    g = stance_geometry(plant, log, s["double_support_time"])
+    d = mujoco.MjData(plant.model)
+    d.qpos[:] = log["q"][0]
+    mujoco.mj_kinematics(plant.model, d)
+    sole, R = d.site_xpos[plant.sole["R"]], d.xmat[plant.foot["R"]].reshape(3, 3)
+    L, W = plant.params.foot_length, plant.params.foot_width
+    assert g["trailing"].shape == (4, 2)
+    assert np.isclose(np.ptp(g["trailing"][:, 0]), L, atol=1e-3) and np.isclose(np.ptp(g["trailing"][:, 1]), W, atol=1e-3)
+    assert np.all(g["trailing"][:, 1] < 0.0)  # the right foot, beside the left stance foot
+    centre = g["trailing"].mean(axis=0)
+    assert np.linalg.norm(centre - (sole + R @ np.r_[foot.sole_center(plant.params, "R"), 0.0])[:2]) < 1e-9
+    first = g["outlines"][0]
+    assert np.all(first[:, 1] > 0.0)  # the first stance outline is the left foot's, not the trailing one
+    assert stance_geometry(plant, log)["trailing"] is None
 
 
 def test_a_friction_the_qp_cannot_bound_is_refused(tmp_path, capsys):

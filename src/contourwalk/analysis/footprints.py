@@ -30,9 +30,28 @@ def stance_poses(plant: Biped, log: dict) -> tuple[np.ndarray, np.ndarray, np.nd
     return sole, origin, R
 
 
-def stance_geometry(plant: Biped, log: dict) -> dict:
+def sole_outline(plant: Biped, side: str, sole: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """The sole's corners in the world ((4, 2) m) of foot ``side`` whose sole site is at ``sole`` with rotation R."""
+    c0, half = foot.sole_center(plant.params, side), foot.half_size(plant.params)
+    corners = [np.r_[c0 + half * np.array(s), 0.0] for s in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+    return np.array([(sole + R @ cc)[:2] for cc in corners])
+
+
+def trailing_outline(plant: Biped, log: dict) -> np.ndarray:
+    """The trailing foot's sole outline ((4, 2) m) at the log's first row: the foot that stands beside the
+    stance foot in a standing start's double support (the log's stance is the first single-support leg)."""
+    m, d = plant.model, mujoco.MjData(plant.model)
+    side = SIDES[1 - int(log["stance"][0])]
+    d.qpos[:] = log["q"][0]
+    mujoco.mj_kinematics(m, d)
+    return sole_outline(plant, side, d.site_xpos[plant.sole[side]], d.xmat[plant.foot[side]].reshape(3, 3))
+
+
+def stance_geometry(plant: Biped, log: dict, double_support: float = 0.0) -> dict:
     """Per step: the stance sole's outline in the world (at the step's first row, (4, 2) m), and per
-    row the measured CoP in the world ((n, 2) m, NaN where the foot carries less than 2 % of the weight)."""
+    row the measured CoP in the world ((n, 2) m, NaN where the foot carries less than 2 % of the weight).
+    ``double_support`` (s): a standing start's time on both feet; the trailing foot's outline then too
+    (``trailing``, else None)."""
     stance, W = log["stance"], log["contact_wrench"]
     sole, _, R = stance_poses(plant, log)
     Fl = np.einsum("nji,nj->ni", R, W[:, :3])  # Rᵀ F, Rᵀ T: the wrench in the foot's axes
@@ -41,13 +60,10 @@ def stance_geometry(plant: Biped, log: dict) -> dict:
     c = np.zeros((len(W), 3))
     c[loaded, :2] = foot.cop_from_wrench(Fl[loaded], Tl[loaded])
     cop = np.where(loaded[:, None], (sole + np.einsum("nij,nj->ni", R, c))[:, :2], np.nan)
-    half, starts = foot.half_size(plant.params), step_starts(stance)
-    outlines = []
-    for i in starts:
-        c0 = foot.sole_center(plant.params, SIDES[int(stance[i])])
-        corners = [np.r_[c0 + half * np.array(s), 0.0] for s in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
-        outlines.append(np.array([(sole[i] + R[i] @ cc)[:2] for cc in corners]))
-    return {"outlines": outlines, "cop": cop, "hip": log["q"][:, :2], "starts": starts}
+    starts = step_starts(stance)
+    outlines = [sole_outline(plant, SIDES[int(stance[i])], sole[i], R[i]) for i in starts]
+    trailing = trailing_outline(plant, log) if double_support > 0.0 else None
+    return {"outlines": outlines, "cop": cop, "hip": log["q"][:, :2], "starts": starts, "trailing": trailing}
 
 
 def settled_motion(plant: Biped, log: dict, settle: float = 0.02) -> dict:
@@ -68,22 +84,28 @@ def settled_motion(plant: Biped, log: dict, settle: float = 0.02) -> dict:
     return {"stance_rotation_max_settled": rot, "stance_slip_max_settled": slip}
 
 
-def plot_footprints(plant: Biped, log: dict, path: Path, title: str = "", desired: np.ndarray | None = None) -> Path:
+def plot_footprints(plant: Biped, log: dict, path: Path, title: str = "", desired: np.ndarray | None = None,
+                    double_support: float = 0.0) -> Path:
     """footprints.png: the whole walk (top) and its last four steps to scale (bottom); ``desired``: a curved
-    contour's points (n, 2), m (default: the X_w axis)."""
+    contour's points (n, 2), m (default: the X_w axis); ``double_support`` (s): a standing start's time on both
+    feet, whose trailing foot is drawn too (hatched) where it stood."""
     import matplotlib.pyplot as plt
     from matplotlib.patches import Polygon
 
     from contourwalk.analysis.figures import save_figure
 
-    g = stance_geometry(plant, log)
+    g = stance_geometry(plant, log, double_support)
     fig, axes = plt.subplots(2, 1, figsize=(11, 7.5), gridspec_kw={"height_ratios": [1, 1.6]})
     starts = list(g["starts"]) + [len(g["hip"])]
     for k, ax in enumerate(axes):
         first = 0 if k == 0 else max(0, len(g["outlines"]) - 4)
         rows = slice(starts[first], len(g["hip"]))
         for j in range(first, len(g["outlines"])):
-            ax.add_patch(Polygon(g["outlines"][j], closed=True, fill=True, fc="0.88", ec="0.35", lw=0.8))
+            ax.add_patch(Polygon(g["outlines"][j], closed=True, fill=True, fc="0.88", ec="0.35", lw=0.8,
+                                 label="stance foot" if j == first else None))
+        if g["trailing"] is not None and first == 0:  # a standing start: the trailing foot until lift-off
+            ax.add_patch(Polygon(g["trailing"], closed=True, fill=False, hatch="///", ec="tab:green", lw=0.8,
+                                 label=f"trailing foot (double support, {double_support:.2f} s)"))
         cop = g["cop"][rows]
         ax.plot(cop[:, 0], cop[:, 1], ".", ms=1.5, color="tab:orange", label="measured centre of pressure")
         hip = g["hip"][rows]
@@ -104,6 +126,7 @@ def plot_footprints(plant: Biped, log: dict, path: Path, title: str = "", desire
     axes[0].set_title("the whole walk (Y_w stretched)")
     fig.suptitle(title or "stance footprints and centre of pressure")
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=9, markerscale=6, frameon=False)
+    fig.legend(handles, labels, loc="lower center", ncol=5 if g["trailing"] is not None else 4, fontsize=9,
+               markerscale=6, frameon=False)
     fig.tight_layout(rect=(0, 0.04, 1, 1))
     return save_figure(fig, path, dpi=110)

@@ -428,7 +428,8 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
                 desired = points(scn.contour, min(float(arrays["s_d"][:, 0].min()), 0.0) - 0.3,
                                  float(arrays["s_d"][:, 0].max()) + 0.3)
             files.append(plot_footprints(plant, arrays, out_dir / "footprints.png",
-                                         f"{scn.name}: stance footprints and centre of pressure", desired))
+                                         f"{scn.name}: stance footprints and centre of pressure", desired,
+                                         double_support=summary.get("double_support_time") or 0.0))
     if video is not False:
         video_path = Path(video) if video else Path("videos") / f"{scn.name}.mp4"
         summary["video"] = _render(plant, arrays, scn, video_path, camera or scn.file.video.camera,
