@@ -127,3 +127,20 @@ def test_a_controller_in_python_gets_the_estimate_too():
         peaks[observer] = np.abs(sim.log.y[:n][during, 2]).max()
         assert len(seen) > 50 and (min(seen) > 100.0 if observer else max(seen) == 0.0)  # N: 120 less the deadband
     assert peaks[False] > 10e-3 and peaks[True] < 3e-3, peaks  # rad
+
+
+def test_the_push_boundary_counts_runs_with_and_without_the_observer_apart(tmp_path):
+    """A sweep that varies controller.disturbance_observer: the boundary per direction for each setting (runs
+    with and without the observer are not counted together), and a panel for each."""
+    from contourwalk.analysis.push_boundary import boundary, figures, table
+
+    rows = []
+    for observer, ok in (("False", (True, False)), ("True", (True, True))):
+        for mag in (20, 40):
+            for start, s in zip((3.0, 3.1), (True, ok[mag == 40])):
+                rows.append({"controller.stepping": "False", "controller.disturbance_observer": observer,
+                             "disturbances.push.direction_deg": "0", "disturbances.push.start": str(start),
+                             "disturbances.push.magnitude": str(mag), "success": str(s)})
+    assert boundary(rows) == {("False, observer false", 0.0): 2.0, ("False, observer true", 0.0): 4.0}  # N·s
+    assert table(rows)[0] == "| push direction | stepping false, observer false | stepping false, observer true |"
+    assert [p.name for p in figures(rows, tmp_path)] == ["success_0.png"]

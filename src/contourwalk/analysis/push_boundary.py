@@ -1,5 +1,5 @@
 """The push-recovery boundary of a push sweep (scenarios/sweep_ground_push.yaml): per push direction, and
-with and without stepping, the largest impulse (N·s = the push's magnitude × its duration) at which every
+with and without stepping (and the disturbance observer, where the sweep varies it), the largest impulse (N·s = the push's magnitude × its duration) at which every
 push time succeeds, and every smaller impulse too; and one success figure per direction.
 
     python -m contourwalk.app.push_boundary runs/sweeps/ground_push/results.csv [DURATION_S]
@@ -13,6 +13,15 @@ from pathlib import Path
 
 DIRECTION, START, MAGNITUDE, STEPPING = ("disturbances.push.direction_deg", "disturbances.push.start",
                                          "disturbances.push.magnitude", "controller.stepping")
+OBSERVER = "controller.disturbance_observer"
+
+
+def setting(row: dict) -> str:
+    """The controller setting a row was run with: its stepping value ("True"/"False"), and ", observer X"
+    where the sweep varies controller.disturbance_observer (a column of its own), so that runs with and
+    without the observer are not counted together."""
+    s = row.get(STEPPING, "False")
+    return s if OBSERVER not in row else f"{s}, observer {row[OBSERVER].lower()}"
 
 
 def read(path: str | Path) -> list[dict]:
@@ -21,11 +30,11 @@ def read(path: str | Path) -> list[dict]:
 
 
 def boundary(rows: list[dict], duration: float = 0.1) -> dict[tuple[str, float], float]:
-    """{(stepping, direction): the largest impulse (N·s) that succeeds at every push time, every smaller one
-    succeeding too (0 where the smallest fails)}."""
+    """{(setting, direction): the largest impulse (N·s) that succeeds at every push time, every smaller one
+    succeeding too (0 where the smallest fails)}; the setting as :func:`setting` gives it."""
     runs: dict = defaultdict(lambda: defaultdict(list))
     for r in rows:
-        runs[(r.get(STEPPING, "False"), float(r[DIRECTION]))][float(r[MAGNITUDE])].append(r["success"] == "True")
+        runs[(setting(r), float(r[DIRECTION]))][float(r[MAGNITUDE])].append(r["success"] == "True")
     out = {}
     for key, by_mag in runs.items():
         best = 0.0
@@ -38,7 +47,7 @@ def boundary(rows: list[dict], duration: float = 0.1) -> dict[tuple[str, float],
 
 
 def table(rows: list[dict], duration: float = 0.1) -> list[str]:
-    """The boundary as a Markdown table: one row per direction, a column per stepping setting."""
+    """The boundary as a Markdown table: one row per direction, a column per setting (stepping; the observer)."""
     b = boundary(rows, duration)
     settings = sorted({k[0] for k in b})
     lines = ["| push direction | " + " | ".join(f"stepping {s.lower()}" for s in settings) + " |",
@@ -49,17 +58,17 @@ def table(rows: list[dict], duration: float = 0.1) -> list[str]:
 
 
 def figures(rows: list[dict], out_dir: Path, duration: float = 0.1) -> list[Path]:
-    """success_<direction>.png: success against push time and impulse, one panel per stepping setting."""
+    """success_<direction>.png: success against push time and impulse, one panel per setting."""
     import matplotlib.pyplot as plt
 
     from contourwalk.analysis.figures import save_figure
 
     files = []
-    settings = sorted({r.get(STEPPING, "False") for r in rows})
+    settings = sorted({setting(r) for r in rows})
     for d in sorted({float(r[DIRECTION]) for r in rows}):
         fig, axes = plt.subplots(1, len(settings), figsize=(5 * len(settings), 4), squeeze=False)
         for ax, s in zip(axes[0], settings):
-            sel = [r for r in rows if float(r[DIRECTION]) == d and r.get(STEPPING, "False") == s]
+            sel = [r for r in rows if float(r[DIRECTION]) == d and setting(r) == s]
             for ok, color, marker in ((True, "tab:green", "o"), (False, "tab:red", "x")):
                 pts = [(float(r[START]), float(r[MAGNITUDE]) * duration) for r in sel if (r["success"] == "True") == ok]
                 if pts:
