@@ -12,6 +12,7 @@ import pytest
 
 from contourwalk.app.runner import build_simulation
 from contourwalk.app.scenario import SCENARIO_DIR, load_scenario
+from contourwalk.control import two_foot_qp
 from contourwalk.control.double_support import ROWS, feet_jacobian, polynomial
 from contourwalk.hybrid.domains import DOUBLE_SUPPORT
 from contourwalk.model.linalg import svd_columns
@@ -124,3 +125,17 @@ def test_the_trailing_foots_measures_from_the_loops_rows_equal_support_measure_a
         expected = np.array([m[name] for m in measured[:n]], float)
         np.testing.assert_allclose(getattr(tr, name), expected, rtol=1e-9, atol=1e-12, equal_nan=True)
     assert np.isfinite(tr.cop_margin).sum() > 0.9 * n  # (loaded most of the time: real numbers compared)
+
+
+def test_a_split_whose_feet_constraints_lost_rank_fails_cleanly():
+    """J_c of rank < 12 (the feet's constraints dependent): the split returns False with exit flag 0 and
+    the controller raises LinAlgError naming it (the run then ends as a controller error), no division by zero."""
+    scn = load_scenario(SCENARIO_DIR / "ground.yaml")
+    sim = build_simulation(scn, duration=0.1)
+    ds = sim.ctrl.double_support
+    c = ds.compiled
+    rng = np.random.default_rng(1)
+    c.Jc[:] = 0.0
+    c.Jc[:6] = rng.normal(size=(6, c.Jc.shape[1]))  # (one foot's rows only)
+    assert not two_foot_qp.split(c.qp, c.Jc, c.dc, c.J, c.drift, c.v_pd, c.M6, sim.d.qfrc_bias, c.qacc, c.lam, c.ydd)
+    assert c.qp.stats[0].exit_flag == 0 and "lost rank" in two_foot_qp.failure(0)

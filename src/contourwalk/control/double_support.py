@@ -127,7 +127,7 @@ class DoubleSupportQP:
         x, _, flag, _ = daqp.solve(HH, np.r_[f, np.zeros(nc)], AA, np.r_[b, np.full(nc, 1e30)],
                                    np.r_[np.full(nc, -1e30), np.zeros(nc)], np.zeros(2 * nc, dtype=np.int32))
         if flag < 1:
-            raise np.linalg.LinAlgError(f"double-support QP failed (DAQP exit flag {flag})")
+            raise np.linalg.LinAlgError(two_foot_qp.failure(flag))
         return x[:n], x[n:]
 
     def solve(self, data: mujoco.MjData, Jc: np.ndarray, dc: np.ndarray, J: np.ndarray, drift: np.ndarray,
@@ -366,5 +366,5 @@ class DoubleSupport:
         """The torques u (11,) at time t; wk holds the outputs (eq. 11's rows, ROWS replaced)."""
         if not control_entry(dat, self.robot, self.pattern, self.compiled, np.array(self.s_d(t), float), t, wk):
             flag = int(self.qp.compiled.stats[0].exit_flag)
-            raise np.linalg.LinAlgError(f"double-support QP failed (DAQP exit flag {flag})")
+            raise np.linalg.LinAlgError(two_foot_qp.failure(flag))
         return wk.u

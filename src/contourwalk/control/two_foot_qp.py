@@ -38,7 +38,7 @@ STATS = np.dtype([("calls", np.int64), ("active_calls", np.int64),
                   ("active", np.int64),  # 1: the last call changed v from v_PD
                   ("slack", np.float64),  # the last call's largest bound violation (N)
                   ("slack_max", np.float64),  # over all calls (N)
-                  ("exit_flag", np.int64)])  # DAQP's, of the last QP solved
+                  ("exit_flag", np.int64)])  # DAQP's, of the last QP solved (0: the last call failed before DAQP)
 
 
 class TwoFootQP(NamedTuple):
@@ -83,6 +83,13 @@ class TwoFootQP(NamedTuple):
     piv: np.ndarray  # (NY,) int64
     GL: np.ndarray  # (2 nf + 1, NY + ne) G L
     x: np.ndarray  # (NY + ne,) [ξ; η]
+
+
+def failure(flag: int) -> str:
+    """What a failed split (its stats' exit_flag) says."""
+    if flag == 0:
+        return "double-support split failed: the feet's constraints or the outputs lost rank (J_c, J_b or E singular)"
+    return f"double-support QP failed (DAQP exit flag {flag})"
 
 
 def make(G: np.ndarray, weights, slack_weight: float, weight: float, nv: int) -> TwoFootQP:
@@ -183,9 +190,10 @@ def split(qp, Jc, dc, J, drift, v_pd, M6, bias, qacc, lam, ydd):
     """(q̈ (nv,), λ (NC,) in N, ÿ (NY,)) into qacc, lam, ydd for the feet's Jacobian Jc (NC, nv) with
     drift dc, the outputs' rows J (NY, nv) and drift, the PD law's v_pd, the inertia's base rows M6
     (6, nv), the bias forces; the bounds from :func:`bounds`.  True, or False where an SVD did not
-    converge, E is singular or DAQP failed."""
+    converge, J_c or J_b lost rank, E is singular or DAQP failed."""
     st = qp.stats[0]
     st.calls += 1
+    st.exit_flag = 0  # (stays 0 where the split fails before DAQP: an SVD, J_c, J_b or E)
     nv = Jc.shape[1]
     ne = STRONG - 6
     W = qp.weight
@@ -196,6 +204,8 @@ def split(qp, Jc, dc, J, drift, v_pd, M6, bias, qacc, lam, ydd):
     # q̈_p = −J_c⁺ dc = −Σ_k v_k (u_kᵀ dc) / σ_k over J_c's NC directions; N: the rest of V
     for i in range(nv):
         qp.qacc_p[i] = 0.0
+    if qp.Jc_sigma[qp.Jc_order[NC - 1]] <= 0.0:  # (the feet's constraints dependent: no split)
+        return False
     for k in range(NC):
         j = qp.Jc_order[k]
         s = qp.Jc_sigma[j]
@@ -218,7 +228,7 @@ def split(qp, Jc, dc, J, drift, v_pd, M6, bias, qacc, lam, ydd):
             for i in range(NC):
                 s += Jc[i, a] * qp.Ur[i, k]
             qp.Jb[a, k] = s
-    if not svd_columns(qp.Jb, qp.Jb_B, qp.Jb_V, qp.Jb_sigma, qp.Jb_order, warm):
+    if not svd_columns(qp.Jb, qp.Jb_B, qp.Jb_V, qp.Jb_sigma, qp.Jb_order, warm) or qp.Jb_sigma[qp.Jb_order[5]] <= 0.0:
         return False
     for i in range(NC):
         for a in range(6):

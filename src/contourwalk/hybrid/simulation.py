@@ -17,7 +17,7 @@ import numpy as np
 
 from contourwalk.config.errors import SimulationFault
 from contourwalk.config.scenario_schema import ScenarioFile
-from contourwalk.control import disturbance, double_support, wrench_qp
+from contourwalk.control import disturbance, double_support, two_foot_qp, wrench_qp
 from contourwalk.control.kernel import Command
 from contourwalk.control.outputs import work, zero_pattern
 from contourwalk.hybrid import flow
@@ -320,7 +320,7 @@ class Simulation:
                 raise np.linalg.LinAlgError(f"contact QP failed (DAQP exit flag {flag})")
             if event == Event.DOUBLE_SUPPORT_FAILED:  # (as DoubleSupport.compute)
                 flag = int(self.ctrl.compiled().double_support.qp.stats[0].exit_flag)
-                raise np.linalg.LinAlgError(f"double-support QP failed (DAQP exit flag {flag})")
+                raise np.linalg.LinAlgError(two_foot_qp.failure(flag))
             if self._landing is not None and i > before:
                 self._settle(i - 1)
             if event in (Event.LIFT_OFF, Event.TOUCHDOWN):
