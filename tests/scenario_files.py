@@ -6,7 +6,9 @@ they do not depend on the optimized default gait.
 
 from __future__ import annotations
 
+import contextlib
 import copy
+import signal
 from pathlib import Path
 
 import yaml
@@ -62,3 +64,18 @@ def gait_file(path: Path, **changes) -> Path:
         else:
             g[k] = v
     return write(path, g)
+
+
+@contextlib.contextmanager
+def sigint_default():
+    """Start child processes inside this with SIGINT handled, as a shell's foreground job has it: a suite
+    started in the background (``pytest &``) ignores SIGINT, a child inherits an ignored signal (not a
+    handler), and Python then installs no KeyboardInterrupt handler, so Ctrl-C tests would see it ignored."""
+    old = signal.getsignal(signal.SIGINT)
+    if old is signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        yield
+    finally:
+        if old is signal.SIG_IGN:
+            signal.signal(signal.SIGINT, old)

@@ -14,7 +14,7 @@ import time
 import mujoco
 import numpy as np
 import pytest
-from scenario_files import gait_file, scenario, write
+from scenario_files import gait_file, scenario, sigint_default, write
 
 from contourwalk.app.runner import build_simulation, run_scenario
 from contourwalk.app.scenario import load_scenario
@@ -335,10 +335,8 @@ def _on_a_terminal(cmd, env):
 
     master, slave = pty.openpty()
     fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))  # (a new pty is 0 columns wide)
-    # SIGINT's default disposition, as a shell's foreground job has: a test run started in the background
-    # (`pytest &`) ignores SIGINT, its children inherit that, and Python then installs no handler for it
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=slave, env=env,
-                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    with sigint_default():  # (SIGINT handled even in a suite started with `pytest &`)
+        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=slave, env=env)
     os.close(slave)
     return p, master
 

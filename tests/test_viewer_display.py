@@ -13,6 +13,7 @@ import time
 from pathlib import Path
 
 import pytest
+from scenario_files import sigint_default
 
 CLI = [sys.executable, "-m", "contourwalk.app.cli"]
 
@@ -78,9 +79,9 @@ def test_view_replay_of_a_log_opens_advances_and_exits_0(display, tmp_path):
 
 
 def _start(args, display, tmp_path):
-    proc = subprocess.Popen([*CLI, "view", *args], cwd=tmp_path, env=_env(display), stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True,  # SIGINT's default, even under `pytest &`:
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    with sigint_default():  # (SIGINT handled even in a suite started with `pytest &`)
+        proc = subprocess.Popen([*CLI, "view", *args], cwd=tmp_path, env=_env(display), stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
     line = ""
     deadline = time.monotonic() + 120
     while "viewer open" not in line and time.monotonic() < deadline and proc.poll() is None:
