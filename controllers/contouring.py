@@ -131,7 +131,12 @@ class ContouringController(Controller):
 
     def set_stance(self, stance: str, x_st: float, y_st: float, t: float) -> None:
         """A new step: with a gait family, the blend for the hip speed at the step's coming touchdown
-        (ṡ_d when s_d has advanced one step length of the last gait)."""
+        (ṡ_d when s_d has advanced one step length of the last gait).  After a landing that stepping moved
+        by Δ (contourwalk.control.stepping), the phase θ = x_h - x_st goes on from θ0 as on the gait: x_st is
+        taken where the gait's landing would have been, x_st - Δ_x (else θ⁺ = θ0 - Δ_x, and the new step's
+        pattern would start Δ_x along: the swing foot asked 28 mm up at once after a 3.4 cm shorter step)."""
+        if self.stepping is not None:
+            x_st -= float(self.stepping.offset[0])
         self._new_step(stance, x_st, y_st, t)
         if self.family is not None:
             self.set_gait(self.family.at(self.touchdown_speed(t, self.gait.step_length)))

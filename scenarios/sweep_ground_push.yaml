@@ -1,7 +1,7 @@
 # `contourwalk sweep --config scenarios/sweep_ground_push.yaml`: pushes on the trunk while walking on the
-# ground alone (scenarios/ground_push.yaml: contacts alone, a constant 0.45 m/s), with and without
-# stepping to recover (controller.stepping, docs/ground.md).  One 0.1 s push per run, in four directions
-# (0 forward, 90 left, 180 backward, 270 right), at 5 times across one step (0.3 s), of 2-30 N·s
+# ground alone (scenarios/ground_push.yaml: contacts alone, a constant 0.45 m/s, the disturbance observer
+# on), with and without stepping to recover (controller.stepping, docs/ground.md).  One 0.1 s push per
+# run, in four directions (0 forward, 90 left, 180 backward, 270 right), at 5 times across one step (0.3 s), of 2-30 N·s
 # (magnitude x 0.1 s).  A run succeeds when it does not fall and its contour and position errors are
 # within 2 mm over [7.25, 7.45] s, i.e. 4.0-4.45 s after the push.  Writes
 # runs/sweeps/ground_push/{results.csv, summary.json, success.png}; the boundary per direction:
@@ -11,6 +11,7 @@ base: ground_push
 duration: 7.45
 set:
   disturbances.push: {magnitude: 100, direction_deg: 90, start: 3.0, duration: 0.1}
+  controller.disturbance_observer: true   # the push in the controller's model (docs/ground.md); false: without it
 sample: grid
 parameters:
   controller.stepping: {values: [false, true]}

@@ -41,6 +41,36 @@ def test_without_a_push_the_stepping_law_changes_nothing():
     np.testing.assert_allclose(b.log.qpos[:n], a.log.qpos[:n], rtol=0, atol=1e-9)
 
 
+def test_after_a_moved_landing_the_phase_goes_on_from_theta0():
+    """A landing that stepping moved by Δ_x puts the new stance foot Δ_x from where the gait's landing would be;
+    the new step's phase θ = x_h - x_st still starts at θ0 (x_st taken at the gait's landing point), as after
+    the unmoved landings, not at θ0 - Δ_x (which starts the whole pattern Δ_x along: the new swing foot asked
+    to be centimetres up at once)."""
+    push = {"magnitude": 100.0, "direction_deg": 180.0, "start": 3.0, "duration": 0.1}  # 10 N·s backward
+    scn = load_scenario(SCENARIO_DIR / "ground_push.yaml", duration=3.5, controller__stepping={"deadband": 0.02},
+                        disturbances={"push": push})
+    sim = build_simulation(scn)
+    ctrl, seen = sim.ctrl, []
+    set_stance = ctrl.set_stance
+
+    def spy(stance, x_st, y_st, t):
+        moved = float(ctrl.stepping.offset[0])
+        set_stance(stance, x_st, y_st, t)
+        seen.append((t, moved, ctrl.pattern.theta0))
+
+    ctrl.set_stance = spy
+    sim.run()
+    t, theta = sim.log.t[:sim.log.n], sim.log.arrays()["theta"][:sim.log.n]
+    starts = [(float(theta[np.searchsorted(t, ts)]) - theta0, moved) for ts, moved, theta0 in seen
+              if np.searchsorted(t, ts) < sim.log.n]
+    moved = [(d, m) for d, m in starts if abs(m) > 0.01]
+    still = [d for d, m in starts if m == 0.0]
+    assert moved and still  # landings moved by centimetres, and unmoved ones
+    spread = max(abs(d) for d in still)
+    for d, m in moved:  # θ⁺ - θ0 a few mm (the landing is not exactly at the moved target), not -Δ_x
+        assert abs(d) <= spread + 0.25 * abs(m) and abs(d) < 0.3 * abs(d - m), (d, m, spread)
+
+
 def test_the_push_boundary_is_the_largest_impulse_every_push_time_survives(tmp_path):
     from contourwalk.analysis.push_boundary import boundary, figures
 
