@@ -11,18 +11,19 @@ from contourwalk.app.scenario import SCENARIO_DIR, load_scenario
 PUSH = {"magnitude": 80.0, "direction_deg": 90.0, "start": 3.0, "duration": 0.1}  # 8 N·s to the left
 
 
-def _run(stepping: bool, push: dict | None, duration: float):
+def _run(stepping: bool | dict, push: dict | None, duration: float):
     over = {"disturbances": {"push": push}} if push else {}
     scn = load_scenario(SCENARIO_DIR / "ground_push.yaml", duration=duration, controller__stepping=stepping, **over)
     return build_simulation(scn).run()
 
 
 def test_stepping_recovers_a_lateral_push_that_falls_without_it():
-    """8 N·s to the left at 0.45 m/s: without stepping the robot falls within 0.6 s; with it the next
-    steps land wider and the contour and position errors are back within 2 mm 4 s after the push."""
+    """8 N·s to the left at 0.45 m/s (no observer): without stepping the robot falls within 0.6 s; with it
+    (a 5 mm deadband: the default 8 cm leaves this push to the ankle) the next steps land wider and the
+    contour and position errors are back within 2 mm 4 s after the push."""
     plain = _run(False, PUSH, 7.2)
     assert plain.stop_reason != "completed" and plain.d.time < 4.0
-    sim = _run(True, PUSH, 7.2)
+    sim = _run({"deadband": 0.005}, PUSH, 7.2)
     assert sim.stop_reason == "completed"
     st = sim.ctrl.stepping
     assert st.steps >= 2 and st.largest[1] > 0.02  # m: steps moved sideways, by centimetres

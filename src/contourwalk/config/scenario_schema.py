@@ -70,7 +70,8 @@ class SteppingSection(Section):
     capture point's error beyond a deadband."""
 
     gain: float = Field(1.0, gt=0.0, le=3.0, description="landing offset per metre of capture-point error (-)")
-    deadband: float = Field(0.005, ge=0.0, le=0.1, description="capture-point error ignored on each axis (m)")
+    deadband: float = Field(0.08, ge=0.0, le=0.2, description="capture-point error ignored on each axis (m): what the "
+                                                             "ankle (the CoP in the sole) recovers without stepping")
     max_step: float = Field(0.08, gt=0.0, le=0.2, description="the largest landing offset on each axis (m)")
     freeze: float = Field(0.75, gt=0.0, le=1.0, description="the phase fraction from which the offset is held")
 

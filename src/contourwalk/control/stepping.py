@@ -15,9 +15,14 @@ from ``freeze`` of the step's phase on (the foot must get there).  A new step st
 own pattern.  With no push e_ξ stays within the deadband and the pattern is the gait's, bit for bit.
 
 What it does to the paper's conditions: A1–A3 (Theorem 2) hold for the landing at φ(θ*); a moved landing
-starts the next step off the manifold (y_st ≠ y_std, and θ⁺ = θ0 − Δ_x), which Theorem 3 allows as a
-bounded |y_st − y_std|; the contour output is y_h itself, so the line is regained over the next steps
-(docs/ground.md, "Stepping to recover").
+starts the next step off the manifold (y_st ≠ y_std), which Theorem 3 allows as a bounded |y_st − y_std|;
+the controller keeps the phase going (ContouringController.set_stance takes x_st at the gait's landing point,
+x_st − Δ_x, so θ⁺ = θ0, not θ0 − Δ_x); the contour output is y_h itself, so the line is regained over the
+next steps (docs/ground.md, "Stepping to recover").
+
+The deadband's default, 8 cm, is what the ankle recovers alone (measured with the disturbance observer: runs
+without stepping came back from |e_ξ| of 82-92 mm along and 82-100 mm sideways); with 5 mm the law moved
+landings the ankle would have absorbed and lost cases the plain law wins (docs/ground.md).
 """
 
 from __future__ import annotations
@@ -40,7 +45,7 @@ class CapturePointStepping:
 
     omega: float
     gain: float = 1.0
-    deadband: float = 0.02
+    deadband: float = 0.08
     max_step: tuple[float, float] = (0.1, 0.08)
     inward: float = 0.0
     freeze: float = 0.75
