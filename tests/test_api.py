@@ -125,6 +125,22 @@ def test_stepper(tmp_path):
     assert abs(st.controller.diagnostics.y[1]) < 0.02  # the contour error decays from its 2 cm
 
 
+def test_stepper_on_a_gait_family_starts_on_the_ground():
+    """A scenario whose gait is a family (ground_push: the ground family, mid-step on the ground) steps: its
+    initial state is the controller's first blend's (it raised AttributeError: 'GaitFamily' ... 'phis')."""
+    st = cw.Stepper("ground_push")
+    u = st.step(100)
+    assert st.time == pytest.approx(0.1) and np.all(np.isfinite(u))
+    assert abs(st.controller.diagnostics.y[1]) < 0.02 and st.data.ncon > 0  # the stance foot on the floor
+
+
+def test_stepper_refuses_a_standing_start():
+    """A standing start (ground.yaml's initial.standing) is a double-support domain of the hybrid loop: the
+    Stepper, which runs the single-support controller alone, names the key instead of starting mid-step."""
+    with pytest.raises(cw.ConfigError, match="initial.standing"):
+        cw.Stepper("ground")
+
+
 def test_an_interrupted_run_keeps_log_and_summary_and_draws_nothing(tmp_path):
     """Ctrl-C during the simulation (here: raised inside the controller at 0.1 s): the run stops at once,
     log.npz and summary.json are whole, no figure or video follows, the exit status is 130."""

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from contourwalk.app.scenario import Scenario, load_scenario, scenario_from_dict
+from contourwalk.config.errors import ConfigError
 
 __all__ = ["Stepper", "load", "run", "simulation"]
 
@@ -88,6 +89,9 @@ class Stepper:
         from contourwalk.model.biped import Biped
 
         self.scenario = scn = load(scenario)
+        if scn.file.initial.standing is not None:  # (its double support is a domain of the loop, not a controller)
+            raise ConfigError(scn.source, "initial.standing", "Stepper starts in single support; a standing start's "
+                              "double support runs in the hybrid loop: use contourwalk.simulation or run")
         self.plant = Biped(scn.model, support=scn.support)
         self.model = self.plant.model
         self.data = mujoco.MjData(self.model)
@@ -95,7 +99,8 @@ class Stepper:
         if controller is None or isinstance(controller, type):
             controller = make_controller(scn, self.plant, self.gait, controller)[0]
         self.controller = controller
-        self.data.qpos[:], self.data.qvel[:] = initial_state(scn, self.plant, self.gait)
+        # (a gait family: the controller's gait, the blend it starts with, as the loop's initial state uses)
+        self.data.qpos[:], self.data.qvel[:] = initial_state(scn, self.plant, getattr(controller, "gait", self.gait))
         mujoco.mj_forward(self.model, self.data)
         sole = self.data.site_xpos[self.plant.sole["L"]]
         Support(self.plant, scn.support).hold(self.data, "L")
