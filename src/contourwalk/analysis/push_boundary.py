@@ -57,6 +57,11 @@ def table(rows: list[dict], duration: float = 0.1) -> list[str]:
     return lines
 
 
+def _word(direction_deg: float) -> str:
+    """The push's direction in the robot's walking frame (0° along the walk, 90° to its left)."""
+    return {0.0: "forward", 90.0: "left", 180.0: "backward", 270.0: "right"}.get(direction_deg % 360.0, "")
+
+
 def figures(rows: list[dict], out_dir: Path, duration: float = 0.1) -> list[Path]:
     """success_<direction>.png: success against push time and impulse, one panel per setting."""
     import matplotlib.pyplot as plt
@@ -65,19 +70,21 @@ def figures(rows: list[dict], out_dir: Path, duration: float = 0.1) -> list[Path
 
     files = []
     settings = sorted({setting(r) for r in rows})
+    b = boundary(rows, duration)
     for d in sorted({float(r[DIRECTION]) for r in rows}):
-        fig, axes = plt.subplots(1, len(settings), figsize=(5 * len(settings), 4), squeeze=False)
+        fig, axes = plt.subplots(1, len(settings), figsize=(5 * len(settings), 4.4), squeeze=False)
         for ax, s in zip(axes[0], settings):
             sel = [r for r in rows if float(r[DIRECTION]) == d and setting(r) == s]
             for ok, color, marker in ((True, "tab:green", "o"), (False, "tab:red", "x")):
                 pts = [(float(r[START]), float(r[MAGNITUDE]) * duration) for r in sel if (r["success"] == "True") == ok]
                 if pts:
                     ax.scatter(*zip(*pts), c=color, marker=marker, label="success" if ok else "fails")
-            ax.set_title(f"push {d:g}°, stepping {s.lower()}", fontsize=9)
+            ax.set_title(f"push {d:g}° ({_word(d)}), stepping {s.lower()}\n"
+                         f"every push time survives up to {b[(s, d)]:g} N·s", fontsize=9)
             ax.set_xlabel("push start (s)")
             ax.set_ylabel("impulse (N·s)")
             ax.grid(alpha=0.3)
-            ax.legend(fontsize=8)
+            ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, frameon=False)
         fig.tight_layout()
         path = out_dir / f"success_{d:g}.png"
         save_figure(fig, path, dpi=100)
