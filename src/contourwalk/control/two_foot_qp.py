@@ -185,6 +185,19 @@ def _dot_rows(X, i, Y, j, diagonal):
     return s
 
 
+@njit(cache=True, inline="always")
+def _constraints(qp, stage, lam, first, n, nb, W):
+    """A stage's rows G (λ_base + L x) ≤ h in its unknowns x = columns first … first + n of L:
+    stage.A = (G L)[:, first:first + n], stage.bupper = h / W − G λ_base (λ in units of the weight W)."""
+    for r in range(nb):
+        s = 0.0
+        for i in range(NC):
+            s += qp.G_world[r, i] * lam[i]
+        stage.bupper[r] = qp.h[r] / W - s
+        for a in range(n):
+            stage.A[r, a] = qp.GL[r, first + a]
+
+
 @njit(cache=True)
 def split(qp, Jc, dc, J, drift, v_pd, M6, bias, qacc, lam, ydd):
     """(q̈ (nv,), λ (NC,) in N, ÿ (NY,)) into qacc, lam, ydd for the feet's Jacobian Jc (NC, nv) with
@@ -302,13 +315,7 @@ def split(qp, Jc, dc, J, drift, v_pd, M6, bias, qacc, lam, ydd):
         for i in range(NC):
             s += qp.L[i, NY + a] * D[i % 6] * qp.lam[i]
         one.f[a] = 2.0 * s
-    for r in range(nb):
-        s = 0.0
-        for i in range(NC):
-            s += qp.G_world[r, i] * qp.lam[i]
-        one.bupper[r] = qp.h[r] / W - s
-        for a in range(ne):
-            one.A[r, a] = qp.GL[r, NY + a]
+    _constraints(qp, one, qp.lam, NY, ne, nb, W)
     slack = _solve_qp(qp, one, qp.stage1_slack, ne)
     if slack < 0.0:
         return False
@@ -336,13 +343,7 @@ def split(qp, Jc, dc, J, drift, v_pd, M6, bias, qacc, lam, ydd):
             for i in range(NC):
                 s += qp.L[i, a] * D[i % 6] * qp.lam0[i]
             two.f[a] = 2.0 * f + 2.0 * SPLIT_WEIGHT * s
-        for r in range(nb):
-            s = 0.0
-            for i in range(NC):
-                s += qp.G_world[r, i] * qp.lam0[i]
-            two.bupper[r] = qp.h[r] / W - s
-            for a in range(n):
-                two.A[r, a] = qp.GL[r, a]
+        _constraints(qp, two, qp.lam0, 0, n, nb, W)
         slack = _solve_qp(qp, two, qp.stage2_slack, n)
         if slack < 0.0:
             return False
