@@ -192,6 +192,31 @@ def condition_number(A, S, v):
     return jacobi_condition_number(A, S)
 
 
+@njit(cache=True, inline="always")
+def _jacobi_rotation(X, p, q, tiny):
+    """The one-sided Jacobi rotation (c, s) that makes columns p and q of X orthogonal; s = 0 where they
+    already are (to 1e-15 relative) or where either's squared norm is at most ``tiny``."""
+    a, b, g = 0.0, 0.0, 0.0
+    for i in range(X.shape[0]):
+        a += X[i, p] * X[i, p]
+        b += X[i, q] * X[i, q]
+        g += X[i, p] * X[i, q]
+    if abs(g) <= 1e-15 * sqrt(a * b) or min(a, b) <= tiny:
+        return 1.0, 0.0
+    zeta = (b - a) / (2.0 * g)
+    t = (1.0 if zeta >= 0.0 else -1.0) / (abs(zeta) + sqrt(1.0 + zeta * zeta))
+    c = 1.0 / sqrt(1.0 + t * t)
+    return c, c * t
+
+
+@njit(cache=True, inline="always")
+def _rotate_columns(X, p, q, c, s):
+    """Columns p, q of X ← (c x_p − s x_q, s x_p + c x_q)."""
+    for i in range(X.shape[0]):
+        xp, xq = X[i, p], X[i, q]
+        X[i, p], X[i, q] = c * xp - s * xq, s * xp + c * xq
+
+
 @njit(cache=True)
 def jacobi_condition_number(A, U):
     """The 2-norm condition number σ_max / σ_min of A (as numpy.linalg.cond), from its singular
@@ -204,21 +229,11 @@ def jacobi_condition_number(A, U):
         rotated = False
         for p in range(n - 1):
             for q in range(p + 1, n):
-                a, b, g = 0.0, 0.0, 0.0
-                for i in range(A.shape[0]):
-                    a += U[i, p] * U[i, p]
-                    b += U[i, q] * U[i, q]
-                    g += U[i, p] * U[i, q]
-                if abs(g) <= 1e-15 * sqrt(a * b):
+                c, s = _jacobi_rotation(U, p, q, -1.0)
+                if s == 0.0:
                     continue
                 rotated = True
-                zeta = (b - a) / (2.0 * g)
-                t = (1.0 if zeta >= 0.0 else -1.0) / (abs(zeta) + sqrt(1.0 + zeta * zeta))
-                c = 1.0 / sqrt(1.0 + t * t)
-                s = c * t
-                for i in range(A.shape[0]):
-                    up, uq = U[i, p], U[i, q]
-                    U[i, p], U[i, q] = c * up - s * uq, s * up + c * uq
+                _rotate_columns(U, p, q, c, s)
         if not rotated:
             break
     smax, smin = 0.0, np.inf
@@ -274,24 +289,12 @@ def svd_columns(A, B, V, sigma, order, warm=False):
         rotated = False
         for p in range(n - 1):
             for q in range(p + 1, n):
-                a, b, g = 0.0, 0.0, 0.0
-                for i in range(m):
-                    a += B[i, p] * B[i, p]
-                    b += B[i, q] * B[i, q]
-                    g += B[i, p] * B[i, q]
-                if abs(g) <= 1e-15 * sqrt(a * b) or min(a, b) <= tiny:
+                c, s = _jacobi_rotation(B, p, q, tiny)
+                if s == 0.0:
                     continue
                 rotated = True
-                zeta = (b - a) / (2.0 * g)
-                t = (1.0 if zeta >= 0.0 else -1.0) / (abs(zeta) + sqrt(1.0 + zeta * zeta))
-                c = 1.0 / sqrt(1.0 + t * t)
-                s = c * t
-                for i in range(m):
-                    bp, bq = B[i, p], B[i, q]
-                    B[i, p], B[i, q] = c * bp - s * bq, s * bp + c * bq
-                for i in range(n):
-                    vp, vq = V[i, p], V[i, q]
-                    V[i, p], V[i, q] = c * vp - s * vq, s * vp + c * vq
+                _rotate_columns(B, p, q, c, s)
+                _rotate_columns(V, p, q, c, s)
         if not rotated:
             converged = True
             break
