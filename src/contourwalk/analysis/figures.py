@@ -36,8 +36,11 @@ def save_figure(fig, path: str | os.PathLike, dpi: int = 120) -> Path:
 
 
 def _impact_lines(ax, impacts_t, label: bool = False):
-    for k, ti in enumerate(impacts_t):
-        ax.axvline(ti, color="0.85", lw=0.6, zorder=0, label="touchdown" if label and k == 0 else None)
+    """A light vertical line at each touchdown time (s), across the whole axis: one collection, not a line
+    per touchdown (a 120 s run's 240 touchdowns on 12 axes cost 3.9 s as axvline calls)."""
+    if len(impacts_t):
+        ax.vlines(np.asarray(impacts_t, float), 0.0, 1.0, transform=ax.get_xaxis_transform(), colors="0.85",
+                  lw=0.6, zorder=0, label="touchdown" if label else None)
 
 
 def _error_panels(ax_lin, ax_log, t, err_m, impacts_t, label: str, color: str) -> None:
