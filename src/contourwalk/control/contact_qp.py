@@ -58,14 +58,12 @@ class WrenchConstraint:
         p = self.biped.params
         if np.any(foot.half_size(p) - self.cop_margin <= 0):
             raise ValueError("cop_margin leaves no sole")
-        m = self.mu * np.cos(np.pi / 8)  # the inscribed 8-face pyramid
-        # rows of G w <= h for the local wrench w = [F_x, F_y, F_z, T_x, T_y, T_z] about the sole site
-        G = [[0, 0, -1, 0, 0, 0]]  # F_z >= normal_min
-        G += [[np.cos(a), np.sin(a), -m, 0, 0, 0] for a in np.arange(8) * np.pi / 4]  # friction pyramid
-        G += [[0, 0, -self.torsion, 0, 0, 1], [0, 0, -self.torsion, 0, 0, -1]]  # |T_z| <= torsion F_z
-        h = np.r_[-self.normal_min, np.zeros(len(G) - 1 + 4)]
-        for side in ("L", "R"):  # and the CoP at least cop_margin inside every edge of the sole
-            self._G[side] = (np.vstack([np.array(G, dtype=float), foot.cop_rows(p, side, self.cop_margin)]), h)
+        # G w <= h for the local wrench w about the sole site: F_z >= normal_min, the friction pyramid,
+        # |T_z| <= torsion F_z, and the CoP at least cop_margin inside every edge of the sole
+        for side in ("L", "R"):
+            G = foot.wrench_rows(p, side, self.mu, self.torsion, self.cop_margin)
+            h = np.r_[-self.normal_min, np.zeros(len(G) - 1)]
+            self._G[side] = (G, h)
         self.W = np.asarray(self.weights, dtype=float)
         nv = self.biped.nv
         self._M = np.zeros((nv, nv))

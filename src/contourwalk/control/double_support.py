@@ -83,11 +83,8 @@ class DoubleSupportQP:
     _G: dict = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
-        m = self.mu * np.cos(np.pi / 8)  # the inscribed 8-face pyramid
-        G = [[0, 0, -1, 0, 0, 0]] + [[np.cos(a), np.sin(a), -m, 0, 0, 0] for a in np.arange(8) * np.pi / 4]
-        G += [[0, 0, -self.torsion, 0, 0, 1], [0, 0, -self.torsion, 0, 0, -1]]
-        for side in "LR":
-            self._G[side] = np.vstack([np.array(G, float), foot.cop_rows(self.biped.params, side, self.cop_margin)])
+        for side in "LR":  # each foot's bounds (model.foot.wrench_rows: normal force, pyramid, torsion, CoP)
+            self._G[side] = foot.wrench_rows(self.biped.params, side, self.mu, self.torsion, self.cop_margin)
         self.W = np.asarray(self.weights, float)
         self.weight = self.biped.total_mass * self.biped.params.gravity
         self.compiled = two_foot_qp.make(np.stack([self._G["L"], self._G["R"]]), self.W, self.slack_weight,

@@ -69,6 +69,18 @@ def edge_distances(params: ModelParams, side, cop_xy: np.ndarray) -> np.ndarray:
     return np.stack([hx - rel[..., 0], hx + rel[..., 0], hy - rel[..., 1], hy + rel[..., 1]], axis=-1)
 
 
+def wrench_rows(params: ModelParams, side: str, mu: float, torsion: float, cop_margin: float) -> np.ndarray:
+    """G (15, 6) of the bounds G w ≤ h on a foot's ground wrench w = [F_x, F_y, F_z, T_x, T_y, T_z] (the
+    foot's axes, about the sole site): row 0 −F_z (≤ −the smallest normal force), rows 1-8 the 8-face
+    pyramid inscribed in the cone |F_t| ≤ mu F_z, rows 9-10 |T_z| ≤ torsion F_z (m), rows 11-14 the centre
+    of pressure at least cop_margin (m) inside every edge (:func:`cop_rows`); h is 0 but for row 0."""
+    m = mu * np.cos(np.pi / 8)  # the inscribed 8-face pyramid
+    G = [[0, 0, -1, 0, 0, 0]]
+    G += [[np.cos(a), np.sin(a), -m, 0, 0, 0] for a in np.arange(8) * np.pi / 4]
+    G += [[0, 0, -torsion, 0, 0, 1], [0, 0, -torsion, 0, 0, -1]]
+    return np.vstack([np.array(G, dtype=float), cop_rows(params, side, cop_margin)])
+
+
 def cop_rows(params: ModelParams, side: str, margin: float = 0.0) -> np.ndarray:
     """A (4, 6): for a wrench w = [F; T] in the foot's axes about the sole site with F_z > 0,
     A w ≤ 0 exactly when its centre of pressure is at least ``margin`` (m) inside every edge;
