@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from contourwalk.config.names import OUTPUT_NAMES
+from contourwalk.config.names import OUTPUT_NAMES, Output
 from contourwalk.config.scenario_schema import ControllerSection
 from contourwalk.config.validation import validate
 from contourwalk.control import kernel
@@ -84,7 +84,7 @@ class ContouringController(Controller):
         self.robot = robot(biped)
         self.work = work(biped.nv, biped.model.nu)
         self.set_gait(gait)
-        self.terms = kernel.Command(*self.command_terms(), np.zeros(N_OUTPUTS))  # eq. (13)'s gains and reference
+        self.terms = kernel.Command(*self.command_terms(), np.zeros(N_OUTPUTS), np.zeros(N_OUTPUTS))  # eq. (13)'s
         # a subclass's own law or computation runs in Python (the loop calls compute at its callback point)
         self._own_command = type(self).command is not ContouringController.command
         self._own_compute = type(self).compute is not ContouringController.compute
@@ -102,6 +102,11 @@ class ContouringController(Controller):
         """Move the swing foot's landing target from the state (contourwalk.control.stepping)."""
         self.stepping = stepping
         stepping.new_step(self.pattern.a)
+
+    def set_catch_up(self, position: float, contour: float) -> None:
+        """The largest rates (m/s) at which the position row x_h - s_d and the contour row y_h - σ(θ) are asked to
+        close a large error (0: the paper's law; contourwalk.control.kernel.pd)."""
+        self.terms.catch_up[Output.X_H], self.terms.catch_up[Output.Y_H] = position, contour
 
     def start_standing(self, double_support) -> None:
         """A standing start: the run begins in double support (its plan's gait for the first step)."""
@@ -171,7 +176,11 @@ class ContouringController(Controller):
     def command(self, t: float, y: np.ndarray, yd: np.ndarray) -> np.ndarray:
         """v = -Kp (y - y_ref) - Kd ẏ: the commanded output accelerations."""
         c = self.terms
-        return -c.kp * (y - c.y_ref) - c.kd * yd + c.v_residual
+        e = y - c.y_ref
+        v = -c.kp * e - c.kd * yd + c.v_residual
+        far = (c.catch_up > 0.0) & (c.kp * np.abs(e) > c.kd * c.catch_up)  # (kernel.pd: the rate limited)
+        v[far] = -c.kd[far] * (yd[far] + np.sign(e[far]) * c.catch_up[far]) + c.v_residual[far]
+        return v
 
     def compiled(self) -> kernel.Compiled | None:
         """The compiled parts (the contact QP's and, while both feet stand, double support's with them,

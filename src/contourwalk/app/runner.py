@@ -335,6 +335,11 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         ctrl, cbiped = controller, plant
     if scn.file.controller.stepping_law():  # stepping to recover (contourwalk.control.stepping)
         start_stepping(scn, ctrl)
+    catch_up = scn.file.controller.catch_up_law()
+    if catch_up is not None:  # the PD law's catch-up rates (contourwalk.control.kernel.pd)
+        if not hasattr(ctrl, "set_catch_up"):
+            raise ConfigError(scn.source, "controller.catch_up", "catch_up needs the contouring controller")
+        ctrl.set_catch_up(catch_up.position, catch_up.contour)
     if scn.file.controller.observer() is not None and not hasattr(ctrl, "work"):  # (contourwalk.control.disturbance)
         raise ConfigError(scn.source, "controller.disturbance_observer", "the observer needs the contouring controller")
     lift_off = None

@@ -76,6 +76,17 @@ class SteppingSection(Section):
     freeze: float = Field(0.75, gt=0.0, le=1.0, description="the phase fraction from which the offset is held")
 
 
+class CatchUpSection(Section):
+    """The rates at which the PD law (eq. 13) closes a large error (contourwalk.control.kernel.pd): beyond
+    |e| = rate Kd / Kp the row is asked for v = -Kd (ė + rate sign e), so that after a push the hip makes up
+    the lost distance at this speed instead of overshooting (docs/ground.md)."""
+
+    position: float = Field(0.1, ge=0.0, le=2.0, description="m/s: the largest rate of x_h - s_d's correction "
+                                                             "(0: the paper's law)")
+    contour: float = Field(0.0, ge=0.0, le=2.0, description="m/s: the largest rate of y_h - σ(θ)'s correction "
+                                                            "(0: the paper's law)")
+
+
 class DisturbanceObserverSection(Section):
     """The disturbance observer (contourwalk.control.disturbance): the external generalized force estimated
     from the measured state, torques and the feet's contact wrenches, put into the stance solve (eq. 12) and
@@ -104,6 +115,9 @@ class ControllerSection(Section):
                           "default: on with support: contact, off with support: held (the paper's law)")
     stepping: bool | SteppingSection = Field(False, description="stepping to recover: true, false or its settings "
                                                                 "(the contouring controller; docs/ground.md)")
+    catch_up: bool | CatchUpSection = Field(False, description="the position (and contour) row closes a large error "
+                                                               "at a bounded rate: true, false or its settings (the "
+                                                               "contouring controller; docs/ground.md)")
     disturbance_observer: bool | DisturbanceObserverSection = Field(
         False, description="the external force (a push) estimated and put into the controller's model: true, false "
                            "or its settings (the contouring controller; docs/ground.md)")
@@ -132,6 +146,10 @@ class ControllerSection(Section):
     def stepping_law(self) -> SteppingSection | None:
         """``stepping``'s settings (true: the defaults), None when off."""
         return SteppingSection() if self.stepping is True else (self.stepping or None)
+
+    def catch_up_law(self) -> CatchUpSection | None:
+        """``catch_up``'s settings (true: the defaults), None when off."""
+        return CatchUpSection() if self.catch_up is True else (self.catch_up or None)
 
     def observer(self) -> DisturbanceObserverSection | None:
         """``disturbance_observer``'s settings (true: the defaults), None when off."""

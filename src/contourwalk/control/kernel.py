@@ -29,12 +29,14 @@ from contourwalk.model.kinematics import Robot
 class Command(NamedTuple):
     """eq. (13): v = -Kp (y - y_ref) - Kd ẏ + v_residual (y_ref = 0 and v_residual = 0 for the paper's law;
     v_residual: an addition of the caller's to the commanded output accelerations, e.g. a learned policy's,
-    contourwalk.envs); one entry per output."""
+    contourwalk.envs); one entry per output.  ``catch_up``: the largest rate (the row's unit per s) at which
+    a row is asked to close a large error, 0: none (the paper's law; :func:`pd`)."""
 
     kp: np.ndarray
     kd: np.ndarray
     y_ref: np.ndarray
     v_residual: np.ndarray
+    catch_up: np.ndarray
 
 
 class Compiled(NamedTuple):
@@ -51,10 +53,18 @@ class Compiled(NamedTuple):
 
 @njit(cache=True, inline="always")
 def pd(command, work):
-    """eq. (13): v = -Kp (y - y_ref) - Kd ẏ (+ the caller's residual)."""
+    """eq. (13): v = -Kp (y - y_ref) - Kd ẏ (+ the caller's residual).  A row with a catch-up rate c > 0 whose
+    error e = y - y_ref is beyond c Kd / Kp is given v = -Kd (ẏ + c sign e) instead: the paper's law written as
+    v = -Kd (ẏ - ẏ*) with ẏ* = -(Kp/Kd) e, the rate ẏ* limited to ±c (the two agree at |e| = c Kd / Kp).  After a
+    push that the contact cannot absorb at once (the CoP at its bound), the row then closes its error at the rate c
+    instead of overshooting in rate: the position row x_h - s_d would otherwise run the hip at twice the gait's
+    speed to make up 9 cm (docs/ground.md)."""
     for i in range(work.v.shape[0]):
-        work.v[i] = (-command.kp[i] * (work.y[i] - command.y_ref[i]) - command.kd[i] * work.ydot[i]
-                     + command.v_residual[i])
+        e, c = work.y[i] - command.y_ref[i], command.catch_up[i]
+        if c > 0.0 and command.kp[i] * abs(e) > command.kd[i] * c:
+            work.v[i] = -command.kd[i] * (work.ydot[i] + (c if e > 0.0 else -c)) + command.v_residual[i]
+        else:
+            work.v[i] = -command.kp[i] * e - command.kd[i] * work.ydot[i] + command.v_residual[i]
 
 
 @njit(cache=True, inline="always")
