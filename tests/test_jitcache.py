@@ -1,11 +1,11 @@
 """Numba's cache is deleted when a compiled source, or a package module such a source imports, changes
-(contourwalk._jitcache): a cached entry point must not keep running the code of an edited inlined function."""
+(contourwalk.config.jitcache): a cached entry point must not keep running the code of an edited inlined function."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from contourwalk import _jitcache
+from contourwalk.config import jitcache as _jitcache
 
 
 def _package(root: Path) -> Path:

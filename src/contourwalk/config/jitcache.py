@@ -21,7 +21,7 @@ import hashlib
 import re
 from pathlib import Path
 
-PACKAGE = Path(__file__).resolve().parent
+PACKAGE = Path(__file__).resolve().parents[1]  # src/contourwalk
 STAMP = "numba-sources.sha256"  # in the package's top __pycache__
 _IMPORT = re.compile(r"^[ \t]*(?:from[ \t]+(contourwalk(?:\.\w+)*)[ \t]+import[ \t]+(\([^)]*\)|[\w \t,]+)"
                      r"|import[ \t]+(contourwalk(?:\.\w+)+))", re.MULTILINE)
@@ -43,7 +43,7 @@ def compiled_sources(root: Path = PACKAGE) -> list[Path]:
     """The package's .py files that contain Numba code, and the package modules they import (transitively), but
     not the pydantic schema modules (the user files' schemas: Python only; else every new scenario key would
     recompile the loop)."""
-    todo = [f for f in root.rglob("*.py") if f.name != "_jitcache.py"
+    todo = [f for f in root.rglob("*.py") if f.name != "jitcache.py"
             and "njit" in f.read_text(encoding="utf-8", errors="replace")]
     seen: set[Path] = set()
     while todo:
