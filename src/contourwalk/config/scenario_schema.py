@@ -97,6 +97,24 @@ class DisturbanceObserverSection(Section):
                                                               "is ignored (beyond it, the excess is used)")
 
 
+class TouchdownRampSection(Section):
+    """The ankle-torque ramp after a touchdown (contourwalk.hybrid.flow.ramp_torques, docs/ground.md).
+
+    The new stance's share a of the ankles' torques follows the landing foot's measured normal force over the
+    one eq. (12) needs, rises from 0 to 1 in no less than ``rise``, and is 1 from ``longest`` after the
+    touchdown on."""
+
+    rise: float = Field(0.004, gt=0.0, le=0.05, description="s: the fastest rise of a from 0 to 1")
+    longest: float = Field(0.01, gt=0.0, le=0.1, description="s: a = 1 (the new stance's torques) from this time "
+                                                             "after the touchdown on")
+
+    @model_validator(mode="after")
+    def _order(self):
+        if self.longest < self.rise:
+            fail(f"expected longest >= rise, got longest = {self.longest:g} < rise = {self.rise:g}", "longest")
+        return self
+
+
 class ControllerSection(Section):
     """The controller: the paper's contouring controller, the baseline, or your own class."""
 
@@ -121,6 +139,10 @@ class ControllerSection(Section):
     disturbance_observer: bool | DisturbanceObserverSection = Field(
         False, description="the external force (a push) estimated and put into the controller's model: true, false "
                            "or its settings (the contouring controller; docs/ground.md)")
+    touchdown_ramp: bool | TouchdownRampSection = Field(
+        False, description="after each touchdown the ankles' torques go from the last ones before it to the new "
+                           "stance's as the landing foot's load builds: true, false or its settings (support: "
+                           "contact; docs/ground.md)")
 
     @field_validator("type", mode="after")
     @classmethod
@@ -150,6 +172,10 @@ class ControllerSection(Section):
     def catch_up_law(self) -> CatchUpSection | None:
         """``catch_up``'s settings (true: the defaults), None when off."""
         return CatchUpSection() if self.catch_up is True else (self.catch_up or None)
+
+    def ramp(self) -> TouchdownRampSection | None:
+        """``touchdown_ramp``'s settings (true: the defaults), None when off."""
+        return TouchdownRampSection() if self.touchdown_ramp is True else (self.touchdown_ramp or None)
 
     def observer(self) -> DisturbanceObserverSection | None:
         """``disturbance_observer``'s settings (true: the defaults), None when off."""
@@ -269,6 +295,13 @@ class ScenarioFile(Section):
         if wc is not None and self.model.friction - wc.mu_margin <= 0:
             fail(f"expected less than the friction mu = {self.model.friction:g} (the QP bounds the friction ratio by "
                  f"mu - mu_margin), got {wc.mu_margin:g}", "controller.wrench_constraint.mu_margin")
+        return self
+
+    @model_validator(mode="after")
+    def _touchdown_ramp(self):
+        if self.controller.ramp() is not None and self.support != "contact":
+            fail("the ramp follows the landing foot's measured contact force: it needs support: contact",
+                 "controller.touchdown_ramp")
         return self
 
     @model_validator(mode="after")

@@ -79,13 +79,17 @@ SETTINGS = np.dtype([("n_steps", np.int64),  # rows of the log
                      ("condition_max", np.float64),  # cond([J_st; J_y]) beyond this: Event.SINGULAR
                      ("condition_every", np.int64),  # the normal check interval (control updates)
                      ("has_sensor", np.int64),  # 1: the controller reads its own MjData (noise, its own model)
-                     ("python_control", np.int64)])  # 1: the controller runs in Python (Event.CONTROL)
+                     ("python_control", np.int64),  # 1: the controller runs in Python (Event.CONTROL)
+                     ("ramp_updates", np.int64),  # the touchdown's ankle ramp: its longest, in control updates
+                     ("ramp_rise", np.float64)])  # and its fastest rise, in control updates (ramp_torques)
 STATE = np.dtype([("rows", np.int64),  # rows logged
                   ("control_now", np.int64),  # 1: the next step updates the control (event-triggered)
                   ("noise_rows", np.int64),  # rows of noise used
                   ("condition", np.float64),  # the last cond([J_st; J_y]) seen
                   ("step_time", np.float64),  # s: when the current step began
-                  ("awaiting_control", np.int64)])  # 1: advance returned CONTROL; the next call ends that step
+                  ("awaiting_control", np.int64),  # 1: advance returned CONTROL; the next call ends that step
+                  ("ramp_step", np.int64),  # control updates since the last touchdown (ramp_torques)
+                  ("ramp_alpha", np.float64)])  # the ramp's last a (ramp_torques)
 
 
 def record(dtype: np.dtype, **values) -> np.recarray:
@@ -125,6 +129,8 @@ class Loop(NamedTuple):
     observer: object  # contourwalk.control.disturbance.Observer (a disabled one without controller.disturbance_observer)
     lift_off: np.recarray  # the lift-off guard's record (contourwalk.hybrid.domains.LIFT_OFF; active while both feet stand)
     trailing: np.ndarray  # (n_steps, 6) while both feet stand: the trailing foot's contact wrench per row
+    u_switch: np.ndarray  # (nu,) the torques applied when the last touchdown's guard fired (ramp_torques)
+    ramp_mask: np.ndarray  # (nu,) 1 on the actuators that ramp_torques ramps (the ankles'), else 0
 
 
 class ControllerParts(NamedTuple):
@@ -269,6 +275,41 @@ def step_double_support(plant, sensor, robot, pattern, ds, work, loop):
 
 
 @njit(cache=True, inline="always")
+def ramp_torques(plant, loop, normal_needed):
+    """The touchdown's ankle-torque ramp (controller.touchdown_ramp, docs/ground.md).  The stance switch
+    asks the landing foot for the whole ground wrench at once (eq. 12 with the new stance foot fixed),
+    while MuJoCo's contact under it has built a fraction of that normal force, often on one or two
+    corners.  For the first settings.ramp_updates control updates after the switch each ankle actuator
+    (loop.ramp_mask) gets u = (1 - a) u_switch + a u_new, between its torque of the last update before
+    the switch (loop.u_switch) and the new stance's, with
+
+        a_k = max(a_(k-1), min(1, F_n / F_needed, (k + 1) / settings.ramp_rise))     (k = 0, 1, ...)
+
+    F_n (N): the landing foot's measured normal force in the last physics step; F_needed (N): the normal
+    force the new stance needs (``normal_needed``, λ_z of eq. 12).  The ankles' torques place each
+    foot's centre of pressure: the new foot's moves from under its ankle to where the new stance needs
+    it as its load builds, at most 1/ramp_rise per update; the old foot's from where it was to its
+    ankle.  a = 1 at the last update of the ramp.  The other actuators get the new stance's at once."""
+    state, settings = loop.state[0], loop.settings[0]
+    n = settings.ramp_updates
+    k = state.ramp_step
+    if k >= n:
+        return
+    state.ramp_step = k + 1
+    i = state.rows - 1  # the last step's row: the guard's at k = 0 (the landing foot was the swing foot)
+    normal = loop.log.swing_force[i] if k == 0 else loop.log.wrench[i, 2]
+    a = min(1.0, normal / max(normal_needed, 1.0), (k + 1) / settings.ramp_rise)
+    a = 1.0 if k == n - 1 else max(a, state.ramp_alpha)
+    state.ramp_alpha = a
+    if a >= 1.0:
+        state.ramp_step = n
+        return
+    for j in range(plant.ctrl.shape[0]):
+        if loop.ramp_mask[j] != 0.0:
+            plant.ctrl[j] = (1.0 - a) * loop.u_switch[j] + a * plant.ctrl[j]
+
+
+@njit(cache=True, inline="always")
 def watch_condition(work, loop):
     """The fault monitor's look at cond([J_st; J_y]) after a control update: SINGULAR beyond its
     maximum, else the controller's check interval renewed when it changed (work.step.condition_every)."""
@@ -347,6 +388,7 @@ def advance(plant, sensor, controller, guard, faults, loop, n):
     for _ in range(n):
         if state.awaiting_control != 0:  # Python has computed this step's control
             state.awaiting_control = 0
+            ramp_torques(plant, loop, controller.work.wrench[2])
             status = watch_condition(controller.work, loop)
             if status != RUNNING:
                 return status, OK, 0
@@ -369,6 +411,7 @@ def advance(plant, sensor, controller, guard, faults, loop, n):
                                           controller.work, controller.contact, loop)
                 if status != RUNNING:
                     return status, OK, 0
+                ramp_torques(plant, loop, controller.work.wrench[2])
         event, code, index = step_end(plant, controller.robot, controller.work, faults, guard, loop)
         if event != RUNNING:
             return event, code, index

@@ -168,13 +168,25 @@ class Simulation:
             trunk=mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk"), noise_q=sensor_noise.q,
             noise_qd=sensor_noise.qd,
             condition_max=scenario.faults.condition_max, condition_every=scenario.faults.condition_every,
-            has_sensor=int(self._sensor is not None))
-        state = flow.record(flow.STATE, control_now=1, condition=np.nan)
+            has_sensor=int(self._sensor is not None), **self._ramp_updates(control_dt))
+        state = flow.record(flow.STATE, control_now=1, condition=np.nan, ramp_step=np.iinfo(np.int64).max)
         log_arrays = flow.LogArrays(log.state, log.y, log.ydot, log.v, log.qacc, log.wrench_needed, log.ydd, log.wrench,
                                     log.theta, log.swing_force, log.raw)
         return flow.Loop(settings, state, push, np.zeros((self.n_steps, 3)), noise, log_arrays, np.zeros(1),
                          self._observer(), lift_off.record if lift_off is not None else no_lift_off(),
-                         np.zeros((self.n_steps if lift_off is not None else 0, 6)))
+                         np.zeros((self.n_steps if lift_off is not None else 0, 6)), np.zeros(m.nu),
+                         np.array([float(mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, a).startswith("ankle"))
+                                   for a in range(m.nu)]))
+
+    def _ramp_updates(self, control_dt: float | None) -> dict:
+        """controller.touchdown_ramp in control updates (flow.ramp_torques): the ankles' torques are the new
+        stance's from the ramp_updates-th update after a touchdown on, rising at most 1/ramp_rise per
+        update; ramp_updates 0: no ramp."""
+        ramp = self.scenario.controller.ramp()
+        if ramp is None:
+            return {"ramp_updates": 0, "ramp_rise": 1.0}
+        dt = control_dt or self.m.opt.timestep
+        return {"ramp_updates": max(1, round(ramp.longest / dt)), "ramp_rise": max(1.0, ramp.rise / dt)}
 
     @property
     def observer(self) -> disturbance.Observer:
@@ -397,6 +409,9 @@ class Simulation:
         self.x_st, self.y_st = float(sole[0]), float(sole[1])
         sup.mark_landing(d, new)
         self.ctrl.set_stance(new, self.x_st, self.y_st, d.time)
+        if self._loop.settings[0].ramp_updates > 1:  # the ankles' torques may ramp from these (flow.ramp_torques)
+            self._loop.u_switch[:] = d.ctrl
+            self._loop.state[0].ramp_step, self._loop.state[0].ramp_alpha = 0, 0.0
         if self.scenario.support == "held":  # MuJoCo's contact arrested the foot within the step: hold it now
             imp.qvel_post_mujoco, imp.t_settled = d.qvel.copy(), d.time
             sup.hold(d, new)
