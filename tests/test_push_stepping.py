@@ -83,3 +83,25 @@ def test_the_push_boundary_is_the_largest_impulse_every_push_time_survives(tmp_p
                          "success": str(s)})
     assert boundary(rows) == {("True", 90.0): 4.0}  # N·s: 60 N fails at one time, so 80 N does not count
     assert [p.name for p in figures(rows, tmp_path)] == ["success_90.png"]
+
+
+def test_the_push_boundary_command_writes_its_figures_when_its_output_is_cut_short(tmp_path):
+    """``python -m contourwalk.app.push_boundary results.csv | head -1``: no traceback, exit 0, figures written."""
+    import csv
+    import subprocess
+    import sys
+
+    fields = ["controller.stepping", "disturbances.push.direction_deg", "disturbances.push.start",
+              "disturbances.push.magnitude", "success"]
+    with open(tmp_path / "results.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(fields)
+        for d in (0, 90):
+            w.writerows([["False", d, 3.0, 20, "True"], ["False", d, 3.0, 40, "False"]])
+    p = subprocess.Popen([sys.executable, "-m", "contourwalk.app.push_boundary", str(tmp_path / "results.csv")],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    p.stdout.readline()
+    p.stdout.close()  # as `head -1` does
+    err = p.stderr.read().decode()
+    assert p.wait(timeout=120) == 0 and "Traceback" not in err, err
+    assert sorted(q.name for q in tmp_path.glob("*.png")) == ["success_0.png", "success_90.png"]

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -16,9 +17,12 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     rows = read(args[0])
     duration = float(args[1]) if len(args) > 1 else 0.1
-    print("\n".join(table(rows, duration)))
-    for p in figures(rows, Path(args[0]).parent, duration):
-        print(f"wrote {p}")
+    try:
+        print("\n".join(table(rows, duration)), flush=True)
+        for p in figures(rows, Path(args[0]).parent, duration):
+            print(f"wrote {p}", flush=True)
+    except BrokenPipeError:  # stdout closed early (``| head``): not an error of the run
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     return 0
 
 
