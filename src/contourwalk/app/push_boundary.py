@@ -17,13 +17,18 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     rows = read(args[0])
     duration = float(args[1]) if len(args) > 1 else 0.1
-    try:
-        print("\n".join(table(rows, duration)), flush=True)
-        for p in figures(rows, Path(args[0]).parent, duration):
-            print(f"wrote {p}", flush=True)
-    except BrokenPipeError:  # stdout closed early (``| head``): not an error of the run
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    _say("\n".join(table(rows, duration)))
+    for p in figures(rows, Path(args[0]).parent, duration):  # written whether or not stdout is still read
+        _say(f"wrote {p}")
     return 0
+
+
+def _say(text: str) -> None:
+    """print, but a stdout closed early (``| head``) is not an error: the rest goes to /dev/null."""
+    try:
+        print(text, flush=True)
+    except BrokenPipeError:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
 
 
 if __name__ == "__main__":
