@@ -21,6 +21,8 @@ import hashlib
 import re
 from pathlib import Path
 
+from contourwalk.config.atomic import atomic_write
+
 PACKAGE = Path(__file__).resolve().parents[1]  # src/contourwalk
 STAMP = "numba-sources.sha256"  # in the package's top __pycache__
 _IMPORT = re.compile(r"^[ \t]*(?:from[ \t]+(contourwalk(?:\.\w+)*)[ \t]+import[ \t]+(\([^)]*\)|[\w \t,]+)"
@@ -43,31 +45,37 @@ def compiled_sources(root: Path = PACKAGE) -> list[Path]:
     """The package's .py files that contain Numba code, and the package modules they import (transitively), but
     not the pydantic schema modules (the user files' schemas: Python only; else every new scenario key would
     recompile the loop)."""
-    todo = [f for f in root.rglob("*.py") if f.name != "jitcache.py"
-            and "njit" in f.read_text(encoding="utf-8", errors="replace")]
-    seen: set[Path] = set()
+    return sorted(_compiled_texts(root))
+
+
+def _compiled_texts(root: Path) -> dict[Path, bytes]:
+    """compiled_sources' files and their contents, each package file read once."""
+    texts = {f: f.read_bytes() for f in root.rglob("*.py")}
+    todo = [f for f, raw in texts.items() if f.name != "jitcache.py" and b"njit" in raw]
+    seen: dict[Path, bytes] = {}
     while todo:
         f = todo.pop()
-        text = f.read_text(encoding="utf-8", errors="replace")
+        text = texts[f].decode("utf-8", errors="replace")
         if f in seen or (_SCHEMA.search(text) and "njit" not in text):
             continue
-        seen.add(f)
+        seen[f] = texts[f]
         for m in _IMPORT.finditer(text):
             names = [m.group(3)] if m.group(3) else [m.group(1)] + [f"{m.group(1)}.{n.strip()}" for n in
                                                                      re.split(r"[\s,()]+", m.group(2)) if n.strip()]
             for dotted in names:
                 g = _module_file(root, dotted)
-                if g is not None and g not in seen:
+                if g is not None and g not in seen and g in texts:
                     todo.append(g)
-    return sorted(seen)
+    return seen
 
 
 def sources_hash(root: Path = PACKAGE) -> str:
     h = hashlib.sha256()
-    for f in compiled_sources(root):
+    texts = _compiled_texts(root)
+    for f in sorted(texts):
         h.update(str(f.relative_to(root)).encode())
         h.update(b"\0")
-        h.update(f.read_bytes())
+        h.update(texts[f])
     return h.hexdigest()
 
 
@@ -95,10 +103,7 @@ def invalidate_stale(root: Path = PACKAGE) -> int:
             for f in root.rglob(pattern):
                 f.unlink(missing_ok=True)
                 gone += 1
-        stamp.parent.mkdir(exist_ok=True)
-        tmp = stamp.with_suffix(f".{id(digest)}.tmp")
-        tmp.write_text(digest + "\n")
-        tmp.replace(stamp)
+        atomic_write(stamp, digest + "\n")
         return gone
     except OSError:
         return 0
