@@ -21,6 +21,8 @@ PATTERN_LABELS = {"q9": r"$q_9 - \phi_1$ (rad)", "theta_rh": r"$\theta_{r,h} - \
                   "y_h2sw": r"$y_{h2sw} - \phi_5$ (m)", "z_sw": r"$z_{sw} - \phi_6$ (m)", "z_h": r"$z_h - \phi_7$ (m)"}
 TOUCHDOWN_NOTE = "grey lines: touchdowns (the impacts, eq. 2)"
 FIRST_STEPS = 3  # contour.png's top panel: the hip's path over the first steps, where the decay is seen
+THIN_ABOVE = 20_000  # a time series longer than this (20 s at 1 ms) is drawn through its envelope ...
+THIN_BUCKETS = 4_000  # ... the min and max of each of this many stretches (over 4 per pixel of a panel)
 
 
 def save_figure(fig, path: str | os.PathLike, dpi: int = 120) -> Path:
@@ -35,6 +37,36 @@ def save_figure(fig, path: str | os.PathLike, dpi: int = 120) -> Path:
 
 
 
+def envelope(y: np.ndarray, buckets: int = THIN_BUCKETS, above: int = THIN_ABOVE) -> np.ndarray:
+    """The indices of the samples that draw ``y`` (1-D) as a line at a few pixels per stretch: all of them up
+    to ``above`` samples, else the first and last and, of each of ``buckets`` equal stretches, its smallest
+    and largest sample, in time order.  The line then reaches every extreme it had, and a 600 s run's
+    figures cost what a 20 s run's do (matplotlib's own path simplification still draws every sample)."""
+    n = len(y)
+    if n <= above:
+        return np.arange(n)
+    size = -(-n // buckets)
+    pad = np.concatenate([y, np.full(size * buckets - n, y[-1])]).reshape(buckets, size)
+    finite = np.where(np.isfinite(pad), pad, 0.0)
+    start = np.arange(buckets) * size
+    keep = np.concatenate([[0, n - 1], start + finite.argmin(axis=1), start + finite.argmax(axis=1),
+                           np.flatnonzero(~np.isfinite(y))])  # a NaN or inf stays where it was
+    return np.unique(np.minimum(keep, n - 1))
+
+
+def _line(ax, t, y, **kw):
+    """ax.plot(t, y) through :func:`envelope`."""
+    k = envelope(np.asarray(y, float))
+    return ax.plot(np.asarray(t)[k], np.asarray(y)[k], **kw)
+
+
+def _path(ax, x, y, **kw):
+    """ax.plot(x, y) of a path in the plane: beyond ``THIN_ABOVE`` samples, every k-th one and the last (at
+    0.6 m/s and 1 ms a sample, 20 000 samples of a longer run are still under 2 cm apart)."""
+    k = np.unique(np.r_[np.arange(0, len(x), -(-len(x) // THIN_ABOVE)), len(x) - 1]) if len(x) else slice(None)
+    return ax.plot(np.asarray(x)[k], np.asarray(y)[k], **kw)
+
+
 def _impact_lines(ax, impacts_t, label: bool = False):
     """A light vertical line at each touchdown time (s), across the whole axis: one collection, not a line
     per touchdown (a 120 s run's 240 touchdowns on 12 axes cost 3.9 s as axvline calls)."""
@@ -46,14 +78,15 @@ def _impact_lines(ax, impacts_t, label: bool = False):
 def _error_panels(ax_lin, ax_log, t, err_m, impacts_t, label: str, color: str) -> None:
     """An error (m) against t: in mm on a linear axis, and its magnitude on a log axis, where an
     exponential decay is a straight line and the floor the impacts leave is visible."""
-    ax_lin.plot(t, err_m * 1e3, color=color, lw=1.2)
+    _line(ax_lin, t, err_m * 1e3, color=color, lw=1.2)
     _impact_lines(ax_lin, impacts_t, label=True)
     if len(impacts_t):
         ax_lin.legend(loc="upper right", fontsize=8)
     ax_lin.axhline(0.0, color="k", lw=0.8)
     ax_lin.set_ylabel(f"{label} (mm)")
     ax_lin.grid(alpha=0.3)
-    ax_log.semilogy(t, np.maximum(np.abs(err_m), 1e-9) * 1e3, color=color, lw=1.0)
+    _line(ax_log, t, np.maximum(np.abs(err_m), 1e-9) * 1e3, color=color, lw=1.0)
+    ax_log.set_yscale("log")
     _impact_lines(ax_log, impacts_t)
     ax_log.set_ylabel(f"|{label}| (mm, log)")
     ax_log.set_xlabel("t (s)")
@@ -69,7 +102,7 @@ def curved_contour_figure(log: dict, impacts_t, path: Path, desired: np.ndarray,
     gs = fig.add_gridspec(4, 1)
     ax0 = fig.add_subplot(gs[:2])
     ax0.plot(desired[:, 0], desired[:, 1], color="k", lw=1.2, label=r"desired contour $\Gamma_d$")
-    ax0.plot(hip[:, 0], hip[:, 1], color="C0", lw=1.2, label=r"hip path $(x_h, y_h)$")
+    _path(ax0, hip[:, 0], hip[:, 1], color="C0", lw=1.2, label=r"hip path $(x_h, y_h)$")
     ax0.plot(hip[0, 0], hip[0, 1], "o", color="C0", ms=4, label="start")
     ax0.set_aspect("equal", adjustable="datalim")
     ax0.set_xlabel(r"$x$ (m)")
@@ -94,7 +127,7 @@ def contour_figure(log: dict, impacts_t, path: Path, title: str = "", sway: bool
     gs = fig.add_gridspec(3, 1)
     ax0 = fig.add_subplot(gs[0])
     ax0.axhline(0.0, color="k", lw=1.2, label=r"desired contour $\Gamma_d$ ($X_w$ axis)")
-    ax0.plot(hip[:end, 0], hip[:end, 1] * 1e3, color="C0", lw=1.4, label=r"hip path $(x_h, y_h)$")
+    _path(ax0, hip[:end, 0], hip[:end, 1] * 1e3, color="C0", lw=1.4, label=r"hip path $(x_h, y_h)$")
     for k, ti in enumerate(impacts_t[:FIRST_STEPS]):  # where the touchdowns were along the path
         x = hip[min(int(np.searchsorted(t, ti)), len(t) - 1), 0]
         ax0.axvline(x, color="0.8", lw=0.6, zorder=0, label="touchdown" if k == 0 else None)
@@ -117,8 +150,8 @@ def position_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
     """Fig. 3: x_h(t) against s_d(t), and the position error x_h - s_d."""
     t, y = log["time"], log["y"]
     fig, ax = plt.subplots(3, 1, figsize=(8, 8.5), sharex=True)
-    ax[0].plot(t, log["s_d"][:, 0], "k--", lw=1.4, label=r"desired $s_d(t)$")
-    ax[0].plot(t, log["q"][:, 0], color="C1", lw=1.2, label=r"hip $x_h(t)$")
+    _line(ax[0], t, log["s_d"][:, 0], color="k", ls="--", lw=1.4, label=r"desired $s_d(t)$")
+    _line(ax[0], t, log["q"][:, 0], color="C1", lw=1.2, label=r"hip $x_h(t)$")
     ax[0].set_ylabel("position along the contour (m)")
     ax[0].legend(loc="upper left", fontsize=9)
     ax[0].grid(alpha=0.3)
@@ -135,14 +168,14 @@ def pattern_figure(log: dict, impacts_t, path: Path, title: str = "") -> None:
     fig, axs = plt.subplots(4, 2, figsize=(10, 9), sharex=True)
     for i, name in enumerate(PATTERN_NAMES):
         ax = axs.flat[i]
-        ax.plot(t, y[:, 2 + i], color=f"C{i}", lw=1.0)
+        _line(ax, t, y[:, 2 + i], color=f"C{i}", lw=1.0)
         _impact_lines(ax, impacts_t)
         ax.axhline(0.0, color="k", lw=0.6)
         ax.set_ylabel(PATTERN_LABELS[name], fontsize=9)
         ax.grid(alpha=0.3)
     ax = axs.flat[7]
-    ax.plot(t, y[:, 9], lw=1.0, label=r"$n_x$")
-    ax.plot(t, y[:, 10], lw=1.0, label=r"$n_y$")
+    _line(ax, t, y[:, 9], lw=1.0, label=r"$n_x$")
+    _line(ax, t, y[:, 10], lw=1.0, label=r"$n_y$")
     _impact_lines(ax, impacts_t)
     ax.set_ylabel("swing-foot tilt (-)", fontsize=9)
     ax.legend(fontsize=8, loc="upper right")

@@ -43,6 +43,20 @@ def fit_decay_rate(t: np.ndarray, ynorm: np.ndarray) -> float:
     return float("nan") if not lo * 1.01 < lam < hi * 0.99 else lam  # at a bound: nothing was fitted
 
 
+def after_times(t: np.ndarray, times, width: float) -> np.ndarray:
+    """Whether each sample time t (s, ascending) lies in [t_i, t_i + width) of some t_i of ``times``: the
+    rows within ``width`` s after a touchdown.  O(n + k log n), not a pass over t per touchdown (a 300 s run's
+    713 touchdowns took 11 s that way)."""
+    n = len(t)
+    times = np.asarray(times, float)
+    if not len(times) or not n:
+        return np.zeros(n, bool)
+    edge = np.zeros(n + 1, np.int64)
+    np.add.at(edge, np.searchsorted(t, times, side="left"), 1)
+    np.add.at(edge, np.searchsorted(t, times + width, side="left"), -1)
+    return np.cumsum(edge[:n]) > 0
+
+
 def step_starts(stance: np.ndarray) -> np.ndarray:
     """Indices where a new step begins (row 0 and each stance change)."""
     return np.concatenate([[0], np.nonzero(np.diff(stance.astype(int)) != 0)[0] + 1])
@@ -67,9 +81,7 @@ def summarize(log: dict, impacts: list, *, scenario: str, support: str, stop_rea
         return out
     last = t >= (t[-1] - 5.0)
     imp_t = np.array([im.t for im in impacts])
-    near_impact = np.zeros(n, bool)
-    for ti in imp_t:
-        near_impact |= (t >= ti) & (t < ti + impact_guard)
+    near_impact = after_times(t, imp_t, impact_guard)
     out["contour_error_initial"] = float(abs(y[0, 1]))
     out["contour_error_max_last_5s"] = float(np.max(np.abs(y[last, 1])))
     out["position_error_initial"] = float(abs(y[0, 0]))
@@ -159,9 +171,7 @@ def ground_measures(log: dict, impact_times: np.ndarray, last: np.ndarray, settl
     offs = [abs(float(np.mean(y_h[bounds[k]:bounds[k + 2]]))) for k in range(len(bounds) - 2)
             if bounds[k + 2] < len(t) and last[bounds[k]]]
     out["hip_path_offset_max_last_5s"] = max(offs) if offs else None
-    settled = np.ones(len(t), bool)
-    for ti in impact_times:
-        settled &= ~((t >= ti) & (t < ti + settle))
+    settled = ~after_times(t, impact_times, settle)
     cm = log["cop_margin"][settled]
     cm = cm[np.isfinite(cm)]
     out["cop_margin_min_settled"] = float(np.min(cm)) if len(cm) else None

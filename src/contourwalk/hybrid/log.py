@@ -8,11 +8,11 @@ rest for all rows at once: the stance measures, the switching surface, stance, x
 
 from __future__ import annotations
 
-import io
+import os
 
 import numpy as np
 
-from contourwalk.config.atomic import atomic_write
+from contourwalk.config.atomic import atomic_path
 from contourwalk.hybrid.guard import sole_zdot_rows
 from contourwalk.model.biped import SIDES, Biped
 
@@ -153,7 +153,9 @@ class Log:
         return arrays
 
     def save(self, path, impacts: list, arrays: dict | None = None) -> None:
-        """log.npz (:meth:`saved`, or ``arrays`` already made by it), written atomically."""
-        buf = io.BytesIO()
-        np.savez_compressed(buf, **(arrays if arrays is not None else self.saved(impacts)))
-        atomic_write(path, buf.getvalue())
+        """log.npz (:meth:`saved`, or ``arrays`` already made by it), written atomically, streamed into the
+        temporary file.  Not compressed: float64 logs shrink by ~8 % under zlib, for 4 s per simulated minute."""
+        with atomic_path(path) as tmp, open(tmp, "wb") as f:
+            np.savez(f, **(arrays if arrays is not None else self.saved(impacts)))
+            f.flush()
+            os.fsync(f.fileno())
