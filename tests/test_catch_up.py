@@ -16,6 +16,7 @@ from contourwalk.config.names import N_OUTPUTS, Output
 from contourwalk.control import kernel
 
 BACKWARD_15 = {"magnitude": 150.0, "direction_deg": 180.0, "start": 3.0, "duration": 0.1}  # 15 N·s backward
+LEFT_10 = {"magnitude": 100.0, "direction_deg": 90.0, "start": 3.0, "duration": 0.1}  # 10 N·s to the left
 
 
 class _Rows(NamedTuple):  # (the fields of Work that kernel.pd reads and writes)
@@ -61,10 +62,10 @@ def test_the_law_is_continuous_at_the_threshold():
     assert abs(out[0] - out[1]) < 1e-6
 
 
-def _run(catch_up, push, duration):
+def _run(catch_up, push, duration, **extra):
     over = {"disturbances": {"push": push}} if push else {}
     scn = load_scenario(SCENARIO_DIR / "ground_push.yaml", duration=duration, controller__disturbance_observer=True,
-                        controller__catch_up=catch_up, **over)
+                        controller__catch_up=catch_up, **extra, **over)
     return build_simulation(scn).run()
 
 
@@ -94,6 +95,33 @@ def test_without_a_push_it_changes_nothing():
     assert a.stop_reason == b.stop_reason == "completed" and len(a.impacts) == len(b.impacts) >= 5
     n = a.log.n
     assert np.abs(b.log.y[:n, Output.X_H]).max() < 0.1 * 58.0 / 841.0
+    np.testing.assert_array_equal(b.log.qpos[:n], a.log.qpos[:n])
+
+
+def test_a_sideways_push_is_brought_back_to_the_line_at_the_contour_rate():
+    """10 N·s to the left at 3.0 s (the shipped sweep's settings: the observer, the touchdown ramp): with the
+    paper's law on y_h - σ(θ) the hip, 4-8 cm off the line, is pulled back with the CoP at its bound and swings
+    across the line step after step until a touchdown diverges (3.54 s); with the contour row's rate limited to
+    0.1 m/s (the shipped sweep's) the hip, as far off, comes back and the run is within 2 mm 4 s after the push."""
+    ramp = {"controller__touchdown_ramp": True}
+    plain = _run({"position": 0.1}, LEFT_10, 7.45, **ramp)
+    assert plain.stop_reason != "completed" and plain.d.time < 4.0
+    sim = _run({"position": 0.1, "contour": 0.1}, LEFT_10, 7.45, **ramp)
+    assert sim.ctrl.terms.catch_up[Output.Y_H] == 0.1
+    assert sim.stop_reason == "completed"
+    n, t = sim.log.n, sim.log.t[:sim.log.n]
+    assert np.max(np.abs(sim.log.y[:n, Output.Y_H])) > 0.05  # m: the push put the hip centimetres off the line
+    late = t >= LEFT_10["start"] + 4.0
+    assert np.max(np.abs(sim.log.y[:n][late, :2])) <= 2e-3
+
+
+def test_the_contour_rate_without_a_push_changes_nothing():
+    """No push: |y_h - σ(θ)| stays inside c Kd / Kp (6.9 mm at 0.1 m/s) and the run is the run without the
+    contour rate, bit for bit."""
+    a, b = _run({"position": 0.1}, None, 2.0), _run({"position": 0.1, "contour": 0.1}, None, 2.0)
+    assert a.stop_reason == b.stop_reason == "completed" and len(a.impacts) == len(b.impacts) >= 5
+    n = a.log.n
+    assert np.abs(b.log.y[:n, Output.Y_H]).max() < 0.1 * 58.0 / 841.0
     np.testing.assert_array_equal(b.log.qpos[:n], a.log.qpos[:n])
 
 
