@@ -234,3 +234,48 @@ def test_the_kernel_runs_as_python_with_numba_disabled(tmp_path):
     assert out["0"].shape == out["1"].shape == (50, out["0"].shape[1])
     scale = np.maximum(np.abs(out["1"]).max(axis=0), 1.0)  # (compiled and interpreted arithmetic round apart)
     assert np.all(np.abs(out["0"] - out["1"]).max(axis=0) <= 1e-9 * scale)
+
+
+def test_the_loop_is_compiled_without_reference_counting():
+    """flow.advance and the controller's pieces are compiled with Numba's runtime off (docs/kernel.md, "No
+    reference counting in the loop"), and the flag does what the loop relies on in this Numba: a view costs no
+    reference count, an allocation does not compile."""
+    from typing import NamedTuple
+
+    import numba
+    from numba import njit
+
+    from contourwalk.control.dynamics import stance_solve
+    from contourwalk.control.outputs import outputs
+    from contourwalk.hybrid import flow
+    from contourwalk.model.kinematics import kinematics
+
+    for f in (flow.advance, kinematics, outputs, stance_solve):
+        assert f.targetoptions.get("_nrt") is False, f.__name__
+
+    class Pair(NamedTuple):
+        a: np.ndarray
+        b: np.ndarray
+
+    @njit
+    def copy_row(dst, src):
+        for i in range(dst.shape[0]):
+            dst[i] = src[i]
+
+    def rows(p, i):
+        copy_row(p.a[i], p.b[i])  # two views, passed to a function that is not inlined
+
+    counted, uncounted = njit(rows), njit(_nrt=False)(rows)
+    for f in (counted, uncounted):
+        p = Pair(np.zeros((3, 4)), np.arange(12.0).reshape(3, 4))
+        f(p, 1)
+        assert p.a[1].tolist() == [4.0, 5.0, 6.0, 7.0] and not p.a[[0, 2]].any()
+    assert "NRT_incref" in counted.inspect_asm(counted.signatures[0])  # (what the runtime costs a view)
+    assert "NRT_incref" not in uncounted.inspect_asm(uncounted.signatures[0])
+
+    @njit(_nrt=False)
+    def allocates(n):
+        return np.zeros(n).sum()
+
+    with pytest.raises(numba.core.errors.NumbaError):
+        allocates(3)

@@ -67,7 +67,7 @@ def stance_forces(data, robot, work, tau, wrench, u):
         u[j - 6] = s
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def stance_solve(data, robot, work):
     """eq. (12) with the stance foot fixed: [J_st; J_y] q̈ = [-J̇_st q̇; v - drift] (J_y and drift
     from the outputs, v in work.v), then M q̈ + bias = [0; u] + J_stᵀ λ + τ_ext (:func:`stance_forces`;

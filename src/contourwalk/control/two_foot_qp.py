@@ -210,7 +210,7 @@ def split(qp, Jc, dc, J, drift, v_pd, M6, bias, qacc, lam, ydd):
     nv = Jc.shape[1]
     ne = STRONG - 6
     W = qp.weight
-    D = np.array(WRENCH_WEIGHTS)
+    D = WRENCH_WEIGHTS  # (a tuple: no array allocated per call)
     warm = st.calls > 1  # (the SVDs start from the last call's: the feet's Jacobian changes little per step)
     if not svd_columns(Jc, qp.Jc_B, qp.Jc_V, qp.Jc_sigma, qp.Jc_order, warm):
         return False

@@ -159,7 +159,7 @@ def foot_contacts(data, robot, stance, wrench):
     for k in range(6):
         wrench[k] = 0.0
     normal = 0.0
-    f = np.zeros(6)
+    f = data.scratch[data.scratch.shape[0] - 6:]  # (past the contact record's bytes: contact_record)
     for i in range(ncon):
         rec = contact_record(base, i, data.layout, data.scratch)
         g = rec.view(np.int32)[data.layout[4] // 4:data.layout[4] // 4 + 2]
@@ -379,7 +379,7 @@ def step_end(plant, robot, work, faults, guard, loop):
     return RUNNING, OK, 0
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def advance(plant, sensor, controller, guard, faults, loop, n):
     """Up to n steps (the plant's data, the controller's, its ControllerParts, the guard's record, the
     fault monitor's checks, the Loop); (event, fault code, index) of the last.  Returns CONTROL where a

@@ -71,7 +71,7 @@ class Data(NamedTuple):
     geom_xpos: np.ndarray
     geom_xmat: np.ndarray
     warnings: np.ndarray  # d.warning[:].number
-    scratch: np.ndarray  # for reading contacts
+    scratch: np.ndarray  # for reading contacts: a contact record (mjapi.contact_record), then 6 for mj_contactForce
     layout: np.ndarray  # mjapi.LAYOUT (as an argument: a global array would compile the readers twice)
 
 
@@ -80,7 +80,7 @@ def bind(model: mujoco.MjModel, data: mujoco.MjData) -> Data:
     return Data(model._address, data._address, data.qpos, data.qvel, data.qacc, data.ctrl, data.qfrc_bias,
                 data.xpos, data.xquat, data.xmat, data.site_xpos, data.cvel, data.subtree_com, data.cfrc_ext,
                 data.xfrc_applied, data.geom_xpos, data.geom_xmat, data.warning.number,
-                np.zeros(LAYOUT[5] // 8 + 2), LAYOUT.copy())
+                np.zeros(LAYOUT[5] // 8 + 8), LAYOUT.copy())
 
 
 class Robot(NamedTuple):
@@ -155,7 +155,7 @@ def _from_mujoco(data, robot, kin, k, frame):
         matvec(kin.rotation_jacobian[frame], data.qvel, kin.angular_velocity[frame])
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def kinematics(data, robot, kin):
     """The points and frames at the state in ``data`` (current position and velocity stages, after
     mj_forward or mj_step1) into ``kin`` (a PointsAndFrames)."""

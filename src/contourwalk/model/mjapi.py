@@ -169,7 +169,7 @@ def contact_base(d_addr, layout, buf):
     return buf[:1].view(np.int64)[0]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # (returns a view: inlined, no reference counted across a call)
 def contact_record(base, i, layout, buf):
     """A view of buf holding contact i's bytes (as float64s)."""
     n = layout[5] // 8
