@@ -213,3 +213,41 @@ def test_held_and_ground_runs_go_through_the_one_step(monkeypatch, support):
         assert ds.calls == lift_row + 1  # (a control update per step of double support, the lift-off step's too)
         assert sim.ctrl.compiled() is not None
         assert sim.ctrl.wrench_constraint.compiled.stats[wrench_qp.CALLS] > 0
+
+
+def test_the_arguments_structure_is_reused_for_the_same_tuples_only():
+    """Simulation._steps finds the compiled loop by the arguments' structure; at a gait family's touchdown only
+    the new pattern is walked (simulation._structure with the last call's tuples), and a tuple that is not the
+    same object is walked again, so a changed member type changes the key."""
+    from typing import NamedTuple
+
+    from contourwalk.hybrid.simulation import _structure
+
+    class Inner(NamedTuple):
+        a: np.ndarray
+        b: np.ndarray
+
+    class Outer(NamedTuple):
+        big: Inner
+        pattern: Inner
+        n: int
+
+    args = Outer(Inner(np.zeros(3), np.zeros((2, 2))), Inner(np.zeros(4), np.zeros(1)), 5)
+    known, seen = {}, {}
+    first = _structure(args, known, seen)
+    assert first == _structure(args) and id(args.big) in seen and id(args.pattern) in seen
+    walked = []
+
+    class Spy(dict):
+        def get(self, key, default=None):
+            hit = super().get(key, default)
+            walked.append(hit is None)
+            return hit
+
+    again = args._replace(pattern=Inner(np.ones(4), np.ones(1)))  # a new pattern of the same types
+    known, seen = Spy(seen), {}
+    assert _structure(again, known, seen) == first
+    assert walked == [True, False, True]  # the new Outer and pattern walked; big reused without walking it
+    assert set(seen) == {id(again), id(again.big), id(again.pattern)}
+    changed = again._replace(pattern=Inner(np.ones(4, np.int32), np.ones(1)))  # a member of another dtype
+    assert _structure(changed, seen, {}) != first

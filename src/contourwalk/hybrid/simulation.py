@@ -40,32 +40,45 @@ def s_d_table(s_d, times: np.ndarray) -> np.ndarray:
     return table(times) if table is not None else np.array([s_d(t) for t in times.tolist()])
 
 
-def _structure(value):
+def _structure(value, known=None, seen=None):
     """What Numba's type of ``value`` depends on, for the loop's arguments (NamedTuples of arrays and
     scalars): each array's class, dtype, dimensions, layout, writeability and alignment, each scalar's
-    class.  Far cheaper than ``numba.typeof`` of the nested records (~15 ms for the loop's arguments)."""
+    class.  Far cheaper than ``numba.typeof`` of the nested records (~15 ms for the loop's arguments).
+    ``known``: {id: (tuple, its structure)} of an earlier call, reused for a tuple that is the same object (a
+    tuple's members cannot change); ``seen`` gets this call's tuples the same way."""
     if isinstance(value, np.ndarray):
         flags = value.flags
         layout = "C" if flags.c_contiguous else ("F" if flags.f_contiguous else "A")
         return type(value), value.dtype, value.ndim, layout, flags.writeable, flags.aligned
     if isinstance(value, tuple):
-        return type(value), tuple(_structure(v) for v in value)
+        hit = known.get(id(value)) if known is not None else None
+        if hit is None or hit[0] is not value:
+            hit = value, (type(value), tuple(_structure(v, known, seen) for v in value))
+        if seen is not None:
+            seen[id(value)] = hit
+        return hit[1]
     return type(value)
 
 
 _VERSIONS: dict = {}  # (function, the arguments' structure) -> its compiled version
 
 
-def _compiled_version(function, args):
+def _compiled_version(function, args, known: dict | None = None):
     """The compiled version of the Numba function ``function`` for these arguments' types, to call directly:
     the dispatcher's type resolution of the loop's nested records costs ~20 µs a call, a tenth of a 10-step
     chunk (contourwalk.envs steps in such chunks).  Found once per structure of the arguments (a new gait's
     pattern at each touchdown of a gait family has the same).  The function itself without JIT, or when
-    not found."""
+    not found.  ``known``: the caller's record of the arguments' tuples and their structures (see
+    :func:`_structure`), renewed here: at a gait family's touchdown only the new pattern is walked, not the
+    ~270 arrays of the other arguments (0.7 ms a touchdown, 34 ms of a 15 s ground run's wall time)."""
     overloads = getattr(function, "overloads", None)
     if overloads is None:  # NUMBA_DISABLE_JIT=1
         return function
-    key = (function, _structure(args[:-1]))
+    seen: dict = {}
+    key = (function, _structure(args[:-1], known, seen))
+    if known is not None:
+        known.clear()
+        known.update(seen)
     found = _VERSIONS.get(key)
     if found is not None:
         return found
@@ -136,6 +149,7 @@ class Simulation:
                                                                                       for _ in range(5))),
                                                   self._work, self._no_contact_qp, self._no_double_support)
         self._condition_every_sent = 0
+        self._structures: dict = {}  # the loop's argument tuples and their structures (_compiled_version)
         self._loop = self._make_loop(lift_off)
         sole = d.site_xpos[plant.sole[stance]]
         self.x_st, self.y_st = float(sole[0]), float(sole[1])
@@ -359,7 +373,7 @@ class Simulation:
         args = (self._plant_data, self._sensor_data, parts, self.guard.record, self.faults.checks, self._loop, n)
         key = tuple(id(part) for part in parts)
         if self._advance_key != key:  # (a new gait's pattern at a touchdown: look the compiled version up again)
-            self._advance_key, self._advance = key, _compiled_version(flow.advance, args)
+            self._advance_key, self._advance = key, _compiled_version(flow.advance, args, self._structures)
         return self._advance(*args)
 
     _advance_key: tuple | None = None
