@@ -111,13 +111,21 @@ class Log:
         self.stance[:n] = side
         self.x_st[:n] = np.array([seg[4:6] for seg in segs])[k]
         raw, c = self.raw[:n], RAW_COLUMNS
-        st = (side == 0)[:, None]
+        ends = [min(seg[0], n) for seg in segs[1:]] + [n]
+        spans = [(min(seg[0], n), end, seg[1]) for seg, end in zip(segs, ends, strict=True) if end > seg[0]]
+
+        def foot(name, stance):  # a foot's columns of every row, segment by segment (the stance is the segment's)
+            width = c[f"{name}_L"].stop - c[f"{name}_L"].start
+            out = np.empty((n, width))
+            for r0, r1, code in spans:
+                out[r0:r1] = raw[r0:r1, c[f"{name}_{SIDES[code if stance else 1 - code]}"]]
+            return out
 
         def stance_foot(name):
-            return np.where(st, raw[:, c[f"{name}_L"]], raw[:, c[f"{name}_R"]])
+            return foot(name, True)
 
         def swing_foot(name):
-            return np.where(st, raw[:, c[f"{name}_R"]], raw[:, c[f"{name}_L"]])
+            return foot(name, False)
 
         mat = stance_foot("mat")
         meas = support.measure_rows(side, self.wrench[:n], stance_foot("cfrc"), stance_foot("com"),
