@@ -24,4 +24,5 @@ success:
   contour_error: 0.002     # max |y_h - sigma| over the window (m)
   position_error: 0.002    # max |x_h - s_d| over the window (m)
   window: 0.2
+  feet_gap: 0.0            # m: a run whose feet pass through each other (the model lets them) fails
 plot: {x: disturbances.push.start, y: disturbances.push.magnitude}

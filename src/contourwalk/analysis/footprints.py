@@ -30,6 +30,26 @@ def stance_poses(plant: Biped, log: dict) -> tuple[np.ndarray, np.ndarray, np.nd
     return sole, origin, R
 
 
+def feet_gap(plant: Biped, log: dict, reach: float = 0.1) -> dict:
+    """The smallest distance between the two foot boxes over the run (m, 3-D, mj_geomDistance; negative:
+    they interpenetrate) and when (s).  The feet do not collide with each other in the model (mjcf/README.md,
+    "Collisions"), so a step that puts one sole through the other goes on in MuJoCo as a real robot's would
+    not; a push sweep counts such a run as a failure with ``success.feet_gap`` (docs/ground.md).  Farther
+    apart than ``reach`` counts as ``reach``."""
+    m, d = plant.model, mujoco.MjData(plant.model)
+    g = [plant.foot_geom[s] for s in SIDES]
+    q, t = log["q"], log["time"]
+    fromto = np.zeros(6)
+    best, when = reach, None
+    for i in range(len(q)):
+        d.qpos[:] = q[i]
+        mujoco.mj_kinematics(m, d)
+        dist = mujoco.mj_geomDistance(m, d, g[0], g[1], reach, fromto)
+        if dist < best:
+            best, when = float(dist), float(t[i])
+    return {"feet_gap_min": best, "feet_gap_min_time": when}
+
+
 def sole_outline(plant: Biped, side: str, sole: np.ndarray, R: np.ndarray) -> np.ndarray:
     """The sole's corners in the world ((4, 2) m) of foot ``side`` whose sole site is at ``sole`` with rotation R."""
     c0, half = foot.sole_center(plant.params, side), foot.half_size(plant.params)

@@ -19,12 +19,17 @@ def _is_number(x) -> bool:
 
 OUTCOME_STYLE = {"success": ("tab:green", "o"), "completed": ("gold", "s"), "fell": ("tab:red", "x"),
                  "diverged": ("tab:purple", "^"), "singular_decoupling": ("tab:brown", "v"),
-                 "mujoco_warning": ("tab:pink", "D"), "config_error": ("0.5", "."), "interrupted": ("0.7", "+")}
+                 "mujoco_warning": ("tab:pink", "D"), "config_error": ("0.5", "."), "interrupted": ("0.7", "+"),
+                 "feet_overlap": ("tab:cyan", "P")}
 
 
-def _outcome(r: dict) -> str:
+def _outcome(r: dict, success: SuccessSection | None = None) -> str:
     if r["success"]:
         return "success"
+    gap = r.get("feet_gap_min")
+    if (r["stop_reason"] == "completed" and success is not None and success.feet_gap is not None
+            and _is_number(gap) and gap < success.feet_gap):
+        return "feet_overlap"  # the feet came closer than success.feet_gap (through each other)
     return r["stop_reason"]  # "completed" here: it ran to the end but missed the error bounds
 
 
@@ -60,7 +65,7 @@ def write_success_plot(path: Path, rows: list[dict], name: str, axes: tuple[str,
     else:  # one parameter: the final contour error against it
         yv = np.array([r.get("contour_error_max_window") or np.nan for r in rows], float) * 1e3
         ycats, ylabel = None, f"max |y_h| over the last {success.window:g} s (mm)"
-    outcomes = [_outcome(r) for r in rows]
+    outcomes = [_outcome(r, success) for r in rows]
     for oc in sorted(set(outcomes), key=lambda o: (o != "success", o)):
         sel = np.array([o == oc for o in outcomes])
         color, marker = OUTCOME_STYLE.get(oc, ("tab:orange", "*"))
@@ -75,7 +80,9 @@ def write_success_plot(path: Path, rows: list[dict], name: str, axes: tuple[str,
     ok = sum(o == "success" for o in outcomes)
     ax.set_title(f"sweep {name}: {ok}/{len(rows)} runs succeed "
                  f"(|y_h| <= {success.contour_error * 1e3:g} mm, "
-                 f"|x_h - s_d| <= {success.position_error * 1e3:g} mm)", fontsize=9)
+                 f"|x_h - s_d| <= {success.position_error * 1e3:g} mm"
+                 + (f", feet >= {success.feet_gap * 1e3:g} mm apart" if success.feet_gap is not None else "")
+                 + ")", fontsize=9)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), title="outcome", title_fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()

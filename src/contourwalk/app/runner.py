@@ -387,9 +387,10 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     summary["contour"] = scn.file.contour.type  # curved: of r_c, r_m - s_d
     summary["robot"] = plant.robot
     if scn.support == "contact" and len(arrays["time"]) > 1:  # the stance foot once it lies flat
-        from contourwalk.analysis.footprints import settled_motion
+        from contourwalk.analysis.footprints import feet_gap, settled_motion
 
         summary.update(settled_motion(plant, arrays))
+        summary.update(feet_gap(plant, arrays))  # the feet do not collide with each other: how close they came
     summary.update(standing_summary(sim))
     stepping = getattr(ctrl, "stepping", None)
     if stepping is not None:  # how often and how far the landing moved

@@ -196,9 +196,15 @@ def _row_from_sim(sim, success: dict) -> dict:
     row["position_error_final"] = float(abs(y[-1, 0]))
     row["contour_error_max_window"] = float(np.max(np.abs(y[win, 1])))
     row["position_error_max_window"] = float(np.max(np.abs(y[win, 0])))
-    row["success"] = bool(sim.stop_reason == "completed"
-                          and row["contour_error_max_window"] <= success["contour_error"]
-                          and row["position_error_max_window"] <= success["position_error"])
+    ok = (sim.stop_reason == "completed" and row["contour_error_max_window"] <= success["contour_error"]
+          and row["position_error_max_window"] <= success["position_error"])
+    if sim.support.mode != "held":  # on the ground: how close the feet came (they do not collide in the model)
+        from contourwalk.analysis.footprints import feet_gap
+
+        row["feet_gap_min"] = feet_gap(sim.plant, log)["feet_gap_min"]
+        if success.get("feet_gap") is not None:
+            ok = ok and row["feet_gap_min"] >= success["feet_gap"]
+    row["success"] = bool(ok)
     return row
 
 

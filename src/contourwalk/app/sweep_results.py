@@ -17,7 +17,9 @@ from contourwalk.config.atomic import atomic_write
 from contourwalk.config.errors import ConfigError
 
 ROW_FIELDS = ("success", "stop_reason", "sim_time", "steps", "contour_error_final", "position_error_final",
-              "contour_error_max_window", "position_error_max_window", "wall_time", "cpu_time", "message")
+              "contour_error_max_window", "position_error_max_window", "feet_gap_min", "wall_time", "cpu_time",
+              "message")
+ADDED_FIELDS = ("feet_gap_min",)  # columns that a results.csv of an older version lacks: --resume reads it still
 TEXT_FIELDS = ("stop_reason", "message")
 RERUN = ("interrupted", "worker_error")  # rows of runs that did not finish: not kept, run again by --resume
 
@@ -102,6 +104,10 @@ def resume_rows(path: Path, parameters, points: list[dict]) -> list[dict]:
         header, *lines = list(csv.reader(io.StringIO(text))) or [[]]
     except csv.Error as exc:
         raise ConfigError(str(path), None, f"--resume: not a CSV file ({exc})") from None
+    if header != cols and header == [c for c in cols if c not in ADDED_FIELDS]:  # an older version's file
+        lines = [dict(zip(header, cells)) if len(cells) == len(header) else cells for cells in lines]
+        lines = [[c.get(k, "") for k in cols] if isinstance(c, dict) else c for c in lines]
+        header = cols
     if header != cols:
         raise ConfigError(str(path), None, f"--resume: expected the columns of this sweep ({', '.join(cols)}), "
                                            f"got {', '.join(header) or 'none'}: another sweep's results")

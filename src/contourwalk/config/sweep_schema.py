@@ -15,6 +15,9 @@ class SuccessSection(Section):
     contour_error: float = Field(0.02, gt=0, description="max |y_h| (m)")
     position_error: float = Field(0.05, gt=0, description="max |x_h - s_d| (m)")
     window: float = Field(1.0, gt=0, description="s")
+    feet_gap: float | None = Field(None, description="the smallest distance the two feet may come to over the "
+                                   "run (m; negative: interpenetrating, which the model lets them); none: "
+                                   "not checked (docs/ground.md)")
 
 
 class PlotSection(Section):
