@@ -97,11 +97,20 @@ class ContouringController(Controller):
         step.stance, step.x_st = 0, 0.0
         self.double_support = None  # contourwalk.control.double_support.DoubleSupport while both feet stand
         self.stepping = None  # contourwalk.control.stepping.CapturePointStepping, or None
+        self.recovery = None  # contourwalk.control.recovery.RecoveryStep, or None
+        self._t = 0.0  # the last compute's time (s)
 
     def start_stepping(self, stepping) -> None:
         """Move the swing foot's landing target from the state (contourwalk.control.stepping)."""
         self.stepping = stepping
         stepping.new_step(self.pattern.a)
+
+    def start_recovery(self, recovery) -> None:
+        """A recovery step (the swing on a trajectory of time) after a large push (contourwalk.control.recovery)."""
+        self.recovery = recovery
+        recovery.command = self.terms
+        if self.wrench_constraint is not None:
+            recovery._weights = self.wrench_constraint.W
 
     def set_catch_up(self, position: float, contour: float) -> None:
         """The largest rates (m/s) at which the position row x_h - s_d and the contour row y_h - σ(θ) are asked to
@@ -140,6 +149,9 @@ class ContouringController(Controller):
         by Δ (contourwalk.control.stepping), the phase θ = x_h - x_st goes on from θ0 as on the gait: x_st is
         taken where the gait's landing would have been, x_st - Δ_x (else θ⁺ = θ0 - Δ_x, and the new step's
         pattern would start Δ_x along: the swing foot asked 28 mm up at once after a 3.4 cm shorter step)."""
+        step = self.work.step[0]
+        x_h = float(step.theta + step.x_st)  # the hip at the last update (m)
+        recovered = self.recovery is not None and self.recovery.landed()
         if self.stepping is not None:
             x_st -= float(self.stepping.offset[0])
         self._new_step(stance, x_st, y_st, t)
@@ -147,6 +159,8 @@ class ContouringController(Controller):
             self.set_gait(self.family.at(self.touchdown_speed(t, self.gait.step_length)))
         elif self.stepping is not None:  # the gait's own landing target again
             self.set_gait(self.gait)
+        if recovered:  # after a recovery step's landing (moved and re-timed) the phase restarts at θ0
+            self._new_step(stance, x_h - self.gait.theta0, y_st, t)
 
     def _new_step(self, stance: str, x_st: float, y_st: float, t: float) -> None:
         Controller.set_stance(self, stance, x_st, y_st, t)
@@ -167,7 +181,8 @@ class ContouringController(Controller):
         return float(self.s_d(tt)[1])
 
     def phase_fraction(self) -> float:
-        return (self.diagnostics.theta - self.gait.theta0) / self.gait.step_length
+        f = (self.diagnostics.theta - self.gait.theta0) / self.gait.step_length
+        return f if self.recovery is None else self.recovery.fraction(f, self._t)
 
     def command_terms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(Kp, Kd, y_ref) of v = -Kp (y - y_ref) - Kd ẏ: the paper's eq. (13), y_ref = 0."""
@@ -185,8 +200,10 @@ class ContouringController(Controller):
     def compiled(self) -> kernel.Compiled | None:
         """The compiled parts (the contact QP's and, while both feet stand, double support's with them,
         contourwalk.control.double_support), unless something in Python computes: a subclass's own
-        ``command``, ``compute`` or ``phase_fraction``, or stepping (contourwalk.control.stepping)."""
-        if self._own_command or self._own_compute or self._own_phase or self.stepping is not None:
+        ``command``, ``compute`` or ``phase_fraction``, stepping (contourwalk.control.stepping) or the recovery
+        step (contourwalk.control.recovery)."""
+        if (self._own_command or self._own_compute or self._own_phase or self.stepping is not None
+                or self.recovery is not None):
             return None
         wc, ds = self.wrench_constraint, self.double_support
         return kernel.Compiled(self.robot, self.pattern, self.terms, self.work, self.s_d,
@@ -203,8 +220,14 @@ class ContouringController(Controller):
             return self.double_support.compute(t, data, dat, wk)
         if self.stepping is not None:  # the landing target from the last update's outputs
             self.stepping.update(self.pattern.a, int(wk.step[0].stance), wk.y, wk.ydot, self.phase_fraction())
-        if self._own_command:  # a subclass's command(), in Python, between the kernel's parts
+        self._t = t
+        rec = self.recovery  # the swing rows on the recovery trajectory (or its fade), in Python
+        rec_rows = rec is not None and rec.engaged(t, wk, self.gait, self.s_d,
+                                                   (wk.step[0].theta - self.gait.theta0) / self.gait.step_length)
+        if self._own_command or rec_rows:  # a subclass's command() (or the recovery rows), in Python
             kernel.linearize_entry(dat, self.robot, self.pattern, np.array(self.s_d(t)), wk)
+            if rec_rows:
+                rec.rows(t, wk, self.gait, self.s_d, self.gait.theta0, self.gait.step_length)
             wk.v[:] = self.command(t, wk.y, wk.ydot)
             ok = kernel.solve_for_entry(dat, self.robot, wk)
         else:

@@ -14,6 +14,7 @@ set:
   controller.disturbance_observer: true   # the push in the controller's model (docs/ground.md); false: without it
   controller.catch_up: {position: 0.1, contour: 0.1}  # x_h - s_d and y_h - sigma closed at <= 0.1 m/s (docs/ground.md)
   controller.touchdown_ramp: true         # the ankles' torques follow the landing foot's built load (docs/ground.md)
+  controller.recovery: true               # a recovery step (the swing on a clock) after a backward push (docs/ground.md)
 sample: grid
 parameters:
   controller.stepping: {values: [false, true]}

@@ -157,6 +157,22 @@ def start_stepping(scn: Scenario, ctrl) -> None:
                                              freeze=st.freeze))
 
 
+def start_recovery(scn: Scenario, ctrl) -> None:
+    """controller.recovery: the recovery step given to the contouring controller."""
+    from dataclasses import fields
+
+    from contourwalk.control.recovery import RecoveryStep
+
+    if not hasattr(ctrl, "start_recovery"):
+        raise ConfigError(scn.source, "controller.recovery", "the recovery step needs the contouring controller")
+    rc, g = scn.file.controller.recovery_law(), ctrl.gait
+    z_h = float(g.phi("L")(g.theta0)[6])  # the hip's height on the gait (m): ω = √(g/z_h)
+    names = {f.name for f in fields(RecoveryStep)}
+    p = ctrl.biped.params
+    ctrl.start_recovery(RecoveryStep(omega=float(np.sqrt(p.gravity / z_h)), heel=p.foot_forward - 0.5 * p.foot_length,
+                                     **{k: v for k, v in rc.model_dump().items() if k in names}))
+
+
 def standing_summary(sim: Simulation) -> dict:
     """summary.json's keys of a standing start: the time in double support (s; the whole run where the
     trailing foot never lifted), whether the lift-off guard had to force it, and the trailing foot's
@@ -335,6 +351,8 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         ctrl, cbiped = controller, plant
     if scn.file.controller.stepping_law():  # stepping to recover (contourwalk.control.stepping)
         start_stepping(scn, ctrl)
+    if scn.file.controller.recovery_law():  # the recovery step (contourwalk.control.recovery)
+        start_recovery(scn, ctrl)
     catch_up = scn.file.controller.catch_up_law()
     if catch_up is not None:  # the PD law's catch-up rates (contourwalk.control.kernel.pd)
         if not hasattr(ctrl, "set_catch_up"):
@@ -396,6 +414,9 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     if stepping is not None:  # how often and how far the landing moved
         summary["stepping_steps"] = stepping.steps
         summary["stepping_offset_max"] = [float(x) for x in stepping.largest]
+    recovery = getattr(ctrl, "recovery", None)
+    if recovery is not None:  # how many recovery swings, and fades after them
+        summary["recovery_steps"], summary["recovery_fades"] = recovery.steps, recovery.fades
     if sim.observer.enabled[0]:  # the disturbance observer: the largest force it saw and its impulse
         summary["disturbance_force_max"] = float(sim.observer.totals[0])
         summary["disturbance_impulse"] = [float(x) for x in sim.observer.totals[1:]]

@@ -40,8 +40,8 @@ from contourwalk.config.validation import MAX_DURATION, PlainName, Section, fail
 __all__ = ["CONTOUR_FORMS", "CONTROLLER_TYPES", "MAX_DURATION", "MAX_PUSH", "MIN_RADIUS", "SD_FORMS", "ConstantSd",
            "ContourSection", "ControllerSection", "DisturbancesSection", "ErrorsSection", "FaultsSection", "GuardSection",
            "InitialSection",
-           "NoiseSection", "PaperSd", "PeriodicSd", "PiecewiseSd", "PushSection", "ScenarioFile", "SdSection",
-           "StandingSection", "SteppingSection", "VideoSection", "WrenchConstraintSection", "check_duration",
+           "NoiseSection", "PaperSd", "PeriodicSd", "PiecewiseSd", "PushSection", "RecoverySection", "ScenarioFile",
+           "SdSection", "StandingSection", "SteppingSection", "VideoSection", "WrenchConstraintSection", "check_duration",
            "key_unit"]
 
 CONTROLLER_TYPES = ("contouring", "baseline")
@@ -74,6 +74,35 @@ class SteppingSection(Section):
                                                              "ankle (the CoP in the sole) recovers without stepping")
     max_step: float = Field(0.08, gt=0.0, le=0.2, description="the largest landing offset on each axis (m)")
     freeze: float = Field(0.75, gt=0.0, le=1.0, description="the phase fraction from which the offset is held")
+
+
+class RecoverySection(Section):
+    """The recovery step (contourwalk.control.recovery): beyond a capture-point error along the line, the rest of
+    the swing (and the next step while the error stays) on a trajectory of time to the capture point's landing."""
+
+    threshold: float = Field(0.06, gt=0.0, le=0.5, description="m: |e_ξ| along the line that starts a recovery swing")
+    heel_margin: float = Field(0.05, ge=-0.1, le=0.2, description="m: behind, a recovery swing starts only where the "
+                                                                  "capture point is behind the stance heel less this")
+    forward: bool = Field(False, description="recovery swings after forward pushes as well (measured worse: "
+                                             "docs/ground.md)")
+    exit: float = Field(0.03, ge=0.0, le=0.5, description="m: after a recovery landing, the next step is one too "
+                                                          "while |e_ξ| exceeds this")
+    shortest: float = Field(0.12, gt=0.02, le=1.0, description="s: the shortest rest of a recovery swing")
+    clearance: float = Field(0.03, ge=0.0, le=0.2, description="m: the swing sole's least height at mid-swing")
+    land_speed: float = Field(0.05, gt=0.0, le=1.0, description="m/s: the swing sole's downward speed at the landing")
+    gain: float = Field(0.5, ge=0.0, le=3.0, description="landing offset along per metre of the speed's capture-point "
+                                                        "error (ẋ_h - v_des)/ω (-)")
+    max_forward: float = Field(0.22, ge=0.0, le=0.5, description="m: the landing at most this far ahead of the hip "
+                                                                "(where it will be at the landing)")
+    max_backward: float = Field(0.12, ge=0.0, le=0.5, description="m: and at most this far behind it")
+    sway_clock: bool = Field(True, description="the hip's sway σ on the recovery swing's clock too (else in θ)")
+    max_step: float = Field(0.08, ge=0.0, le=0.2, description="m: the largest outward lateral move of the landing")
+    freeze: float = Field(0.8, gt=0.0, le=1.0, description="the recovery swing's time fraction from which the "
+                                                          "landing target is held")
+    fade: float = Field(0.5, gt=0.0, le=1.0, description="the phase fraction over which the step after a recovery "
+                                                        "step fades its swing rows' initial error out")
+    weight: float | None = Field(None, gt=0.0, le=1e4, description="the contact QP's weight of the swing rows during "
+                                                                 "a recovery swing (null: the gait's, 100)")
 
 
 class CatchUpSection(Section):
@@ -133,6 +162,9 @@ class ControllerSection(Section):
                           "default: on with support: contact, off with support: held (the paper's law)")
     stepping: bool | SteppingSection = Field(False, description="stepping to recover: true, false or its settings "
                                                                 "(the contouring controller; docs/ground.md)")
+    recovery: bool | RecoverySection = Field(False, description="a recovery step after a large push along the line: "
+                                                                "true, false or its settings (the contouring "
+                                                                "controller; docs/ground.md)")
     catch_up: bool | CatchUpSection = Field(False, description="the position (and contour) row closes a large error "
                                                                "at a bounded rate: true, false or its settings (the "
                                                                "contouring controller; docs/ground.md)")
@@ -168,6 +200,10 @@ class ControllerSection(Section):
     def stepping_law(self) -> SteppingSection | None:
         """``stepping``'s settings (true: the defaults), None when off."""
         return SteppingSection() if self.stepping is True else (self.stepping or None)
+
+    def recovery_law(self) -> RecoverySection | None:
+        """``recovery``'s settings (true: the defaults), None when off."""
+        return RecoverySection() if self.recovery is True else (self.recovery or None)
 
     def catch_up_law(self) -> CatchUpSection | None:
         """``catch_up``'s settings (true: the defaults), None when off."""
