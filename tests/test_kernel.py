@@ -245,11 +245,14 @@ def test_the_loop_is_compiled_without_reference_counting():
     import numba
     from numba import njit
 
+    from contourwalk.config.jitopts import nrt_option_known
     from contourwalk.control.dynamics import stance_solve
     from contourwalk.control.outputs import outputs
     from contourwalk.hybrid import flow
     from contourwalk.model.kinematics import kinematics
 
+    if not nrt_option_known():  # contourwalk.config.jitopts: the loop then runs reference-counted
+        pytest.skip(f"Numba {numba.__version__} has no _nrt option: the loop compiles with reference counting")
     for f in (flow.advance, kinematics, outputs, stance_solve):
         assert f.targetoptions.get("_nrt") is False, f.__name__
 
@@ -279,3 +282,24 @@ def test_the_loop_is_compiled_without_reference_counting():
 
     with pytest.raises(numba.core.errors.NumbaError):
         allocates(3)
+
+
+def test_the_loop_options_fall_back_where_numba_lacks_the_private_flag():
+    """contourwalk.config.jitopts: ``_nrt`` is a private Numba option; without it the loop still compiles
+    (reference-counted), the same code with the cache on."""
+    from numba import njit
+
+    from contourwalk.config.jitopts import LOOP, loop_options, nrt_option_known
+
+    assert loop_options(known=False) == {"cache": True}
+    assert loop_options(known=True) == {"cache": True, "_nrt": False}
+    assert LOOP == loop_options(nrt_option_known())
+
+    def twice(a):
+        for i in range(a.shape[0]):
+            a[i] *= 2.0
+
+    opts = {k: v for k, v in loop_options(known=False).items() if k != "cache"}
+    a = np.arange(3.0)
+    njit(**opts)(twice)(a)
+    assert a.tolist() == [0.0, 2.0, 4.0]

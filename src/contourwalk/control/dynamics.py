@@ -23,6 +23,7 @@ import mujoco
 import numpy as np
 from numba import njit
 
+from contourwalk.config.jitopts import LOOP
 from contourwalk.control.outputs import work
 from contourwalk.model.biped import SIDES, Biped
 from contourwalk.model.kinematics import SOLE, Frame, Kinematics, Point
@@ -67,7 +68,7 @@ def stance_forces(data, robot, work, tau, wrench, u):
         u[j - 6] = s
 
 
-@njit(cache=True, _nrt=False)
+@njit(**LOOP)
 def stance_solve(data, robot, work):
     """eq. (12) with the stance foot fixed: [J_st; J_y] q̈ = [-J̇_st q̇; v - drift] (J_y and drift
     from the outputs, v in work.v), then M q̈ + bias = [0; u] + J_stᵀ λ + τ_ext (:func:`stance_forces`;

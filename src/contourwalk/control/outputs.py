@@ -21,6 +21,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from contourwalk.config.jitopts import LOOP
 from contourwalk.config.names import (  # noqa: F401 (the rows' names, re-exported)
     N_OUTPUTS,
     OUTPUT_NAMES,
@@ -166,7 +167,7 @@ def subtract_pattern(y, J, drift, ph, dph, ddph, theta_jacobian, theta_drift, th
         drift[r] -= dph[i] * theta_drift + ddph[i] * theta_dot * theta_dot
 
 
-@njit(cache=True, _nrt=False)
+@njit(**LOOP)
 def outputs(data, robot, pattern, s_d, work):
     """y, J (into A's last rows), drift and ẏ of eq. (11), with the sway and the swing foot's tilt, at
     the points and frames in work.kinematics, for the stance and x_st in work.step; the phase theta

@@ -30,6 +30,7 @@ import mujoco
 import numpy as np
 from numba import njit
 
+from contourwalk.config.jitopts import LOOP
 from contourwalk.control import disturbance, double_support, kernel, wrench_qp
 from contourwalk.control.dynamics import stance_solve
 from contourwalk.control.wrench_qp import Projection
@@ -379,7 +380,7 @@ def step_end(plant, robot, work, faults, guard, loop):
     return RUNNING, OK, 0
 
 
-@njit(cache=True, _nrt=False)
+@njit(**LOOP)
 def advance(plant, sensor, controller, guard, faults, loop, n):
     """Up to n steps (the plant's data, the controller's, its ControllerParts, the guard's record, the
     fault monitor's checks, the Loop); (event, fault code, index) of the last.  Returns CONTROL where a

@@ -19,6 +19,7 @@ import mujoco
 import numpy as np
 from numba import njit
 
+from contourwalk.config.jitopts import LOOP
 from contourwalk.model.biped import PAPER, SIDES, Biped
 from contourwalk.model.linalg import copy, matvec, zero
 from contourwalk.model.mjapi import LAYOUT, mj_jacDot, mj_jacSite
@@ -155,7 +156,7 @@ def _from_mujoco(data, robot, kin, k, frame):
         matvec(kin.rotation_jacobian[frame], data.qvel, kin.angular_velocity[frame])
 
 
-@njit(cache=True, _nrt=False)
+@njit(**LOOP)
 def kinematics(data, robot, kin):
     """The points and frames at the state in ``data`` (current position and velocity stages, after
     mj_forward or mj_step1) into ``kin`` (a PointsAndFrames)."""
