@@ -99,6 +99,7 @@ class ContouringController(Controller):
         self.stepping = None  # contourwalk.control.stepping.CapturePointStepping, or None
         self.recovery = None  # contourwalk.control.recovery.RecoveryStep, or None
         self._t = 0.0  # the last compute's time (s)
+        self._give_way = 0.0  # |v − v_PD| of the last contact QP on the contour row y_h (m/s²)
 
     def start_stepping(self, stepping) -> None:
         """Move the swing foot's landing target from the state (contourwalk.control.stepping)."""
@@ -218,8 +219,10 @@ class ContouringController(Controller):
         dat, wk = self._data(data), self.work
         if self.double_support is not None:  # both feet on the ground (contourwalk.control.double_support)
             return self.double_support.compute(t, data, dat, wk)
-        if self.stepping is not None:  # the landing target from the last update's outputs
-            self.stepping.update(self.pattern.a, int(wk.step[0].stance), wk.y, wk.ydot, self.phase_fraction())
+        if self.stepping is not None:  # the landing target from the last update's outputs (and contact QP)
+            self.stepping.update(self.pattern.a, int(wk.step[0].stance), wk.y, wk.ydot, self.phase_fraction(),
+                                 self._give_way, t, self.y_st)
+            self._give_way = 0.0
         self._t = t
         rec = self.recovery  # the swing rows on the recovery trajectory (or its fade), in Python
         rec_rows = rec is not None and rec.engaged(t, wk, self.gait, self.s_d,
@@ -238,6 +241,7 @@ class ContouringController(Controller):
             self.v_pd[:] = wk.v
             v_c = self.wrench_constraint.project(data, self.stance, wk.v, wk.wrench, wk.A, wk.A[:6])
             if v_c is not None:  # the contact cannot supply what v needs: the nearest v it can
+                self._give_way = abs(float(v_c[Output.Y_H] - wk.v[Output.Y_H]))  # (m/s²; stepping reads it)
                 wk.v[:] = v_c
                 if not solve_entry(dat, self.robot, wk):  # (A, and so its condition, is unchanged)
                     raise np.linalg.LinAlgError("singular decoupling matrix [J_st; J_y]")

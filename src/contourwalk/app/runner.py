@@ -17,7 +17,8 @@ from contourwalk.app.progress import Progress, status, video_progress_bar  # (wh
 from contourwalk.app.scenario import Scenario
 from contourwalk.config.atomic import write_json
 from contourwalk.config.errors import ConfigError, ContourwalkWarning
-from contourwalk.config.scenario_schema import check_duration
+from contourwalk.config.names import Output
+from contourwalk.config.scenario_schema import LateralStepSection, check_duration
 from contourwalk.control.gait import Gait, GaitFamily, load_gait_or_family, resolve_gait_path
 from contourwalk.control.manifold import ManifoldEvaluator
 from contourwalk.hybrid.simulation import Simulation
@@ -146,15 +147,22 @@ def gait_lift_tol(gait) -> float:
 
 def start_stepping(scn: Scenario, ctrl) -> None:
     """controller.stepping: the capture-point stepping law given to the contouring controller."""
-    from contourwalk.control.stepping import CapturePointStepping
+    from contourwalk.control.stepping import CapturePointStepping, LateralCapture
 
     if not hasattr(ctrl, "start_stepping"):
         raise ConfigError(scn.source, "controller.stepping", "stepping needs the contouring controller")
     st, g = scn.file.controller.stepping_law(), ctrl.gait
     z_h = float(g.phi("L")(g.theta0)[6])  # the hip's height on the gait (m): ω = √(g/z_h)
+    lateral = None
+    if st.lateral:  # the lateral capture step, with the contour row's catch-up rate target (ė*)
+        ls = LateralStepSection() if st.lateral is True else st.lateral
+        y = Output.Y_H
+        lateral = LateralCapture(gain=ls.gain, give_way=ls.give_way, deadband=ls.deadband, max_step=ls.max_step,
+                                 inward=ls.inward, speed=ls.speed, rate=float(ctrl.terms.catch_up[y]),
+                                 kp_kd=float(ctrl.terms.kp[y] / ctrl.terms.kd[y]))
     ctrl.start_stepping(CapturePointStepping(omega=float(np.sqrt(ctrl.biped.params.gravity / z_h)), gain=st.gain,
                                              deadband=st.deadband, max_step=(st.max_step, st.max_step),
-                                             freeze=st.freeze))
+                                             freeze=st.freeze, lateral=lateral))
 
 
 def start_recovery(scn: Scenario, ctrl) -> None:
@@ -349,8 +357,6 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         ctrl, cbiped = make_controller(scn, plant, gait, controller)
     else:  # an object of the caller's
         ctrl, cbiped = controller, plant
-    if scn.file.controller.stepping_law():  # stepping to recover (contourwalk.control.stepping)
-        start_stepping(scn, ctrl)
     if scn.file.controller.recovery_law():  # the recovery step (contourwalk.control.recovery)
         start_recovery(scn, ctrl)
     catch_up = scn.file.controller.catch_up_law()
@@ -358,6 +364,8 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         if not hasattr(ctrl, "set_catch_up"):
             raise ConfigError(scn.source, "controller.catch_up", "catch_up needs the contouring controller")
         ctrl.set_catch_up(catch_up.position, catch_up.contour)
+    if scn.file.controller.stepping_law():  # stepping to recover (contourwalk.control.stepping; after catch_up)
+        start_stepping(scn, ctrl)
     if scn.file.controller.observer() is not None and not hasattr(ctrl, "work"):  # (contourwalk.control.disturbance)
         raise ConfigError(scn.source, "controller.disturbance_observer", "the observer needs the contouring controller")
     lift_off = None

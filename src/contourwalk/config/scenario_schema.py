@@ -65,6 +65,19 @@ class WrenchConstraintSection(Section):
     torsion: float = Field(0.05, ge=0, description="m: |T_z| <= torsion F_z")
 
 
+class LateralStepSection(Section):
+    """The lateral capture step (contourwalk.control.stepping.LateralCapture): sideways, once the contact QP gives
+    way on the contour row, the landing moves by gain (ė_y − ė*)/ω, the hip's velocity error's capture offset."""
+
+    gain: float = Field(0.7, gt=0.0, le=3.0, description="landing offset per metre of capture offset (-)")
+    give_way: float = Field(0.0, ge=0.0, le=100.0, description="m/s²: the contact QP's |v - v_PD| on y_h beyond "
+                                                              "which it acts in a step")
+    deadband: float = Field(0.01, ge=0.0, le=0.2, description="m: the capture offset ignored")
+    max_step: float = Field(0.15, gt=0.0, le=0.25, description="m: the largest offset outward")
+    inward: float = Field(0.06, ge=0.0, le=0.1, description="m: the largest offset towards the stance foot")
+    speed: float = Field(0.5, gt=0.0, le=10.0, description="m/s: the largest rate of change of the offset")
+
+
 class SteppingSection(Section):
     """Stepping to recover (contourwalk.control.stepping): the swing foot's landing point moves with the
     capture point's error beyond a deadband."""
@@ -74,6 +87,8 @@ class SteppingSection(Section):
                                                              "ankle (the CoP in the sole) recovers without stepping")
     max_step: float = Field(0.08, gt=0.0, le=0.2, description="the largest landing offset on each axis (m)")
     freeze: float = Field(0.75, gt=0.0, le=1.0, description="the phase fraction from which the offset is held")
+    lateral: bool | LateralStepSection = Field(False, description="the lateral capture step instead of the "
+                                                                  "deadband law sideways: true, false or its settings")
 
 
 class RecoverySection(Section):

@@ -20,6 +20,17 @@ the controller keeps the phase going (ContouringController.set_stance takes x_st
 x_st − Δ_x, so θ⁺ = θ0, not θ0 − Δ_x); the contour output is y_h itself, so the line is regained over the
 next steps (docs/ground.md, "Stepping to recover").
 
+The lateral capture step (``lateral``, off by default): sideways, the pattern's landing target is relative to
+the hip (φ₅ = y_sw − y_h), so the foot already follows the hip's offset e_y; what it does not follow is the
+hip's velocity.  The foot that brings the hip to rest over it (the capture point relative to the hip) is
+ė_y/ω further out, and while the contour row closes its error at a bounded rate c (controller.catch_up) the
+hip is meant to move at ė* = −clip((Kp/Kd) e_y, ±c), so Δ_y = gain (ė_y − ė*)/ω less ``deadband``.  It acts in
+a step from the first update at which the contact QP gave way on the contour row y_h (|v − v_PD| on it beyond
+``give_way``, m/s²: the CoP at its bound, the ankle out of authority) until ``freeze`` (the step of the push
+included), moving at most ``speed`` (m/s: a jump of centimetres mid-swing tips the stance foot), inward (towards
+the stance foot) at most ``inward``.  Measured, docs/ground.md "Stepping to recover": 15 N·s sideways 4 -> 7 of 10
+push times against the 8 cm law, no boundary moved.
+
 The deadband's default, 8 cm, is what the ankle recovers alone (measured with the disturbance observer: runs
 without stepping came back from |e_ξ| of 82-92 mm along and 82-100 mm sideways); with 5 mm the law moved
 landings the ankle would have absorbed and lost cases the plain law wins (docs/ground.md).
@@ -49,36 +60,46 @@ class CapturePointStepping:
     max_step: tuple[float, float] = (0.1, 0.08)
     inward: float = 0.0
     freeze: float = 0.75
+    lateral: LateralCapture | None = None  # the lateral capture step (None: Δ_y from e_ξ as along)
     offset: np.ndarray = field(default_factory=lambda: np.zeros(2))  # Δ (m) of this step
     largest: np.ndarray = field(default_factory=lambda: np.zeros(2))  # the largest |Δ| of any step (m)
     steps: int = 0  # steps whose landing moved
     _base: np.ndarray | None = field(default=None, repr=False)
     _moved: bool = False
+    _acting: bool = False  # the lateral capture step acts in this step
+    _t: float | None = None  # the time of the last update (s)
 
     def new_step(self, a: np.ndarray) -> None:
         """A new step (or blend) with the pattern's coefficients a (Pattern.a, changed in place later)."""
         self._base = a[:, [X_H2SW, Y_H2SW], -2:].copy()
         self.offset[:] = 0.0
         self._moved = False
+        self._acting = False
+        self._t = None
 
     def error(self, y: np.ndarray, ydot: np.ndarray) -> np.ndarray:
         """e_ξ (m): the capture point's error from the outputs' position and contour rows."""
         return np.array([y[Output.X_H] + ydot[Output.X_H] / self.omega,
                          y[Output.Y_H] + ydot[Output.Y_H] / self.omega])
 
-    def update(self, a: np.ndarray, stance: int, y: np.ndarray, ydot: np.ndarray, fraction: float) -> bool:
+    def update(self, a: np.ndarray, stance: int, y: np.ndarray, ydot: np.ndarray, fraction: float,
+               give_way: float = 0.0, t: float = 0.0) -> bool:
         """Move the landing target of stance ``stance``'s (0 = L, 1 = R) swing foot in a from the outputs
-        y, ẏ of the last control update at phase ``fraction``; whether the pattern now differs from the gait's."""
+        y, ẏ of the last control update at phase ``fraction`` (give_way: |v − v_PD| of its contact QP on the
+        contour row, m/s²; t: its time, s); whether the pattern now differs from the gait's."""
         if self._base is None or fraction >= self.freeze or fraction < 0.0:
             return self._moved
         e = self.error(y, ydot)
         d = self.gain * np.sign(e) * np.maximum(np.abs(e) - self.deadband, 0.0)
         lim = np.asarray(self.max_step, float)
         d = np.clip(d, -lim, lim)
+        inward = self.inward
+        if self.lateral is not None:
+            d[1], inward = self._lateral(y, ydot, give_way, t), self.lateral.inward
         if stance == 0:  # the right foot swings: outward is -y
-            d[1] = min(d[1], self.inward)
+            d[1] = min(d[1], inward)
         else:
-            d[1] = max(d[1], -self.inward)
+            d[1] = max(d[1], -inward)
         if not np.any(d) and not self._moved:
             return False
         self.offset[:] = d
@@ -88,3 +109,34 @@ class CapturePointStepping:
         self._moved = self._moved or bool(np.any(d))
         self.largest[:] = np.maximum(self.largest, np.abs(d))
         return self._moved
+
+    def _lateral(self, y: np.ndarray, ydot: np.ndarray, give_way: float, t: float) -> float:
+        """Δ_y (m) of the lateral capture step: gain (ė_y − ė*)/ω less the deadband once it acts in this step
+        (else 0), moving at most ``speed`` (m/s) from the last update's."""
+        lc = self.lateral
+        e, edot = float(y[Output.Y_H]), float(ydot[Output.Y_H])
+        target = -float(np.clip(lc.kp_kd * e, -lc.rate, lc.rate))  # ė* (m/s): the catch-up's rate target
+        x = lc.gain * (edot - target) / self.omega
+        d = float(np.sign(x) * max(abs(x) - lc.deadband, 0.0))
+        self._acting = self._acting or (give_way > lc.give_way and d != 0.0)
+        d = float(np.clip(d, -lc.max_step, lc.max_step)) if self._acting else 0.0
+        step = lc.speed * max(t - self._t, 0.0) if self._t is not None else 0.0  # (none at a step's first update)
+        d = float(np.clip(d, self.offset[1] - step, self.offset[1] + step))
+        self._t = t
+        return d
+
+
+@dataclass
+class LateralCapture:
+    """The lateral capture step's settings: gain (−); give_way (m/s²): the contact QP's |v − v_PD| on the contour
+    row beyond which it acts; deadband (m): the capture offset ignored; max_step, inward (m): the largest
+    |Δ_y| outward, inward; speed (m/s): the largest rate of change of Δ_y; rate (m/s), kp_kd (1/s): the contour row's catch-up rate and Kp/Kd (ė*)."""
+
+    gain: float = 0.7
+    give_way: float = 0.0
+    deadband: float = 0.01
+    max_step: float = 0.15
+    inward: float = 0.06
+    speed: float = 0.5
+    rate: float = 0.0
+    kp_kd: float = 841.0 / 58.0
