@@ -1,9 +1,9 @@
 # `contourwalk sweep --config scenarios/sweep_ground_push.yaml`: pushes on the trunk while walking on the
 # ground alone (scenarios/ground_push.yaml: contacts alone, a constant 0.45 m/s, the disturbance observer
-# on), with and without stepping to recover (controller.stepping, docs/ground.md).  One 0.1 s push per
+# on), with and without stepping to recover (controller.stepping with the lateral capture step, docs/ground.md).  One 0.1 s push per
 # run, in four directions (0 forward, 90 left, 180 backward, 270 right), at 5 times across one step (0.3 s), of 2-30 N·s
 # (magnitude x 0.1 s).  A run succeeds when it does not fall and its contour and position errors are
-# within 2 mm over [7.25, 7.45] s, i.e. 4.0-4.45 s after the push.  Writes
+# within 2 mm over [7.25, 7.45] s, i.e. 4.0-4.45 s after the push, and its soles never pass through each other.  Writes
 # runs/sweeps/ground_push/{results.csv, summary.json, success.png}; the boundary per direction:
 # `python -m contourwalk.app.push_boundary runs/sweeps/ground_push/results.csv`.
 name: ground_push
@@ -17,7 +17,7 @@ set:
   controller.recovery: true               # a recovery step (the swing on a clock) after a backward push (docs/ground.md)
 sample: grid
 parameters:
-  controller.stepping: {values: [false, true]}
+  controller.stepping: {values: [false, {lateral: true}]}  # the 8 cm law along, the lateral capture step sideways
   disturbances.push.direction_deg: {values: [0, 90, 180, 270]}
   disturbances.push.start: {linspace: [3.0, 3.24, 5]}                          # s: one step
   disturbances.push.magnitude: {values: [20, 40, 60, 80, 100, 150, 200, 300]}  # N: 2-30 N·s

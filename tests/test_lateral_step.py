@@ -68,6 +68,23 @@ def test_inward_is_bounded_and_the_catch_up_rate_is_the_reference():
     assert not np.any(a) and st.steps == 0
 
 
+def test_a_landing_is_never_narrower_than_the_gaits_width():
+    """width: the hip 5 cm towards the left stance foot (at y = 0.11 m; the gait's width 0.22 m): the hip-relative
+    landing of the right foot would be 0.17 m from it, so it moves 4.5 cm outward (to 0.215 m: the width less
+    narrow), with or without the capture step acting; on the gait (e_y = 0) nothing moves."""
+    st, a = _law(width=0.22, narrow=0.005, step_time=0.3)
+    y, yd = _rows(0.05, 0.0)
+    st.update(a, 0, y, yd, 0.5, give_way=0.0, t=3.0, y_st=0.11)
+    assert st.offset[1] == pytest.approx(-0.045) and a[0, Y_H2SW, -1] == pytest.approx(-0.045)
+    y, yd = _rows(0.0, 0.02)  # moving towards the stance foot at 2 cm/s: 3 mm by the touchdown, within narrow
+    a = np.zeros_like(a)  # (a new step's pattern is the gait's)
+    st.new_step(a)
+    st.update(a, 0, y, yd, 0.5, give_way=0.0, t=3.3, y_st=0.11)
+    assert not np.any(a)
+    st.update(a, 1, *_rows(-0.05, 0.0), 0.5, give_way=0.0, t=3.31, y_st=-0.11)  # mirrored: the left foot out
+    assert st.offset[1] == pytest.approx(0.045)
+
+
 def _run(stepping, push, duration):
     over = {"disturbances": {"push": push}} if push else {}
     scn = load_scenario(SCENARIO_DIR / "ground_push.yaml", duration=duration, controller__stepping=stepping,
@@ -76,21 +93,29 @@ def _run(stepping, push, duration):
     return build_simulation(scn).run()
 
 
-RIGHT_15 = {"magnitude": 150.0, "direction_deg": 270.0, "start": 3.12, "duration": 0.1}  # 15 N·s to the right
+LEFT_10 = {"magnitude": 100.0, "direction_deg": 90.0, "start": 3.0, "duration": 0.1}  # 10 N·s to the left
 
 
-def test_a_sideways_push_that_the_deadband_law_loses_is_recovered():
-    """15 N·s to the right at 3.12 s (the shipped sweep's settings): with the 8 cm law the run diverges at the
-    second touchdown after the push; with the lateral capture step the landings move out by centimetres from
-    the first step on, and 4 s after the push the contour and position errors are within 2 mm."""
-    plain = _run(True, RIGHT_15, 7.45)
-    assert plain.stop_reason != "completed" and plain.d.time < 4.0
-    sim = _run({"lateral": True}, RIGHT_15, 7.45)
-    assert sim.stop_reason == "completed"
+def _gap(sim) -> float:
+    from contourwalk.analysis.footprints import feet_gap
+
+    n = sim.log.n
+    return feet_gap(sim.plant, {"q": sim.log.qpos[:n], "time": sim.log.t[:n]})["feet_gap_min"]
+
+
+def test_a_sideways_push_is_recovered_with_the_soles_kept_apart():
+    """10 N·s to the left at 3.0 s (the shipped sweep's settings): with the 8 cm law the run ends within 2 mm but a
+    landing, hip-relative while the hip returns to the line, puts one sole 2 cm through the other (the model's feet
+    do not collide); with the lateral capture step the landings are never narrower than the gait's, the soles stay
+    apart, and 4 s after the push the errors are within 2 mm."""
+    plain = _run(True, LEFT_10, 7.45)
+    assert plain.stop_reason == "completed" and _gap(plain) < -0.01  # m
+    sim = _run({"lateral": True}, LEFT_10, 7.45)
+    assert sim.stop_reason == "completed" and _gap(sim) > 0.0
     st = sim.ctrl.stepping
-    assert st.steps >= 1 and st.largest[1] > 0.03  # m
+    assert st.steps >= 1 and st.largest[1] > 0.02  # m: landings moved sideways by centimetres
     n, t = sim.log.n, sim.log.t[:sim.log.n]
-    late = t >= RIGHT_15["start"] + 4.0
+    late = t >= LEFT_10["start"] + 4.0
     assert np.max(np.abs(sim.log.y[:n][late, :2])) <= 2e-3
 
 

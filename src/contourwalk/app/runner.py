@@ -159,7 +159,9 @@ def start_stepping(scn: Scenario, ctrl) -> None:
         y = Output.Y_H
         lateral = LateralCapture(gain=ls.gain, give_way=ls.give_way, deadband=ls.deadband, max_step=ls.max_step,
                                  inward=ls.inward, speed=ls.speed, rate=float(ctrl.terms.catch_up[y]),
-                                 kp_kd=float(ctrl.terms.kp[y] / ctrl.terms.kd[y]))
+                                 kp_kd=float(ctrl.terms.kp[y] / ctrl.terms.kd[y]),
+                                 width=2.0 * abs(g.y_land) if ls.width else 0.0, narrow=ls.narrow,
+                                 step_time=g.step_length / max(float(ctrl.s_d(0.0)[1]), 0.1))
     ctrl.start_stepping(CapturePointStepping(omega=float(np.sqrt(ctrl.biped.params.gravity / z_h)), gain=st.gain,
                                              deadband=st.deadband, max_step=(st.max_step, st.max_step),
                                              freeze=st.freeze, lateral=lateral))

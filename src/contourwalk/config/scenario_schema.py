@@ -76,6 +76,9 @@ class LateralStepSection(Section):
     max_step: float = Field(0.15, gt=0.0, le=0.25, description="m: the largest offset outward")
     inward: float = Field(0.06, ge=0.0, le=0.1, description="m: the largest offset towards the stance foot")
     speed: float = Field(0.5, gt=0.0, le=10.0, description="m/s: the largest rate of change of the offset")
+    width: bool = Field(True, description="never land narrower, from the stance foot, than the gait's step width "
+                                           "less `narrow` (the feet do not collide in the model)")
+    narrow: float = Field(0.005, ge=0.0, le=0.1, description="m: how much narrower than the gait's a landing may be")
 
 
 class SteppingSection(Section):

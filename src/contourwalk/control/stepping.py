@@ -28,8 +28,10 @@ hip is meant to move at ė* = −clip((Kp/Kd) e_y, ±c), so Δ_y = gain (ė_y �
 a step from the first update at which the contact QP gave way on the contour row y_h (|v − v_PD| on it beyond
 ``give_way``, m/s²: the CoP at its bound, the ankle out of authority) until ``freeze`` (the step of the push
 included), moving at most ``speed`` (m/s: a jump of centimetres mid-swing tips the stance foot), inward (towards
-the stance foot) at most ``inward``.  Measured, docs/ground.md "Stepping to recover": 15 N·s sideways 4 -> 7 of 10
-push times against the 8 cm law, no boundary moved.
+the stance foot) at most ``inward``.  And (``width``) never narrower than the gait's step width less ``narrow``
+from the stance foot: the hip-relative landing is narrower than the gait's wherever the hip has come closer to the
+stance foot than on the gait (returning to the line), and the soles, 9.5 mm apart on the gait, pass through each
+other (the model's feet do not collide).  Measured: docs/ground.md "Stepping to recover".
 
 The deadband's default, 8 cm, is what the ankle recovers alone (measured with the disturbance observer: runs
 without stepping came back from |e_ξ| of 82-92 mm along and 82-100 mm sideways); with 5 mm the law moved
@@ -83,10 +85,10 @@ class CapturePointStepping:
                          y[Output.Y_H] + ydot[Output.Y_H] / self.omega])
 
     def update(self, a: np.ndarray, stance: int, y: np.ndarray, ydot: np.ndarray, fraction: float,
-               give_way: float = 0.0, t: float = 0.0) -> bool:
+               give_way: float = 0.0, t: float = 0.0, y_st: float | None = None) -> bool:
         """Move the landing target of stance ``stance``'s (0 = L, 1 = R) swing foot in a from the outputs
         y, ẏ of the last control update at phase ``fraction`` (give_way: |v − v_PD| of its contact QP on the
-        contour row, m/s²; t: its time, s); whether the pattern now differs from the gait's."""
+        contour row, m/s²; t: its time, s; y_st: the stance foot's lateral position, m); whether the pattern now differs from the gait's."""
         if self._base is None or fraction >= self.freeze or fraction < 0.0:
             return self._moved
         e = self.error(y, ydot)
@@ -100,6 +102,8 @@ class CapturePointStepping:
             d[1] = min(d[1], inward)
         else:
             d[1] = max(d[1], -inward)
+        if self.lateral is not None and self.lateral.width > 0.0 and y_st is not None:
+            d[1] = self._no_narrower(d[1], stance, y, ydot, fraction, y_st)
         if not np.any(d) and not self._moved:
             return False
         self.offset[:] = d
@@ -126,11 +130,25 @@ class CapturePointStepping:
         return d
 
 
+    def _no_narrower(self, dy: float, stance: int, y: np.ndarray, ydot: np.ndarray, fraction: float,
+                     y_st: float) -> float:
+        """Δ_y moved outward where the landing would be narrower, from the stance foot, than the gait's width less
+        ``narrow``: the landing's lateral position is y_land + e_y(T) + Δ_y (the pattern is hip-relative; y_land
+        the gait's, mirrored for the right stance; e_y(T) ≈ e_y + ė_y (1 − fraction) step_time)."""
+        lc = self.lateral
+        side = -1.0 if stance == 0 else 1.0  # the swing foot's outward direction
+        e_t = float(y[Output.Y_H] + ydot[Output.Y_H] * max(1.0 - fraction, 0.0) * lc.step_time)
+        width = side * (side * lc.width / 2.0 + e_t + dy - y_st)  # the landing's distance from the stance foot
+        need = lc.width - lc.narrow - width
+        return dy + side * need if need > 0.0 else dy
+
+
 @dataclass
 class LateralCapture:
     """The lateral capture step's settings: gain (−); give_way (m/s²): the contact QP's |v − v_PD| on the contour
     row beyond which it acts; deadband (m): the capture offset ignored; max_step, inward (m): the largest
-    |Δ_y| outward, inward; speed (m/s): the largest rate of change of Δ_y; rate (m/s), kp_kd (1/s): the contour row's catch-up rate and Kp/Kd (ė*)."""
+    |Δ_y| outward, inward; speed (m/s): the largest rate of change of Δ_y; width (m): the gait's step width (0: no
+    floor), narrow (m): how much narrower than it a landing may be, step_time (s): the gait's; rate (m/s), kp_kd (1/s): the contour row's catch-up rate and Kp/Kd (ė*)."""
 
     gain: float = 0.7
     give_way: float = 0.0
@@ -138,5 +156,8 @@ class LateralCapture:
     max_step: float = 0.15
     inward: float = 0.06
     speed: float = 0.5
+    width: float = 0.0
+    narrow: float = 0.005
+    step_time: float = 0.3
     rate: float = 0.0
     kp_kd: float = 841.0 / 58.0
