@@ -18,7 +18,7 @@ from contourwalk.app.scenario import Scenario
 from contourwalk.config.atomic import write_json
 from contourwalk.config.errors import ConfigError, ContourwalkWarning
 from contourwalk.config.names import Output
-from contourwalk.config.scenario_schema import LateralStepSection, check_duration
+from contourwalk.config.scenario_schema import check_duration
 from contourwalk.control.gait import Gait, GaitFamily, load_gait_or_family, resolve_gait_path
 from contourwalk.control.manifold import ManifoldEvaluator
 from contourwalk.hybrid.simulation import Simulation
@@ -153,15 +153,11 @@ def start_stepping(scn: Scenario, ctrl) -> None:
         raise ConfigError(scn.source, "controller.stepping", "stepping needs the contouring controller")
     st, g = scn.file.controller.stepping_law(), ctrl.gait
     z_h = float(g.phi("L")(g.theta0)[6])  # the hip's height on the gait (m): ω = √(g/z_h)
-    lateral = None
-    if st.lateral:  # the lateral capture step, with the contour row's catch-up rate target (ė*)
-        ls = LateralStepSection() if st.lateral is True else st.lateral
-        y = Output.Y_H
-        lateral = LateralCapture(gain=ls.gain, give_way=ls.give_way, deadband=ls.deadband, max_step=ls.max_step,
-                                 inward=ls.inward, speed=ls.speed, rate=float(ctrl.terms.catch_up[y]),
-                                 kp_kd=float(ctrl.terms.kp[y] / ctrl.terms.kd[y]),
-                                 width=2.0 * abs(g.y_land) if ls.width else 0.0, narrow=ls.narrow,
-                                 step_time=g.step_length / max(float(ctrl.s_d(0.0)[1]), 0.1))
+    ls, y = st.lateral_law(), Output.Y_H  # the lateral capture step, with the contour row's rate target (ė*)
+    lateral = None if ls is None else LateralCapture(
+        **ls.model_dump(exclude={"width"}), width=2.0 * abs(g.y_land) if ls.width else 0.0,
+        rate=float(ctrl.terms.catch_up[y]), kp_kd=float(ctrl.terms.kp[y] / ctrl.terms.kd[y]),
+        step_time=g.step_length / max(float(ctrl.s_d(0.0)[1]), 0.1))
     ctrl.start_stepping(CapturePointStepping(omega=float(np.sqrt(ctrl.biped.params.gravity / z_h)), gain=st.gain,
                                              deadband=st.deadband, max_step=(st.max_step, st.max_step),
                                              freeze=st.freeze, lateral=lateral))

@@ -93,6 +93,10 @@ class SteppingSection(Section):
     lateral: bool | LateralStepSection = Field(False, description="the lateral capture step instead of the "
                                                                   "deadband law sideways: true, false or its settings")
 
+    def lateral_law(self) -> LateralStepSection | None:
+        """``lateral``'s settings (true: the defaults), None when off."""
+        return LateralStepSection() if self.lateral is True else (self.lateral or None)
+
 
 class RecoverySection(Section):
     """The recovery step (contourwalk.control.recovery): beyond a capture-point error along the line, the rest of
