@@ -105,3 +105,13 @@ def test_the_push_boundary_command_writes_its_figures_when_its_output_is_cut_sho
     err = p.stderr.read().decode()
     assert p.wait(timeout=120) == 0 and "Traceback" not in err, err
     assert sorted(q.name for q in tmp_path.glob("*.png")) == ["success_0.png", "success_90.png"]
+
+
+def test_the_push_figures_mark_runs_whose_feet_passed_through_each_other():
+    from contourwalk.analysis.push_boundary import outcome
+
+    row = {"success": "False", "stop_reason": "completed", "feet_gap_min": "-0.012"}
+    assert outcome(row) == "feet through each other"
+    assert outcome({**row, "feet_gap_min": "0.004"}) == "fails"  # errors beyond the bounds
+    assert outcome({**row, "stop_reason": "diverged"}) == "fails"
+    assert outcome({**row, "feet_gap_min": ""}) == "fails" and outcome({"success": "True"}) == "success"

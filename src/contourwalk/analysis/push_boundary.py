@@ -57,6 +57,17 @@ def table(rows: list[dict], duration: float = 0.1) -> list[str]:
     return lines
 
 
+def outcome(r: dict) -> str:
+    """A results.csv row as the figures mark it: success; completed but with the feet through each other
+    (feet_gap_min < 0, success.feet_gap); or fails (a fall, or errors beyond the bounds)."""
+    if r["success"] == "True":
+        return "success"
+    gap = r.get("feet_gap_min") or ""
+    if r.get("stop_reason") == "completed" and gap and float(gap) < 0.0:
+        return "feet through each other"
+    return "fails"
+
+
 def _word(direction_deg: float) -> str:
     """The push's direction in the robot's walking frame (0° along the walk, 90° to its left)."""
     return {0.0: "forward", 90.0: "left", 180.0: "backward", 270.0: "right"}.get(direction_deg % 360.0, "")
@@ -75,16 +86,17 @@ def figures(rows: list[dict], out_dir: Path, duration: float = 0.1) -> list[Path
         fig, axes = plt.subplots(1, len(settings), figsize=(5 * len(settings), 4.4), squeeze=False)
         for ax, s in zip(axes[0], settings):
             sel = [r for r in rows if float(r[DIRECTION]) == d and setting(r) == s]
-            for ok, color, marker in ((True, "tab:green", "o"), (False, "tab:red", "x")):
-                pts = [(float(r[START]), float(r[MAGNITUDE]) * duration) for r in sel if (r["success"] == "True") == ok]
+            for kind, color, marker in (("success", "tab:green", "o"), ("feet through each other", "tab:cyan", "P"),
+                                        ("fails", "tab:red", "x")):
+                pts = [(float(r[START]), float(r[MAGNITUDE]) * duration) for r in sel if outcome(r) == kind]
                 if pts:
-                    ax.scatter(*zip(*pts), c=color, marker=marker, label="success" if ok else "fails")
+                    ax.scatter(*zip(*pts), c=color, marker=marker, label=kind)
             ax.set_title(f"push {d:g}° ({_word(d)}), stepping {s.lower()}\n"
                          f"every push time survives up to {b[(s, d)]:g} N·s", fontsize=9)
             ax.set_xlabel("push start (s)")
             ax.set_ylabel("impulse (N·s)")
             ax.grid(alpha=0.3)
-            ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, frameon=False)
+            ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3, frameon=False)
         fig.tight_layout()
         path = out_dir / f"success_{d:g}.png"
         save_figure(fig, path, dpi=100)
