@@ -181,8 +181,12 @@ class ContouringController(Controller):
                 return float(v)
         return float(self.s_d(tt)[1])
 
+    def _theta_fraction(self) -> float:
+        """How far the phase θ is through the step, (θ − θ0) / step length (−)."""
+        return (self.diagnostics.theta - self.gait.theta0) / self.gait.step_length
+
     def phase_fraction(self) -> float:
-        f = (self.diagnostics.theta - self.gait.theta0) / self.gait.step_length
+        f = self._theta_fraction()
         return f if self.recovery is None else self.recovery.fraction(f, self._t)
 
     def command_terms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -225,8 +229,7 @@ class ContouringController(Controller):
             self._give_way = 0.0
         self._t = t
         rec = self.recovery  # the swing rows on the recovery trajectory (or its fade), in Python
-        rec_rows = rec is not None and rec.engaged(t, wk, self.gait, self.s_d,
-                                                   (wk.step[0].theta - self.gait.theta0) / self.gait.step_length)
+        rec_rows = rec is not None and rec.engaged(t, wk, self.gait, self.s_d, self._theta_fraction())
         if self._own_command or rec_rows:  # a subclass's command() (or the recovery rows), in Python
             kernel.linearize_entry(dat, self.robot, self.pattern, np.array(self.s_d(t)), wk)
             if rec_rows:

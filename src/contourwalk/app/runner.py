@@ -6,7 +6,7 @@ from __future__ import annotations
 import importlib
 import inspect
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import mujoco
@@ -145,6 +145,11 @@ def gait_lift_tol(gait) -> float:
     return max([0.0] + [-float(g.margins.get("impact.old_stance_vz_min", 0.0)) + 1e-9 for g in members])
 
 
+def capture_omega(ctrl) -> float:
+    """ω = √(g/z_h) (1/s) of the linear inverted pendulum at the hip's height on the gait: the capture point's."""
+    return float(np.sqrt(ctrl.biped.params.gravity / float(ctrl.gait.phi("L")(ctrl.gait.theta0)[6])))
+
+
 def start_stepping(scn: Scenario, ctrl) -> None:
     """controller.stepping: the capture-point stepping law given to the contouring controller."""
     from contourwalk.control.stepping import CapturePointStepping, LateralCapture
@@ -152,30 +157,24 @@ def start_stepping(scn: Scenario, ctrl) -> None:
     if not hasattr(ctrl, "start_stepping"):
         raise ConfigError(scn.source, "controller.stepping", "stepping needs the contouring controller")
     st, g = scn.file.controller.stepping_law(), ctrl.gait
-    z_h = float(g.phi("L")(g.theta0)[6])  # the hip's height on the gait (m): ω = √(g/z_h)
     ls, y = st.lateral_law(), Output.Y_H  # the lateral capture step, with the contour row's rate target (ė*)
     lateral = None if ls is None else LateralCapture(
         **ls.model_dump(exclude={"width"}), width=2.0 * abs(g.y_land) if ls.width else 0.0,
         rate=float(ctrl.terms.catch_up[y]), kp_kd=float(ctrl.terms.kp[y] / ctrl.terms.kd[y]),
         step_time=g.step_length / max(float(ctrl.s_d(0.0)[1]), 0.1))
-    ctrl.start_stepping(CapturePointStepping(omega=float(np.sqrt(ctrl.biped.params.gravity / z_h)), gain=st.gain,
-                                             deadband=st.deadband, max_step=(st.max_step, st.max_step),
-                                             freeze=st.freeze, lateral=lateral))
+    ctrl.start_stepping(CapturePointStepping(omega=capture_omega(ctrl), gain=st.gain, deadband=st.deadband,
+                                             max_step=(st.max_step, st.max_step), freeze=st.freeze, lateral=lateral))
 
 
 def start_recovery(scn: Scenario, ctrl) -> None:
     """controller.recovery: the recovery step given to the contouring controller."""
-    from dataclasses import fields
-
     from contourwalk.control.recovery import RecoveryStep
 
     if not hasattr(ctrl, "start_recovery"):
         raise ConfigError(scn.source, "controller.recovery", "the recovery step needs the contouring controller")
-    rc, g = scn.file.controller.recovery_law(), ctrl.gait
-    z_h = float(g.phi("L")(g.theta0)[6])  # the hip's height on the gait (m): ω = √(g/z_h)
+    rc, p = scn.file.controller.recovery_law(), ctrl.biped.params
     names = {f.name for f in fields(RecoveryStep)}
-    p = ctrl.biped.params
-    ctrl.start_recovery(RecoveryStep(omega=float(np.sqrt(p.gravity / z_h)), heel=p.foot_forward - 0.5 * p.foot_length,
+    ctrl.start_recovery(RecoveryStep(omega=capture_omega(ctrl), heel=p.foot_forward - 0.5 * p.foot_length,
                                      **{k: v for k, v in rc.model_dump().items() if k in names}))
 
 

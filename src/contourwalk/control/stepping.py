@@ -129,7 +129,6 @@ class CapturePointStepping:
         self._t = t
         return d
 
-
     def _no_narrower(self, dy: float, stance: int, y: np.ndarray, ydot: np.ndarray, fraction: float,
                      y_st: float) -> float:
         """Δ_y moved outward where the landing would be narrower, from the stance foot, than the gait's width less
