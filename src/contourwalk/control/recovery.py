@@ -51,6 +51,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from contourwalk.config.names import Output
+from contourwalk.control.stepping import capture_error, rate_target
 from contourwalk.model.kinematics import SOLE, Point
 
 ROWS = (Output.X_H2SW, Output.Y_H2SW, Output.Z_SW)  # the swing rows a recovery step replaces
@@ -142,7 +143,7 @@ class RecoveryStep:
         return max(theta_fraction, clock)
 
     def e_xi(self, wk) -> float:
-        return float(wk.y[Output.X_H] + wk.ydot[Output.X_H] / self.omega)
+        return float(capture_error(wk.y, wk.ydot, self.omega)[0])
 
     # ------------------------------------------------------------------ each control update
     def engaged(self, t: float, wk, gait, s_d, theta_fraction: float) -> bool:
@@ -205,11 +206,8 @@ class RecoveryStep:
     def v_des(self, t, wk, s_d) -> float:
         """The hip speed the position row asks for (m/s): ṡ_d plus eq. (13)'s rate target -(Kp/Kd) e, limited to
         the catch-up rate c (contourwalk.control.kernel.pd; without one, ṡ_d)."""
-        c = self.command
-        X = Output.X_H
-        rate = 0.0
-        if c is not None and c.catch_up[X] > 0.0:
-            rate = min(max(-c.kp[X] / c.kd[X] * float(wk.y[X]), -c.catch_up[X]), c.catch_up[X])
+        c, X = self.command, Output.X_H
+        rate = 0.0 if c is None else rate_target(float(wk.y[X]), float(c.kp[X] / c.kd[X]), float(c.catch_up[X]))
         return float(s_d(t)[1]) + rate
 
     def e_v(self, t, wk, s_d) -> float:
@@ -231,7 +229,7 @@ class RecoveryStep:
         x = hip_end + min(max(ahead * v + self.gain * (v - vd) / self.omega, -self.max_backward), self.max_forward)
         # sideways: the gait's landing point, moved outwards by e_ξ's lateral part
         out = -1.0 if st == 0 else 1.0  # the swing foot's outward direction
-        ey = float(wk.y[Output.Y_H] + wk.ydot[Output.Y_H] / self.omega)
+        ey = float(capture_error(wk.y, wk.ydot, self.omega)[1])
         dy = min(max(ey * out, 0.0), self.max_step) * out
         y = sig_end + float(phi_end[4]) + dy
         return np.array([x, y, 0.0])

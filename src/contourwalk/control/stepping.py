@@ -50,6 +50,17 @@ X_H2SW = 1 + PATTERN_ROWS.index(Output.X_H2SW)  # rows of Pattern.a (row 0: the 
 Y_H2SW = 1 + PATTERN_ROWS.index(Output.Y_H2SW)
 
 
+def capture_error(y: np.ndarray, ydot: np.ndarray, omega: float) -> np.ndarray:
+    """e_ξ = e + ė/ω (m), along and sideways: the capture point's error from the position and contour rows."""
+    return np.array([y[Output.X_H] + ydot[Output.X_H] / omega, y[Output.Y_H] + ydot[Output.Y_H] / omega])
+
+
+def rate_target(e: float, kp_kd: float, c: float) -> float:
+    """ė* (m/s), the rate at which a row with a catch-up rate c (m/s) is asked to close its error e: eq. (13)'s
+    −(Kp/Kd) e limited to ±c (contourwalk.control.kernel.pd); 0 without a catch-up rate (c = 0)."""
+    return -float(np.clip(kp_kd * e, -c, c))
+
+
 @dataclass
 class CapturePointStepping:
     """The stepping law's settings and state.  omega (1/s): √(g/z_h) of the gait; gain (−); deadband (m)
@@ -81,8 +92,7 @@ class CapturePointStepping:
 
     def error(self, y: np.ndarray, ydot: np.ndarray) -> np.ndarray:
         """e_ξ (m): the capture point's error from the outputs' position and contour rows."""
-        return np.array([y[Output.X_H] + ydot[Output.X_H] / self.omega,
-                         y[Output.Y_H] + ydot[Output.Y_H] / self.omega])
+        return capture_error(y, ydot, self.omega)
 
     def update(self, a: np.ndarray, stance: int, y: np.ndarray, ydot: np.ndarray, fraction: float,
                give_way: float = 0.0, t: float = 0.0, y_st: float | None = None) -> bool:
@@ -119,7 +129,7 @@ class CapturePointStepping:
         (else 0), moving at most ``speed`` (m/s) from the last update's."""
         lc = self.lateral
         e, edot = float(y[Output.Y_H]), float(ydot[Output.Y_H])
-        target = -float(np.clip(lc.kp_kd * e, -lc.rate, lc.rate))  # ė* (m/s): the catch-up's rate target
+        target = rate_target(e, lc.kp_kd, lc.rate)  # ė* (m/s): the catch-up's rate target
         x = lc.gain * (edot - target) / self.omega
         d = float(np.sign(x) * max(abs(x) - lc.deadband, 0.0))
         self._acting = self._acting or (give_way > lc.give_way and d != 0.0)
