@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from contourwalk.app.runner import build_simulation, gait_lift_tol
+from contourwalk.app.assemble import gait_lift_tol
+from contourwalk.app.runner import build_simulation
 from contourwalk.app.scenario import SCENARIO_DIR, load_scenario
 from contourwalk.control.gait import GAIT_DIR, GaitFamily
 

@@ -84,7 +84,7 @@ class Stepper:
     def __init__(self, scenario: Scenario | str | dict | None = None, controller=None):
         import mujoco
 
-        from contourwalk.app.runner import initial_state, load_gait_for, make_controller
+        from contourwalk.app.assemble import initial_state, load_gait_for, make_controller
         from contourwalk.hybrid.support import Support
         from contourwalk.model.biped import Biped
 
