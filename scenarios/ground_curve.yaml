@@ -33,6 +33,8 @@ initial:
   phase: 0.0
   errors:
     contour: 0.02
+    y_h2sw: -0.02        # minus the contour error: the swing foot where the gait puts it, not 10 mm into
+                         # the stance foot (the feet do not collide in the model)
 video:
   fps: 30
   width: 640

@@ -13,6 +13,8 @@
 #   lateral acceleration, which scales with the speed squared.
 # - initial.phase: 0.0 (the paper: 0.1): with the paper's 2 cm errors the first step then lasts long
 #   enough for the QP-limited transient to settle before the first touchdown.
+# - initial.errors.y_h2sw: -0.02 (the paper: 0), minus the contour error, so that the swing foot does not
+#   start inside the stance foot.
 name: ground_errors
 description: >
   The contouring controller on a realistic foot on the ground alone: 15 s from the paper's initial
@@ -46,6 +48,8 @@ initial:
     z_h: 0.005
     theta_ph: 0.02
     x_h2sw: 0.01
+    y_h2sw: -0.02        # the swing foot where the gait puts it: without it the hip's 2 cm carries the swing
+                         # sole 5.6 mm into the stance sole (the feet do not collide in the model)
 video:
   fps: 30
   width: 640

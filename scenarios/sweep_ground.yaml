@@ -5,6 +5,10 @@
 name: ground
 base: ground_errors
 duration: 6.0
+set:
+  initial.errors.y_h2sw: 0.0   # the paper's pattern errors (ground_errors' -0.02 follows its 2 cm only): the swing
+                               # foot moves with the hip, so from 2 cm of contour error the feet start through
+                               # each other (results.csv's feet_gap_min; they do not collide in the model)
 sample: grid
 parameters:
   initial.errors.contour: {values: [0.0, 0.01, 0.02, 0.03, 0.04, 0.05]}    # m

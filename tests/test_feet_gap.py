@@ -5,10 +5,11 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
+import pytest
 import yaml
 from scenario_files import write
 
-from contourwalk.analysis.footprints import feet_gap
+from contourwalk.analysis.footprints import feet_distance, feet_gap
 from contourwalk.app.runner import build_simulation
 from contourwalk.app.scenario import load_scenario
 from contourwalk.app.sweep import load_sweep, run_sweep
@@ -97,3 +98,19 @@ def test_a_ground_runs_summary_says_how_close_the_feet_came(tmp_path):
     assert 0.005 < s["feet_gap_min"] < 0.05 and 0.0 <= s["feet_gap_min_time"] < 0.5
     held = run_scenario(load_scenario("paper"), duration=0.2, write=False, progress=False).summary
     assert "feet_gap_min" not in held  # held support: the feet are not on the ground alone
+
+
+def test_feet_that_start_through_each_other_are_named_and_the_shipped_ground_scenarios_start_apart():
+    """ground_errors' paper errors without its y_h2sw = -contour start the swing sole 5.6 mm into the stance
+    sole: build_simulation warns, naming initial.errors; every shipped ground scenario starts with the feet apart."""
+    import warnings
+
+    from contourwalk.config.errors import ContourwalkWarning
+
+    with pytest.warns(ContourwalkWarning, match=r"initial\.errors: the feet start 5\.\d mm through each other"):
+        build_simulation(load_scenario("ground_errors", initial__errors__y_h2sw=0.0), duration=0.01)
+    for name in ("ground", "ground_errors", "ground_curve", "ground_small_foot", "ground_push"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", ContourwalkWarning)
+            sim = build_simulation(load_scenario(name), duration=0.01)
+        assert feet_distance(sim.plant, sim.d.qpos) > 0.001, name

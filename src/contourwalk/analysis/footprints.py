@@ -36,18 +36,24 @@ def feet_gap(plant: Biped, log: dict, reach: float = 0.1) -> dict:
     "Collisions"), so a step that puts one sole through the other goes on in MuJoCo as a real robot's would
     not; a push sweep counts such a run as a failure with ``success.feet_gap`` (docs/ground.md).  Farther
     apart than ``reach`` counts as ``reach``."""
-    m, d = plant.model, mujoco.MjData(plant.model)
-    g = [plant.foot_geom[s] for s in SIDES]
+    d = mujoco.MjData(plant.model)
     q, t = log["q"], log["time"]
-    fromto = np.zeros(6)
     best, when = reach, None
     for i in range(len(q)):
-        d.qpos[:] = q[i]
-        mujoco.mj_kinematics(m, d)
-        dist = mujoco.mj_geomDistance(m, d, g[0], g[1], reach, fromto)
+        dist = feet_distance(plant, q[i], reach, d)
         if dist < best:
-            best, when = float(dist), float(t[i])
+            best, when = dist, float(t[i])
     return {"feet_gap_min": best, "feet_gap_min_time": when}
+
+
+def feet_distance(plant: Biped, qpos: np.ndarray, reach: float = 0.1, d: mujoco.MjData | None = None) -> float:
+    """The distance between the two foot boxes at ``qpos`` (m, mj_geomDistance; negative: through each
+    other; ``reach`` where they are farther apart).  ``d``: scratch MjData to reuse."""
+    m = plant.model
+    d = mujoco.MjData(m) if d is None else d
+    d.qpos[:] = qpos
+    mujoco.mj_kinematics(m, d)
+    return float(mujoco.mj_geomDistance(m, d, plant.foot_geom["L"], plant.foot_geom["R"], reach, np.zeros(6)))
 
 
 def sole_outline(plant: Biped, side: str, sole: np.ndarray, R: np.ndarray) -> np.ndarray:

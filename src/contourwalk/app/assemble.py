@@ -12,7 +12,7 @@ from dataclasses import fields
 import numpy as np
 
 from contourwalk.app.scenario import Scenario
-from contourwalk.config.errors import ConfigError
+from contourwalk.config.errors import ConfigError, ContourwalkWarning
 from contourwalk.config.names import Output
 from contourwalk.control.gait import Gait, GaitFamily, load_gait_or_family, resolve_gait_path
 from contourwalk.control.manifold import ManifoldEvaluator
@@ -131,6 +131,30 @@ def initial_state(scn: Scenario, plant: Biped, gait: Gait):
     if scn.support == "contact":  # the stance sole 0.1 mm into the floor: MuJoCo generates no contact at a
         qpos[2] -= GROUND_SINK     # distance of exactly 0, and a foot without one falls at the first step
     return qpos, st.qvel
+
+
+def scenario_warning(scn: Scenario, key: str, msg: str, stacklevel: int = 3) -> None:
+    """A ContourwalkWarning naming the scenario's file and ``key`` (the command line prints it as one line)."""
+    import warnings
+
+    warnings.warn(ContourwalkWarning(f"{scn.source + ': ' if scn.source else ''}{key}: {msg}"), stacklevel=stacklevel)
+
+
+def check_initial_feet(scn: Scenario, plant: Biped, qpos: np.ndarray) -> float | None:
+    """On the ground, the two foot boxes' distance at t = 0 (m; None held); a ContourwalkWarning when they
+    start through each other: the feet do not collide with each other in the model (mjcf/README.md), so such a
+    run starts, and stays, where a real robot could not be."""
+    if scn.support != "contact":
+        return None
+    from contourwalk.analysis.footprints import feet_distance
+
+    gap = feet_distance(plant, qpos)
+    if gap < 0.0:
+        key = "initial.standing" if scn.file.initial.standing is not None else "initial.errors"
+        scenario_warning(scn, key, f"the feet start {-gap * 1e3:.1f} mm through each other (they do not collide "
+                                   "in the model); a y_h2sw error of minus the contour error keeps the swing "
+                                   "foot where the gait puts it", stacklevel=4)
+    return gap
 
 
 def gait_lift_tol(gait) -> float:

@@ -13,11 +13,13 @@ import numpy as np
 
 from contourwalk.analysis.metrics import summarize
 from contourwalk.app.assemble import (
+    check_initial_feet,
     controller_gains,
     gait_lift_tol,
     initial_state,
     load_gait_for,
     make_controller,
+    scenario_warning,
     standing_start,
     standing_summary,
     start_recovery,
@@ -26,7 +28,7 @@ from contourwalk.app.assemble import (
 from contourwalk.app.progress import Progress, status, video_progress_bar  # (where they always were)
 from contourwalk.app.scenario import Scenario
 from contourwalk.config.atomic import write_json
-from contourwalk.config.errors import ConfigError, ContourwalkWarning
+from contourwalk.config.errors import ConfigError
 from contourwalk.config.scenario_schema import check_duration
 from contourwalk.hybrid.simulation import Simulation
 from contourwalk.model.biped import Biped
@@ -140,21 +142,21 @@ def check_pushes(scn: Scenario, overridden: bool = False) -> None:
     """A push that starts after the run's end is a ConfigError naming its key when the scenario's own
     duration says so; when a shorter ``duration`` of the caller's (``--duration``, a sweep's) cuts it off,
     a ContourwalkWarning."""
-    import warnings
-
     for key, start in late_pushes(scn):
         msg = f"starts at {start:g} s, at or after the run's end ({scn.file.duration:g} s): it would never act"
         if not overridden:
             raise ConfigError(scn.source, key, f"expected a start before the run's end; {msg}")
-        warnings.warn(ContourwalkWarning(f"{scn.source + ': ' if scn.source else ''}{key}: {msg}"), stacklevel=3)
+        scenario_warning(scn, key, msg, stacklevel=4)
 
 
-def build_simulation(scn: Scenario, duration: float | None = None, controller=None) -> Simulation:
+def build_simulation(scn: Scenario, duration: float | None = None, controller=None,
+                     check_feet: bool = True) -> Simulation:
     """The plant, gait, controller and initial state of ``scn``, ready to ``run()``.
 
     ``duration`` overrides the scenario's (s_d is checked over the new length; ``scn`` is not changed).
     ``controller``: a controller class (built like the scenario's: ``cls(biped, gait, s_d, kp=, kd=)``) or
-    an object of the caller's, instead of the scenario's.
+    an object of the caller's, instead of the scenario's.  ``check_feet``: warn when the feet start through each
+    other (a sweep records it in feet_gap_min instead).
     The controller is ``sim.ctrl``.  Raises ConfigError for what the files cannot give.
     """
     if check_duration(duration) is not None:  # (s_d checked over the new length)
@@ -183,6 +185,8 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
     else:
         qpos0, qvel0 = initial_state(scn, plant, getattr(ctrl, "gait", gait))  # (a gait family: the first blend)
     check_pushes(scn, overridden=duration is not None)  # (after what the files cannot give: that first)
+    if check_feet:
+        check_initial_feet(scn, plant, qpos0)
     return Simulation(plant, ctrl, qpos0, qvel0, "L", scn.s_d, scn.file, lift_tol=gait_lift_tol(gait),
                       controller_model=cbiped.model, lift_off=lift_off)
 

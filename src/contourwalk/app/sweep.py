@@ -220,7 +220,7 @@ def run_task(task: dict) -> dict:
 
         no_mujoco_log_file()
         scn = scenario_from_dict(task["scenario"], task.get("source"))
-        sim = build_simulation(scn, task.get("duration"))
+        sim = build_simulation(scn, task.get("duration"), check_feet=False)  # (feet_gap_min has t = 0)
         sim.run()
         row.update(_row_from_sim(sim, task.get("success", DEFAULT_SUCCESS)))
     except ConfigError as exc:
