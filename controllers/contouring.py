@@ -98,6 +98,7 @@ class ContouringController(Controller):
         self.double_support = None  # contourwalk.control.double_support.DoubleSupport while both feet stand
         self.stepping = None  # contourwalk.control.stepping.CapturePointStepping, or None
         self.recovery = None  # contourwalk.control.recovery.RecoveryStep, or None
+        self.feet_apart = None  # contourwalk.control.feet_apart.FeetApart, or None
         self._t = 0.0  # the last compute's time (s)
         self._give_way = 0.0  # |v − v_PD| of the last contact QP on the contour row y_h (m/s²)
 
@@ -112,6 +113,10 @@ class ContouringController(Controller):
         recovery.command = self.terms
         if self.wrench_constraint is not None:
             recovery._weights = self.wrench_constraint.W
+
+    def start_feet_apart(self, floor) -> None:
+        """The swing sole's lateral reference kept off the stance foot (contourwalk.control.feet_apart)."""
+        self.feet_apart = floor
 
     def set_catch_up(self, position: float, contour: float) -> None:
         """The largest rates (m/s) at which the position row x_h - s_d and the contour row y_h - σ(θ) are asked to
@@ -205,10 +210,10 @@ class ContouringController(Controller):
     def compiled(self) -> kernel.Compiled | None:
         """The compiled parts (the contact QP's and, while both feet stand, double support's with them,
         contourwalk.control.double_support), unless something in Python computes: a subclass's own
-        ``command``, ``compute`` or ``phase_fraction``, stepping (contourwalk.control.stepping) or the recovery
-        step (contourwalk.control.recovery)."""
+        ``command``, ``compute`` or ``phase_fraction``, stepping (contourwalk.control.stepping), the recovery
+        step (contourwalk.control.recovery) or the soles' floor (contourwalk.control.feet_apart)."""
         if (self._own_command or self._own_compute or self._own_phase or self.stepping is not None
-                or self.recovery is not None):
+                or self.recovery is not None or self.feet_apart is not None):
             return None
         wc, ds = self.wrench_constraint, self.double_support
         return kernel.Compiled(self.robot, self.pattern, self.terms, self.work, self.s_d,
@@ -230,14 +235,17 @@ class ContouringController(Controller):
         self._t = t
         rec = self.recovery  # the swing rows on the recovery trajectory (or its fade), in Python
         rec_rows = rec is not None and rec.engaged(t, wk, self.gait, self.s_d, self._theta_fraction())
-        if self._own_command or rec_rows:  # a subclass's command() (or the recovery rows), in Python
+        fa = self.feet_apart  # the swing sole's lateral floor (contourwalk.control.feet_apart)
+        if not (self._own_command or rec_rows):  # the compiled law (done again below where the floor acts)
+            ok = kernel.control_entry(dat, self.robot, self.pattern, self.terms, np.array(self.s_d(t)), wk)
+        if self._own_command or rec_rows or (fa is not None and fa.engaged(wk, data)):  # rows or command in Python
             kernel.linearize_entry(dat, self.robot, self.pattern, np.array(self.s_d(t)), wk)
             if rec_rows:
                 rec.rows(t, wk, self.gait, self.s_d, self.gait.theta0, self.gait.step_length)
+            if fa is not None:
+                fa.rows(wk, data)
             wk.v[:] = self.command(t, wk.y, wk.ydot)
             ok = kernel.solve_for_entry(dat, self.robot, wk)
-        else:
-            ok = kernel.control_entry(dat, self.robot, self.pattern, self.terms, np.array(self.s_d(t)), wk)
         if not ok:
             raise np.linalg.LinAlgError("singular decoupling matrix [J_st; J_y]")
         if self.wrench_constraint is not None:

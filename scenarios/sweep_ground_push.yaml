@@ -15,6 +15,7 @@ set:
   controller.catch_up: {position: 0.1, contour: 0.1}  # x_h - s_d and y_h - sigma closed at <= 0.1 m/s (docs/ground.md)
   controller.touchdown_ramp: true         # the ankles' torques follow the landing foot's built load (docs/ground.md)
   controller.recovery: true               # a recovery step (the swing on a clock) after a backward push (docs/ground.md)
+  controller.feet_apart: true             # the swing sole's reference never within 4 mm of the stance sole (docs/ground.md)
 sample: grid
 parameters:
   controller.stepping: {values: [false, {lateral: true}]}  # the 8 cm law along, the lateral capture step sideways

@@ -1,5 +1,5 @@
-"""A scenario's pieces, assembled: the controller (with its model, contact QP, stepping law and recovery
-step), the gait, the initial state and the standing start.  Used by contourwalk.app.runner (which
+"""A scenario's pieces, assembled: the controller (with its model, contact QP, stepping law, recovery step and
+the soles' floor), the gait, the initial state and the standing start.  Used by contourwalk.app.runner (which
 builds every run from them) and the API."""
 
 from __future__ import annotations
@@ -195,6 +195,22 @@ def start_recovery(scn: Scenario, ctrl) -> None:
     names = {f.name for f in fields(RecoveryStep)}
     ctrl.start_recovery(RecoveryStep(omega=capture_omega(ctrl), heel=p.foot_forward - 0.5 * p.foot_length,
                                      **{k: v for k, v in rc.model_dump().items() if k in names}))
+
+
+def start_feet_apart(scn: Scenario, plant: Biped, ctrl) -> None:
+    """controller.feet_apart: the soles' floor (contourwalk.control.feet_apart) given to the contouring controller, at
+    f = 2 (inset + width/2) + gap, the sole-point distance across at which the soles' inner edges are ``gap`` apart."""
+    from contourwalk.control.feet_apart import FeetApart
+
+    fa = scn.file.controller.feet_apart_law()
+    if not hasattr(ctrl, "start_feet_apart"):
+        raise ConfigError(scn.source, "controller.feet_apart", "feet_apart needs the contouring controller")
+    if plant.robot == "yaw" or not scn.contour.straight:
+        raise ConfigError(scn.source, "controller.feet_apart", "feet_apart needs the straight line (its floor is "
+                                                               "across the stance foot, whose frame the line's)")
+    p = ctrl.biped.params
+    ctrl.start_feet_apart(FeetApart(floor=2.0 * (p.foot_inset + 0.5 * p.foot_width) + fa.gap, band=fa.band,
+                                    feet=(ctrl.biped.foot["L"], ctrl.biped.foot["R"])))
 
 
 def standing_summary(sim: Simulation) -> dict:

@@ -22,6 +22,7 @@ from contourwalk.app.assemble import (
     scenario_warning,
     standing_start,
     standing_summary,
+    start_feet_apart,
     start_recovery,
     start_stepping,
 )
@@ -176,6 +177,8 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         ctrl.set_catch_up(catch_up.position, catch_up.contour)
     if scn.file.controller.stepping_law():  # stepping to recover (contourwalk.control.stepping; after catch_up)
         start_stepping(scn, ctrl)
+    if scn.file.controller.feet_apart_law():  # the swing sole off the stance sole (contourwalk.control.feet_apart)
+        start_feet_apart(scn, plant, ctrl)
     if scn.file.controller.observer() is not None and not hasattr(ctrl, "work"):  # (contourwalk.control.disturbance)
         raise ConfigError(scn.source, "controller.disturbance_observer", "the observer needs the contouring controller")
     lift_off = None
@@ -237,6 +240,9 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     recovery = getattr(ctrl, "recovery", None)
     if recovery is not None:  # how many recovery swings, and fades after them
         summary["recovery_steps"], summary["recovery_fades"] = recovery.steps, recovery.fades
+    feet_apart = getattr(ctrl, "feet_apart", None)
+    if feet_apart is not None:  # how often the soles' floor acted
+        summary.update(feet_apart.summary())
     if sim.observer.enabled[0]:  # the disturbance observer: the largest force it saw and its impulse
         summary["disturbance_force_max"] = float(sim.observer.totals[0])
         summary["disturbance_impulse"] = [float(x) for x in sim.observer.totals[1:]]

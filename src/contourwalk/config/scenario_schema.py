@@ -98,6 +98,16 @@ class SteppingSection(Section):
         return LateralStepSection() if self.lateral is True else (self.lateral or None)
 
 
+class FeetApartSection(Section):
+    """The swing sole kept off the stance sole (contourwalk.control.feet_apart): the lateral swing row's reference
+    never closer to the stance foot than where the soles' inner edges are ``gap`` apart, in the world."""
+
+    gap: float = Field(0.004, ge=0.0, le=0.05, description="m: the least distance between the soles' inner edges "
+                                                          "that the swing foot's reference keeps")
+    band: float = Field(0.004, gt=0.0, le=0.05, description="m: the floor's smoothing; beyond gap + band from the "
+                                                           "stance sole the reference is the pattern's")
+
+
 class RecoverySection(Section):
     """The recovery step (contourwalk.control.recovery): beyond a capture-point error along the line, the rest of
     the swing (and the next step while the error stays) on a trajectory of time to the capture point's landing."""
@@ -187,6 +197,10 @@ class ControllerSection(Section):
     recovery: bool | RecoverySection = Field(False, description="a recovery step after a large push along the line: "
                                                                 "true, false or its settings (the contouring "
                                                                 "controller; docs/ground.md)")
+    feet_apart: bool | FeetApartSection = Field(False, description="the swing sole's lateral reference never closer "
+                                                                   "to the stance sole than a floor, in the world: "
+                                                                   "true, false or its settings (the contouring "
+                                                                   "controller on the straight line; docs/ground.md)")
     catch_up: bool | CatchUpSection = Field(False, description="the position (and contour) row closes a large error "
                                                                "at a bounded rate: true, false or its settings (the "
                                                                "contouring controller; docs/ground.md)")
@@ -226,6 +240,10 @@ class ControllerSection(Section):
     def recovery_law(self) -> RecoverySection | None:
         """``recovery``'s settings (true: the defaults), None when off."""
         return RecoverySection() if self.recovery is True else (self.recovery or None)
+
+    def feet_apart_law(self) -> FeetApartSection | None:
+        """``feet_apart``'s settings (true: the defaults), None when off."""
+        return FeetApartSection() if self.feet_apart is True else (self.feet_apart or None)
 
     def catch_up_law(self) -> CatchUpSection | None:
         """``catch_up``'s settings (true: the defaults), None when off."""
