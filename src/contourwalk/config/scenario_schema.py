@@ -176,6 +176,18 @@ class TouchdownRampSection(Section):
         return self
 
 
+class AnkleSlewSection(Section):
+    """The stance ankles' slew limit (contourwalk.hybrid.flow.slew_torques, docs/ground.md): from a push's onset
+    (the disturbance observer's estimate beyond its deadband) until ``hold`` after it, in single support from
+    ``after`` a touchdown on, each stance ankle torque changes by at most ``rate`` per second."""
+
+    rate: float = Field(5000.0, gt=0.0, le=1e6, description="N·m/s: the largest rate of change of a stance ankle's "
+                                                            "torque (the gait's mid-step: <= 400)")
+    after: float = Field(0.01, ge=0.0, le=0.1, description="s: the limit holds from this time after a touchdown on")
+    hold: float = Field(2.0, ge=0.0, le=100.0, description="s: and until this long after the observer last felt an "
+                                                           "external force")
+
+
 class ControllerSection(Section):
     """The controller: the paper's contouring controller, the baseline, or your own class."""
 
@@ -211,6 +223,9 @@ class ControllerSection(Section):
         False, description="after each touchdown the ankles' torques go from the last ones before it to the new "
                            "stance's as the landing foot's load builds: true, false or its settings (support: "
                            "contact; docs/ground.md)")
+    ankle_slew: bool | AnkleSlewSection = Field(
+        False, description="in single support the stance ankles' torques change at a bounded rate (a push's onset "
+                           "would step them and tip the foot): true, false or its settings (docs/ground.md)")
 
     @field_validator("type", mode="after")
     @classmethod
@@ -252,6 +267,10 @@ class ControllerSection(Section):
     def ramp(self) -> TouchdownRampSection | None:
         """``touchdown_ramp``'s settings (true: the defaults), None when off."""
         return TouchdownRampSection() if self.touchdown_ramp is True else (self.touchdown_ramp or None)
+
+    def slew(self) -> AnkleSlewSection | None:
+        """``ankle_slew``'s settings (true: the defaults), None when off."""
+        return AnkleSlewSection() if self.ankle_slew is True else (self.ankle_slew or None)
 
     def observer(self) -> DisturbanceObserverSection | None:
         """``disturbance_observer``'s settings (true: the defaults), None when off."""

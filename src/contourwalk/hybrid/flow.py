@@ -82,7 +82,10 @@ SETTINGS = np.dtype([("n_steps", np.int64),  # rows of the log
                      ("has_sensor", np.int64),  # 1: the controller reads its own MjData (noise, its own model)
                      ("python_control", np.int64),  # 1: the controller runs in Python (Event.CONTROL)
                      ("ramp_updates", np.int64),  # the touchdown's ankle ramp: its longest, in control updates
-                     ("ramp_rise", np.float64)])  # and its fastest rise, in control updates (ramp_torques)
+                     ("ramp_rise", np.float64),  # and its fastest rise, in control updates (ramp_torques)
+                     ("slew", np.float64),  # N·m per control update: the stance ankles' slew limit (0: off)
+                     ("slew_after", np.int64),  # control updates after a touchdown before it holds (slew_torques)
+                     ("slew_hold", np.float64)])  # s: it holds until this long after the last external force felt
 STATE = np.dtype([("rows", np.int64),  # rows logged
                   ("control_now", np.int64),  # 1: the next step updates the control (event-triggered)
                   ("noise_rows", np.int64),  # rows of noise used
@@ -90,7 +93,9 @@ STATE = np.dtype([("rows", np.int64),  # rows logged
                   ("step_time", np.float64),  # s: when the current step began
                   ("awaiting_control", np.int64),  # 1: advance returned CONTROL; the next call ends that step
                   ("ramp_step", np.int64),  # control updates since the last touchdown (ramp_torques)
-                  ("ramp_alpha", np.float64)])  # the ramp's last a (ramp_torques)
+                  ("ramp_alpha", np.float64),  # the ramp's last a (ramp_torques)
+                  ("slew_step", np.int64),  # control updates since the last touchdown or the start (slew_torques)
+                  ("slew_until", np.float64)])  # s: the limit holds until then (slew_torques)
 
 
 def record(dtype: np.dtype, **values) -> np.recarray:
@@ -132,6 +137,8 @@ class Loop(NamedTuple):
     trailing: np.ndarray  # (n_steps, 6) while both feet stand: the trailing foot's contact wrench per row
     u_switch: np.ndarray  # (nu,) the torques applied when the last touchdown's guard fired (ramp_torques)
     ramp_mask: np.ndarray  # (nu,) 1 on the actuators that ramp_torques ramps (the ankles'), else 0
+    ankle_side: np.ndarray  # (nu,) 0 / 1 on the left / right ankles' actuators (STANCE_CODE), else -1 (slew_torques)
+    u_last: np.ndarray  # (nu,) the torques applied before this control update (slew_torques)
 
 
 class ControllerParts(NamedTuple):
@@ -311,6 +318,39 @@ def ramp_torques(plant, loop, normal_needed):
 
 
 @njit(cache=True, inline="always")
+def slew_torques(plant, loop, stance):
+    """The stance ankles' slew limit (controller.ankle_slew, docs/ground.md).  From the first control update
+    at which the disturbance observer feels an external force (its estimate beyond the deadband: a push) until
+    settings.slew_hold after the last such update, in single support from settings.slew_after updates after a
+    touchdown on, and while the swing foot carries no load, each of the stance foot's ankle actuators gets its
+    new torque clipped to within settings.slew (N·m) of the one applied before this update (loop.u_last).
+
+    The 0.4 kg foot on MuJoCo's contact pivots when its ankle torque steps: at a push's onset (the observer's
+    estimate arriving, the contact QP moving the CoP to its bound) the model asks a 37 N·m step in one update
+    and the sole rocks onto its edge within 1 ms.  The unpushed gait's ankle torques change by at most 0.4 N·m
+    per 1 ms update from 5 ms after a touchdown on, but by 10-19 N·m in the update before the next guard fires
+    (the swing foot touching): the limit waits for a push, so without one the run is the run without it."""
+    settings, state = loop.settings[0], loop.state[0]
+    used, t = loop.observer.used, state.step_time
+    if used[0] != 0.0 or used[1] != 0.0 or used[2] != 0.0:  # an external force felt
+        state.slew_until = t + settings.slew_hold
+    k = state.slew_step
+    if k < settings.slew_after:
+        state.slew_step = k + 1
+        return
+    if t >= state.slew_until or loop.lift_off[0].active != 0 or loop.log.swing_force[state.rows - 1] > 0.0:
+        return
+    lim = settings.slew
+    for j in range(plant.ctrl.shape[0]):
+        if loop.ankle_side[j] == stance:
+            lo, hi = loop.u_last[j] - lim, loop.u_last[j] + lim
+            if plant.ctrl[j] < lo:
+                plant.ctrl[j] = lo
+            elif plant.ctrl[j] > hi:
+                plant.ctrl[j] = hi
+
+
+@njit(cache=True, inline="always")
 def watch_condition(work, loop):
     """The fault monitor's look at cond([J_st; J_y]) after a control update: SINGULAR beyond its
     maximum, else the controller's check interval renewed when it changed (work.step.condition_every)."""
@@ -390,6 +430,8 @@ def advance(plant, sensor, controller, guard, faults, loop, n):
         if state.awaiting_control != 0:  # Python has computed this step's control
             state.awaiting_control = 0
             ramp_torques(plant, loop, controller.work.wrench[2])
+            if settings.slew > 0.0:
+                slew_torques(plant, loop, controller.work.step[0].stance)
             status = watch_condition(controller.work, loop)
             if status != RUNNING:
                 return status, OK, 0
@@ -399,6 +441,8 @@ def advance(plant, sensor, controller, guard, faults, loop, n):
             step_begin(plant, loop)
             if control_due(loop):
                 state.control_now = 0
+                if settings.slew > 0.0:
+                    copy(loop.u_last, plant.ctrl)
                 if settings.has_sensor != 0:
                     sense(plant, sensor, loop)
                 if settings.python_control != 0:
@@ -413,6 +457,8 @@ def advance(plant, sensor, controller, guard, faults, loop, n):
                 if status != RUNNING:
                     return status, OK, 0
                 ramp_torques(plant, loop, controller.work.wrench[2])
+                if settings.slew > 0.0:
+                    slew_torques(plant, loop, controller.work.step[0].stance)
         event, code, index = step_end(plant, controller.robot, controller.work, faults, guard, loop)
         if event != RUNNING:
             return event, code, index

@@ -182,7 +182,7 @@ class Simulation:
             trunk=mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk"), noise_q=sensor_noise.q,
             noise_qd=sensor_noise.qd,
             condition_max=scenario.faults.condition_max, condition_every=scenario.faults.condition_every,
-            has_sensor=int(self._sensor is not None), **self._ramp_updates(control_dt))
+            has_sensor=int(self._sensor is not None), **self._ramp_updates(control_dt), **self._slew(control_dt))
         state = flow.record(flow.STATE, control_now=1, condition=np.nan, ramp_step=np.iinfo(np.int64).max)
         log_arrays = flow.LogArrays(log.state, log.y, log.ydot, log.v, log.qacc, log.wrench_needed, log.ydd, log.wrench,
                                     log.theta, log.swing_force, log.raw)
@@ -190,7 +190,22 @@ class Simulation:
                          self._observer(), lift_off.record if lift_off is not None else no_lift_off(),
                          np.zeros((self.n_steps if lift_off is not None else 0, 6)), np.zeros(m.nu),
                          np.array([float(mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, a).startswith("ankle"))
-                                   for a in range(m.nu)]))
+                                   for a in range(m.nu)]), self._ankle_side(), np.zeros(m.nu))
+
+    def _slew(self, control_dt: float | None) -> dict:
+        """controller.ankle_slew in control updates (flow.slew_torques): slew N·m per update, slew_after updates
+        after each touchdown, slew_hold s after the last external force felt; slew 0: no limit."""
+        law = self.scenario.controller.slew()
+        if law is None:
+            return {"slew": 0.0, "slew_after": 0, "slew_hold": 0.0}
+        dt = control_dt or self.m.opt.timestep
+        return {"slew": law.rate * dt, "slew_after": max(1, round(law.after / dt)), "slew_hold": law.hold}
+
+    def _ankle_side(self) -> np.ndarray:
+        """(nu,) STANCE_CODE of the foot whose ankle an actuator drives, -1 for the others (flow.slew_torques)."""
+        m = self.m
+        names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, a) for a in range(m.nu)]
+        return np.array([float(STANCE_CODE[n[-1]]) if n.startswith("ankle") else -1.0 for n in names])
 
     def _ramp_updates(self, control_dt: float | None) -> dict:
         """controller.touchdown_ramp in control updates (flow.ramp_torques): the ankles' torques are the new
@@ -426,6 +441,7 @@ class Simulation:
         if self._loop.settings[0].ramp_updates > 1:  # the ankles' torques may ramp from these (flow.ramp_torques)
             self._loop.u_switch[:] = d.ctrl
             self._loop.state[0].ramp_step, self._loop.state[0].ramp_alpha = 0, 0.0
+        self._loop.state[0].slew_step = 0  # (flow.slew_torques: from slew_after updates after the touchdown)
         if self.scenario.support == "held":  # MuJoCo's contact arrested the foot within the step: hold it now
             imp.qvel_post_mujoco, imp.t_settled = d.qvel.copy(), d.time
             sup.hold(d, new)
