@@ -16,6 +16,7 @@ set:
   controller.touchdown_ramp: true         # the ankles' torques follow the landing foot's built load (docs/ground.md)
   controller.recovery: true               # a recovery step (the swing on a clock) after a backward push (docs/ground.md)
   controller.feet_apart: true             # the swing sole's reference never within 4 mm of the stance sole (docs/ground.md)
+  controller.ankle_slew: true             # the stance ankles' torques move <= 5 N·m per ms after a push's onset (docs/ground.md)
 sample: grid
 parameters:
   controller.stepping: {values: [false, {lateral: true}]}  # the 8 cm law along, the lateral capture step sideways

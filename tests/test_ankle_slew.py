@@ -99,3 +99,12 @@ def test_bad_settings_name_the_key():
         _scenario({"hold": -1.0}, 0.1)
     with pytest.raises(ConfigError, match="controller.ankle_slew"):
         _scenario({"speed": 5.0}, 0.1)
+
+
+def test_the_shipped_push_sweep_runs_with_it():
+    """scenarios/sweep_ground_push.yaml turns the limit on for both halves (stepping off and the capture step)."""
+    from contourwalk.app.sweep import load_sweep
+
+    sweep = load_sweep("sweep_ground_push")
+    assert sweep.file.set["controller.ankle_slew"] is True
+    assert sweep.file.success.feet_gap == 0.0
