@@ -99,6 +99,8 @@ def test_bad_settings_name_the_key():
         _scenario({"hold": -1.0}, 0.1)
     with pytest.raises(ConfigError, match="controller.ankle_slew"):
         _scenario({"speed": 5.0}, 0.1)
+    with pytest.raises(ConfigError, match="controller.ankle_slew.*disturbance_observer"):  # (it would never act)
+        load_scenario(SCENARIO_DIR / "ground_push.yaml", controller__ankle_slew=True)
 
 
 def test_the_shipped_push_sweep_runs_with_it():

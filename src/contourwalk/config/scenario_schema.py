@@ -393,6 +393,13 @@ class ScenarioFile(Section):
         return self
 
     @model_validator(mode="after")
+    def _ankle_slew(self):
+        if self.controller.slew() is not None and self.controller.observer() is None:
+            fail("the limit holds from a push's onset, which the disturbance observer feels: it needs "
+                 "controller.disturbance_observer", "controller.ankle_slew")
+        return self
+
+    @model_validator(mode="after")
     def _touchdown_ramp(self):
         if self.controller.ramp() is not None and self.support != "contact":
             fail("the ramp follows the landing foot's measured contact force: it needs support: contact",
