@@ -174,7 +174,7 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
     if catch_up is not None:  # the PD law's catch-up rates (contourwalk.control.kernel.pd)
         if not hasattr(ctrl, "set_catch_up"):
             raise ConfigError(scn.source, "controller.catch_up", "catch_up needs the contouring controller")
-        ctrl.set_catch_up(catch_up.position, catch_up.contour)
+        ctrl.set_catch_up(catch_up.position, catch_up.contour, catch_up.ahead)
     if scn.file.controller.stepping_law():  # stepping to recover (contourwalk.control.stepping; after catch_up)
         start_stepping(scn, ctrl)
     if scn.file.controller.feet_apart_law():  # the swing sole off the stance sole (contourwalk.control.feet_apart)

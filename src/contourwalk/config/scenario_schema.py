@@ -146,6 +146,8 @@ class CatchUpSection(Section):
                                                              "(0: the paper's law)")
     contour: float = Field(0.0, ge=0.0, le=2.0, description="m/s: the largest rate of y_h - σ(θ)'s correction "
                                                             "(0: the paper's law)")
+    ahead: float | None = Field(None, gt=0.0, le=2.0, description="m/s: x_h - s_d's rate while the hip is ahead "
+                                                                  "(x_h > s_d); null: position's")
 
 
 class DisturbanceObserverSection(Section):

@@ -59,8 +59,11 @@ def pd(command, work):
     push that the contact cannot absorb at once (the CoP at its bound), the row then closes its error at the rate c
     instead of overshooting in rate: the position row x_h - s_d would otherwise run the hip at twice the gait's
     speed to make up 9 cm (docs/ground.md)."""
-    for i in range(work.v.shape[0]):
+    ny = work.v.shape[0]
+    for i in range(ny):
         e, c = work.y[i] - command.y_ref[i], command.catch_up[i]
+        if i == 0 and e > 0.0 and command.catch_up.shape[0] > ny and command.catch_up[ny] > 0.0:
+            c = command.catch_up[ny]  # (the position row's rate while the hip is ahead of s_d)
         if c > 0.0 and command.kp[i] * abs(e) > command.kd[i] * c:
             work.v[i] = -command.kd[i] * (work.ydot[i] + (c if e > 0.0 else -c)) + command.v_residual[i]
         else:
