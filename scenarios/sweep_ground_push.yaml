@@ -12,7 +12,7 @@ duration: 7.45
 set:
   disturbances.push: {magnitude: 100, direction_deg: 90, start: 3.0, duration: 0.1}
   controller.disturbance_observer: true   # the push in the controller's model (docs/ground.md); false: without it
-  controller.catch_up: {position: 0.1, contour: 0.1}  # x_h - s_d and y_h - sigma closed at <= 0.1 m/s (docs/ground.md)
+  controller.catch_up: {position: 0.1, contour: 0.1, ahead: 0.05}  # x_h - s_d and y_h - sigma closed at <= 0.1 m/s, x_h - s_d at 0.05 while ahead (docs/ground.md)
   controller.touchdown_ramp: true         # the ankles' torques follow the landing foot's built load (docs/ground.md)
   controller.recovery: true               # a recovery step (the swing on a clock) after a backward push (docs/ground.md)
   controller.feet_apart: true             # the swing sole's reference never within 4 mm of the stance sole (docs/ground.md)

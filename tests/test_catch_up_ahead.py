@@ -103,3 +103,12 @@ def test_bad_settings_name_the_key():
         load_scenario(SCENARIO_DIR / "ground_push.yaml", controller__catch_up={"ahead": -0.05})
     scn = load_scenario(SCENARIO_DIR / "ground_push.yaml", controller__catch_up={"position": 0.1})
     assert scn.file.controller.catch_up_law().ahead is None
+
+
+def test_the_shipped_push_sweep_runs_with_it():
+    """scenarios/sweep_ground_push.yaml closes x_h - s_d at 0.05 m/s while the hip is ahead, 0.1 behind (both halves)."""
+    from contourwalk.app.sweep import load_sweep
+
+    sweep = load_sweep("sweep_ground_push")
+    assert sweep.file.set["controller.catch_up"] == {"position": 0.1, "contour": 0.1, "ahead": 0.05}
+    assert sweep.file.success.feet_gap == 0.0
