@@ -5,9 +5,11 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
+import pytest
 
 from contourwalk.app.runner import build_simulation
 from contourwalk.app.scenario import default_scenario_path, scenario_from_dict
+from contourwalk.config.errors import ContourwalkWarning
 from contourwalk.config.yamlio import load_yaml
 from contourwalk.hybrid.reset import Impact, ImpactReset, LandingTransient
 from contourwalk.model.impact import rigid_impact
@@ -54,7 +56,8 @@ def test_contacts_alone_take_mujocos_post_impact_state_after_the_transient():
     data = load_yaml(default_scenario_path())
     data.update(support="contact", duration=3.4, gait_model_check="warn", initial={"phase": 0.1, "errors": {}},
                 model={"foot_length": 0.45, "foot_width": 0.36, "foot_inset": 0.15})
-    sim = build_simulation(scenario_from_dict(data, "c.yaml")).run()
+    with pytest.warns(ContourwalkWarning, match="through each other"):  # (feet that reach under the midline
+        sim = build_simulation(scenario_from_dict(data, "c.yaml")).run()  # overlap: the model lets them)
     assert sim.stop_reason == "completed" and len(sim.impacts) >= 2
     log, dt = sim.log, sim.m.opt.timestep
     starts = [seg[0] for seg in log.segments]
