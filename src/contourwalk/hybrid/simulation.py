@@ -186,11 +186,11 @@ class Simulation:
         state = flow.record(flow.STATE, control_now=1, condition=np.nan, ramp_step=np.iinfo(np.int64).max)
         log_arrays = flow.LogArrays(log.state, log.y, log.ydot, log.v, log.qacc, log.wrench_needed, log.ydd, log.wrench,
                                     log.theta, log.swing_force, log.raw)
+        side = self._ankle_side()  # (the ankles' actuators: ramp_mask 1 where side >= 0)
         return flow.Loop(settings, state, push, np.zeros((self.n_steps, 3)), noise, log_arrays, np.zeros(1),
                          self._observer(), lift_off.record if lift_off is not None else no_lift_off(),
                          np.zeros((self.n_steps if lift_off is not None else 0, 6)), np.zeros(m.nu),
-                         np.array([float(mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, a).startswith("ankle"))
-                                   for a in range(m.nu)]), self._ankle_side(), np.zeros(m.nu))
+                         (side >= 0.0).astype(float), side, np.zeros(m.nu))
 
     def _slew(self, control_dt: float | None) -> dict:
         """controller.ankle_slew in control updates (flow.slew_torques): slew N·m per update, slew_after updates
