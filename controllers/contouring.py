@@ -84,7 +84,7 @@ class ContouringController(Controller):
         self.robot = robot(biped)
         self.work = work(biped.nv, biped.model.nu)
         self.set_gait(gait)
-        self.terms = kernel.Command(*self.command_terms(), np.zeros(N_OUTPUTS), np.zeros(N_OUTPUTS + 1))  # eq. (13)'s
+        self.terms = kernel.Command(*self.command_terms(), *(np.zeros(N_OUTPUTS) for _ in range(3)))  # eq. (13)'s
         # a subclass's own law or computation runs in Python (the loop calls compute at its callback point)
         self._own_command = type(self).command is not ContouringController.command
         self._own_compute = type(self).compute is not ContouringController.compute
@@ -122,7 +122,7 @@ class ContouringController(Controller):
         """The largest rates (m/s) at which the position row x_h - s_d and the contour row y_h - σ(θ) are asked to
         close a large error (0: the paper's law; contourwalk.control.kernel.pd)."""
         self.terms.catch_up[Output.X_H], self.terms.catch_up[Output.Y_H] = position, contour
-        self.terms.catch_up[N_OUTPUTS] = 0.0 if ahead is None else ahead
+        self.terms.catch_up_ahead[Output.X_H] = 0.0 if ahead is None else ahead
 
     def start_standing(self, double_support) -> None:
         """A standing start: the run begins in double support (its plan's gait for the first step)."""
@@ -204,9 +204,7 @@ class ContouringController(Controller):
         c = self.terms
         e = y - c.y_ref
         v = -c.kp * e - c.kd * yd + c.v_residual
-        rate = c.catch_up[:N_OUTPUTS].copy()
-        if c.catch_up.shape[0] > N_OUTPUTS and c.catch_up[N_OUTPUTS] > 0.0 and e[Output.X_H] > 0.0:
-            rate[Output.X_H] = c.catch_up[N_OUTPUTS]  # (kernel.pd: the position row's rate while ahead)
+        rate = np.where((e > 0.0) & (c.catch_up_ahead > 0.0), c.catch_up_ahead, c.catch_up)  # (kernel.pd)
         far = (rate > 0.0) & (c.kp * np.abs(e) > c.kd * rate)  # (kernel.pd: the rate limited)
         v[far] = -c.kd[far] * (yd[far] + np.sign(e[far]) * rate[far]) + c.v_residual[far]
         return v

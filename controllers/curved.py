@@ -68,8 +68,7 @@ class CurvedContouringController(Controller):
             raise ConfigError(None, "controller.kp", "expected positive gains for the heading rows")
         self.robot = robot(biped)
         self.work = work(biped.nv, biped.nu, NY_YAW)
-        self.terms = kernel.Command(self.kp.copy(), self.kd.copy(), np.zeros(NY_YAW), np.zeros(NY_YAW),
-                                     np.zeros(NY_YAW))
+        self.terms = kernel.Command(self.kp.copy(), self.kd.copy(), *(np.zeros(NY_YAW) for _ in range(4)))
         self.track = np.zeros(3)  # the closest points' hints and the stance foot's r_m (contour_outputs)
         self._loc = np.zeros((3, cg.LOCATE))
         self._scratch = np.zeros(biped.nv)

@@ -29,7 +29,7 @@ def _command(c: float) -> kernel.Command:
     z = np.zeros(N_OUTPUTS)
     rate = z.copy()
     rate[Output.X_H] = c
-    return kernel.Command(np.full(N_OUTPUTS, 841.0), np.full(N_OUTPUTS, 58.0), z.copy(), z.copy(), rate)
+    return kernel.Command(np.full(N_OUTPUTS, 841.0), np.full(N_OUTPUTS, 58.0), z.copy(), z.copy(), rate, z.copy())
 
 
 @pytest.mark.parametrize("e, edot", [(0.003, 0.2), (-0.0068, -0.5), (0.02, 0.3), (-0.09, 0.1), (-0.09, 0.6)])

@@ -28,9 +28,9 @@ class _Rows(NamedTuple):  # (the fields of Work that kernel.pd reads and writes)
 
 def _command(position: float, ahead: float) -> kernel.Command:
     z = np.zeros(N_OUTPUTS)
-    rate = np.zeros(N_OUTPUTS + 1)
-    rate[Output.X_H], rate[N_OUTPUTS] = position, ahead
-    return kernel.Command(np.full(N_OUTPUTS, 841.0), np.full(N_OUTPUTS, 58.0), z.copy(), z.copy(), rate)
+    rate, rate_ahead = z.copy(), z.copy()
+    rate[Output.X_H], rate_ahead[Output.X_H] = position, ahead
+    return kernel.Command(np.full(N_OUTPUTS, 841.0), np.full(N_OUTPUTS, 58.0), z.copy(), z.copy(), rate, rate_ahead)
 
 
 @pytest.mark.parametrize("e, edot", [(0.02, 0.3), (-0.02, 0.3), (0.003, 0.2), (0.0045, -0.1), (-0.09, 0.6)])
@@ -70,7 +70,7 @@ def test_without_a_push_it_changes_nothing():
     """No push: x_h - s_d stays far inside 3.4 mm, and the run equals the run without ``ahead`` bit for bit."""
     a = _run({"position": 0.1, "contour": 0.1}, None, 2.0)
     b = _run({"position": 0.1, "contour": 0.1, "ahead": 0.05}, None, 2.0)
-    assert b.ctrl.terms.catch_up[N_OUTPUTS] == 0.05 and a.ctrl.terms.catch_up[N_OUTPUTS] == 0.0
+    assert b.ctrl.terms.catch_up_ahead[Output.X_H] == 0.05 and not np.any(a.ctrl.terms.catch_up_ahead)
     assert a.stop_reason == b.stop_reason == "completed" and len(a.impacts) == len(b.impacts) >= 5
     n = a.log.n
     assert np.abs(b.log.y[:n, Output.X_H]).max() < 0.05 * 58.0 / 841.0

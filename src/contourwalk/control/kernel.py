@@ -30,13 +30,15 @@ class Command(NamedTuple):
     """eq. (13): v = -Kp (y - y_ref) - Kd ẏ + v_residual (y_ref = 0 and v_residual = 0 for the paper's law;
     v_residual: an addition of the caller's to the commanded output accelerations, e.g. a learned policy's,
     contourwalk.envs); one entry per output.  ``catch_up``: the largest rate (the row's unit per s) at which
-    a row is asked to close a large error, 0: none (the paper's law; :func:`pd`)."""
+    a row is asked to close a large error, 0: none (the paper's law; :func:`pd`).  ``catch_up_ahead``: the rate
+    while the row's error is positive (for x_h - s_d: the hip ahead of s_d), 0: ``catch_up``'s on both signs."""
 
     kp: np.ndarray
     kd: np.ndarray
     y_ref: np.ndarray
     v_residual: np.ndarray
     catch_up: np.ndarray
+    catch_up_ahead: np.ndarray
 
 
 class Compiled(NamedTuple):
@@ -62,8 +64,8 @@ def pd(command, work):
     ny = work.v.shape[0]
     for i in range(ny):
         e, c = work.y[i] - command.y_ref[i], command.catch_up[i]
-        if i == 0 and e > 0.0 and command.catch_up.shape[0] > ny and command.catch_up[ny] > 0.0:
-            c = command.catch_up[ny]  # (the position row's rate while the hip is ahead of s_d)
+        if e > 0.0 and command.catch_up_ahead[i] > 0.0:
+            c = command.catch_up_ahead[i]  # (the row's rate while its error is positive: the hip ahead of s_d)
         if c > 0.0 and command.kp[i] * abs(e) > command.kd[i] * c:
             work.v[i] = -command.kd[i] * (work.ydot[i] + (c if e > 0.0 else -c)) + command.v_residual[i]
         else:

@@ -146,7 +146,7 @@ class Simulation:
         self._no_double_support = double_support.disabled(plant)
         # a controller in Python: the compiled step's parts of the same types, its results copied in
         self._python_parts = flow.ControllerParts(self._robot, zero_pattern(), Command(*(np.zeros(self._work.y.shape[0])
-                                                                                      for _ in range(5))),
+                                                                                      for _ in range(6))),
                                                   self._work, self._no_contact_qp, self._no_double_support)
         self._condition_every_sent = 0
         self._structures: dict = {}  # the loop's argument tuples and their structures (_compiled_version)
