@@ -79,6 +79,10 @@ class LateralStepSection(Section):
     width: bool = Field(True, description="never land narrower, from the stance foot, than the gait's step width "
                                            "less `narrow` (the feet do not collide in the model)")
     narrow: float = Field(0.005, ge=0.0, le=0.1, description="m: how much narrower than the gait's a landing may be")
+    outward_speed: float | None = Field(None, gt=0.0, le=10.0, description="m/s: the largest rate of change of the "
+                                        "offset outward (away from the stance foot); null: `speed`")
+    outward_freeze: float | None = Field(None, gt=0.0, le=1.0, description="the phase fraction up to which the offset "
+                                         "may still grow outward, past stepping.freeze; null: freeze")
 
 
 class SteppingSection(Section):

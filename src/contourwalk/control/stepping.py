@@ -28,7 +28,9 @@ hip is meant to move at ė* = −clip((Kp/Kd) e_y, ±c), so Δ_y = gain (ė_y �
 a step from the first update at which the contact QP gave way on the contour row y_h (|v − v_PD| on it beyond
 ``give_way``, m/s²: the CoP at its bound, the ankle out of authority) until ``freeze`` (the step of the push
 included), moving at most ``speed`` (m/s: a jump of centimetres mid-swing tips the stance foot), inward (towards
-the stance foot) at most ``inward``.  And (``width``) never narrower than the gait's step width less ``narrow``
+the stance foot) at most ``inward``; outward (away from the stance foot) at ``outward_speed`` and, past ``freeze``,
+growing outward by the capture step alone until ``outward_freeze`` (both off by default: a push late in a step
+leaves the swing foot 50-100 ms to move out, docs/ground.md).  And (``width``) never narrower than the gait's step width less ``narrow``
 from the stance foot: the hip-relative landing is narrower than the gait's wherever the hip has come closer to the
 stance foot than on the gait (returning to the line), and the soles, 9.5 mm apart on the gait, pass through each
 other (the model's feet do not collide).  Measured: docs/ground.md "Stepping to recover".
@@ -99,21 +101,25 @@ class CapturePointStepping:
         """Move the landing target of stance ``stance``'s (0 = L, 1 = R) swing foot in a from the outputs
         y, ẏ of the last control update at phase ``fraction`` (give_way: |v − v_PD| of its contact QP on the
         contour row, m/s²; t: its time, s; y_st: the stance foot's lateral position, m); whether the pattern now differs from the gait's."""
-        if self._base is None or fraction >= self.freeze or fraction < 0.0:
+        if self._base is None or fraction < 0.0:
+            return self._moved
+        late = fraction >= self.freeze  # past freeze: held, but for the lateral offset's outward growth to outward_freeze
+        if late and (self.lateral is None or fraction >= self._outward_freeze()):
             return self._moved
         e = self.error(y, ydot)
         d = self.gain * np.sign(e) * np.maximum(np.abs(e) - self.deadband, 0.0)
         lim = np.asarray(self.max_step, float)
         d = np.clip(d, -lim, lim)
         inward = self.inward
+        side = -1.0 if stance == 0 else 1.0  # the swing foot's outward direction (the right foot swings: -y)
         if self.lateral is not None:
-            d[1], inward = self._lateral(y, ydot, give_way, t), self.lateral.inward
-        if stance == 0:  # the right foot swings: outward is -y
-            d[1] = min(d[1], inward)
+            d[1], inward = self._lateral(y, ydot, give_way, t, side), self.lateral.inward
+        if late:  # between freeze and outward_freeze: the along offset held, the lateral one grows only outward,
+            d[0], d[1] = self.offset[0], side * max(side * d[1], side * self.offset[1])  # by the capture step alone
         else:
-            d[1] = max(d[1], -inward)
-        if self.lateral is not None and self.lateral.width > 0.0 and y_st is not None:
-            d[1] = self._no_narrower(d[1], stance, y, ydot, fraction, y_st)
+            d[1] = side * max(side * d[1], -inward)
+            if self.lateral is not None and self.lateral.width > 0.0 and y_st is not None:
+                d[1] = self._no_narrower(d[1], stance, y, ydot, fraction, y_st)
         if not np.any(d) and not self._moved:
             return False
         self.offset[:] = d
@@ -124,9 +130,14 @@ class CapturePointStepping:
         self.largest[:] = np.maximum(self.largest, np.abs(d))
         return self._moved
 
-    def _lateral(self, y: np.ndarray, ydot: np.ndarray, give_way: float, t: float) -> float:
+    def _outward_freeze(self) -> float:
+        """The phase fraction up to which the lateral offset may still grow outward (freeze unless set later)."""
+        late = self.lateral.outward_freeze if self.lateral is not None else None
+        return self.freeze if late is None else max(late, self.freeze)
+
+    def _lateral(self, y: np.ndarray, ydot: np.ndarray, give_way: float, t: float, side: float) -> float:
         """Δ_y (m) of the lateral capture step: gain (ė_y − ė*)/ω less the deadband once it acts in this step
-        (else 0), moving at most ``speed`` (m/s) from the last update's."""
+        (else 0), moving at most ``speed`` (m/s) from the last update's, outward (``side``) at most ``outward_speed``."""
         lc = self.lateral
         e, edot = float(y[Output.Y_H]), float(ydot[Output.Y_H])
         target = rate_target(e, lc.kp_kd, lc.rate)  # ė* (m/s): the catch-up's rate target
@@ -134,8 +145,10 @@ class CapturePointStepping:
         d = float(np.sign(x) * max(abs(x) - lc.deadband, 0.0))
         self._acting = self._acting or (give_way > lc.give_way and d != 0.0)
         d = float(np.clip(d, -lc.max_step, lc.max_step)) if self._acting else 0.0
-        step = lc.speed * max(t - self._t, 0.0) if self._t is not None else 0.0  # (none at a step's first update)
-        d = float(np.clip(d, self.offset[1] - step, self.offset[1] + step))
+        dt = max(t - self._t, 0.0) if self._t is not None else 0.0  # (no move at a step's first update)
+        out = lc.speed if lc.outward_speed is None else lc.outward_speed
+        lo, hi = (out, lc.speed) if side < 0.0 else (lc.speed, out)  # the rate limits towards -y and +y
+        d = float(np.clip(d, self.offset[1] - lo * dt, self.offset[1] + hi * dt))
         self._t = t
         return d
 
@@ -157,7 +170,10 @@ class LateralCapture:
     """The lateral capture step's settings: gain (−); give_way (m/s²): the contact QP's |v − v_PD| on the contour
     row beyond which it acts; deadband (m): the capture offset ignored; max_step, inward (m): the largest
     |Δ_y| outward, inward; speed (m/s): the largest rate of change of Δ_y; width (m): the gait's step width (0: no
-    floor), narrow (m): how much narrower than it a landing may be, step_time (s): the gait's; rate (m/s), kp_kd (1/s): the contour row's catch-up rate and Kp/Kd (ė*)."""
+    floor), narrow (m): how much narrower than it a landing may be, step_time (s): the gait's; outward_speed (m/s): the
+    rate limit away from the stance foot (None: speed); outward_freeze: the phase fraction up to which Δ_y may still
+    grow outward past the step's freeze (None: freeze); rate (m/s), kp_kd (1/s): the contour row's catch-up rate and
+    Kp/Kd (ė*)."""
 
     gain: float = 0.7
     give_way: float = 0.0
@@ -168,5 +184,7 @@ class LateralCapture:
     width: float = 0.0
     narrow: float = 0.005
     step_time: float = 0.3
+    outward_speed: float | None = None  # m/s: the largest rate of change outward (None: speed)
+    outward_freeze: float | None = None  # the phase fraction to which it may still grow outward (None: freeze)
     rate: float = 0.0
     kp_kd: float = 841.0 / 58.0
