@@ -99,6 +99,7 @@ class ContouringController(Controller):
         self.stepping = None  # contourwalk.control.stepping.CapturePointStepping, or None
         self.recovery = None  # contourwalk.control.recovery.RecoveryStep, or None
         self.feet_apart = None  # contourwalk.control.feet_apart.FeetApart, or None
+        self.speed_gait = None  # m/s: a step whose hip runs this much ahead of ṡ_d takes its speed's member (None: off)
         self._t = 0.0  # the last compute's time (s)
         self._give_way = 0.0  # |v − v_PD| of the last contact QP on the contour row y_h (m/s²)
 
@@ -117,6 +118,11 @@ class ContouringController(Controller):
     def start_feet_apart(self, floor) -> None:
         """The swing sole's lateral reference kept off the stance foot (contourwalk.control.feet_apart)."""
         self.feet_apart = floor
+
+    def start_speed_gait(self, threshold: float) -> None:
+        """With a gait family: after a touchdown with the hip faster than ṡ_d by more than ``threshold`` (m/s), the
+        step takes the family's member for the hip's speed, from its θ0 (docs/ground.md, "A step for the hip's speed")."""
+        self.speed_gait = threshold
 
     def set_catch_up(self, position: float, contour: float, ahead: float | None = None) -> None:
         """The largest rates (m/s) at which the position row x_h - s_d and the contour row y_h - σ(θ) are asked to
@@ -157,13 +163,17 @@ class ContouringController(Controller):
         taken where the gait's landing would have been, x_st - Δ_x (else θ⁺ = θ0 - Δ_x, and the new step's
         pattern would start Δ_x along: the swing foot asked 28 mm up at once after a 3.4 cm shorter step)."""
         step = self.work.step[0]
-        x_h = float(step.theta + step.x_st)  # the hip at the last update (m)
+        x_h, v_h = float(step.theta + step.x_st), float(step.theta_dot)  # the hip at the last update (m, m/s)
         recovered = self.recovery is not None and self.recovery.landed()
         if self.stepping is not None:
             x_st -= float(self.stepping.offset[0])
         self._new_step(stance, x_st, y_st, t)
         if self.family is not None:
-            self.set_gait(self.family.at(self.touchdown_speed(t, self.gait.step_length)))
+            v = self.touchdown_speed(t, self.gait.step_length)
+            fast = self.speed_gait is not None and not recovered and v_h - v > self.speed_gait
+            self.set_gait(self.family.at(v_h if fast else v))
+            if fast:  # the hip's speed's member from its start: the phase restarts at its θ0, the hip where it is
+                self._new_step(stance, x_h - self.gait.theta0, y_st, t)
         elif self.stepping is not None:  # the gait's own landing target again
             self.set_gait(self.gait)
         if recovered:  # after a recovery step's landing (moved and re-timed) the phase restarts at θ0

@@ -185,6 +185,15 @@ def start_stepping(scn: Scenario, ctrl) -> None:
                                              max_step=(st.max_step, st.max_step), freeze=st.freeze, lateral=lateral))
 
 
+def start_speed_gait(scn: Scenario, ctrl) -> None:
+    """controller.speed_gait: a fast hip's step is its speed's member of the gait family (the contouring controller)."""
+    if not hasattr(ctrl, "start_speed_gait"):
+        raise ConfigError(scn.source, "controller.speed_gait", "speed_gait needs the contouring controller")
+    if getattr(ctrl, "family", None) is None:
+        raise ConfigError(scn.source, "controller.speed_gait", "speed_gait needs a gait family (gait: ground, ...)")
+    ctrl.start_speed_gait(scn.file.controller.speed_gait_law().threshold)
+
+
 def start_recovery(scn: Scenario, ctrl) -> None:
     """controller.recovery: the recovery step given to the contouring controller."""
     from contourwalk.control.recovery import RecoveryStep

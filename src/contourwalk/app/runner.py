@@ -24,6 +24,7 @@ from contourwalk.app.assemble import (
     standing_summary,
     start_feet_apart,
     start_recovery,
+    start_speed_gait,
     start_stepping,
 )
 from contourwalk.app.progress import Progress, status, video_progress_bar  # (where they always were)
@@ -177,6 +178,8 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         ctrl.set_catch_up(catch_up.position, catch_up.contour, catch_up.ahead)
     if scn.file.controller.stepping_law():  # stepping to recover (contourwalk.control.stepping; after catch_up)
         start_stepping(scn, ctrl)
+    if scn.file.controller.speed_gait_law():  # a fast hip's step for its speed (ContouringController.set_stance)
+        start_speed_gait(scn, ctrl)
     if scn.file.controller.feet_apart_law():  # the swing sole off the stance sole (contourwalk.control.feet_apart)
         start_feet_apart(scn, plant, ctrl)
     if scn.file.controller.observer() is not None and not hasattr(ctrl, "work"):  # (contourwalk.control.disturbance)

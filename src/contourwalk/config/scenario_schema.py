@@ -112,6 +112,14 @@ class FeetApartSection(Section):
                                                            "stance sole the reference is the pattern's")
 
 
+class SpeedGaitSection(Section):
+    """A step for the hip's speed (ContouringController.set_stance): with a gait family, after a touchdown with the
+    hip faster than ṡ_d by more than ``threshold`` the step takes the family's member for the hip's speed."""
+
+    threshold: float = Field(0.1, gt=0.0, le=1.0, description="m/s: the hip's speed beyond ṡ_d at a touchdown from "
+                                                             "which the step is its speed's member")
+
+
 class RecoverySection(Section):
     """The recovery step (contourwalk.control.recovery): beyond a capture-point error along the line, the rest of
     the swing (and the next step while the error stays) on a trajectory of time to the capture point's landing."""
@@ -219,6 +227,9 @@ class ControllerSection(Section):
                                                                    "to the stance sole than a floor, in the world: "
                                                                    "true, false or its settings (the contouring "
                                                                    "controller on the straight line; docs/ground.md)")
+    speed_gait: bool | SpeedGaitSection = Field(False, description="after a touchdown with the hip well ahead of ṡ_d, "
+                                                                   "the gait family's member for the hip's speed: "
+                                                                   "true, false or its settings (docs/ground.md)")
     catch_up: bool | CatchUpSection = Field(False, description="the position (and contour) row closes a large error "
                                                                "at a bounded rate: true, false or its settings (the "
                                                                "contouring controller; docs/ground.md)")
@@ -265,6 +276,10 @@ class ControllerSection(Section):
     def feet_apart_law(self) -> FeetApartSection | None:
         """``feet_apart``'s settings (true: the defaults), None when off."""
         return FeetApartSection() if self.feet_apart is True else (self.feet_apart or None)
+
+    def speed_gait_law(self) -> SpeedGaitSection | None:
+        """``speed_gait``'s settings (true: the defaults), None when off."""
+        return SpeedGaitSection() if self.speed_gait is True else (self.speed_gait or None)
 
     def catch_up_law(self) -> CatchUpSection | None:
         """``catch_up``'s settings (true: the defaults), None when off."""
