@@ -6,31 +6,16 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from lateral_law import law, rows
 
 from contourwalk.app.runner import build_simulation
 from contourwalk.app.scenario import SCENARIO_DIR, load_scenario
 from contourwalk.config.errors import ConfigError
-from contourwalk.config.names import N_OUTPUTS, Output
-from contourwalk.control.stepping import Y_H2SW, CapturePointStepping, LateralCapture
-
-OMEGA = 3.8  # 1/s
-
-
-def _law(freeze=0.75, **kw) -> tuple[CapturePointStepping, np.ndarray]:
-    st = CapturePointStepping(omega=OMEGA, freeze=freeze, lateral=LateralCapture(gain=1.0, **kw))
-    a = np.zeros((2, Y_H2SW + 2, 6))
-    st.new_step(a)
-    return st, a
-
-
-def _rows(e: float, edot: float) -> tuple[np.ndarray, np.ndarray]:
-    y, yd = np.zeros(N_OUTPUTS), np.zeros(N_OUTPUTS)
-    y[Output.Y_H], yd[Output.Y_H] = e, edot
-    return y, yd
+from contourwalk.control.stepping import Y_H2SW
 
 
 def _updates(st, a, stance, edot, fraction, t0, n):
-    y, yd = _rows(0.0, edot)
+    y, yd = rows(0.0, edot)
     for k in range(n):
         st.update(a, stance, y, yd, fraction, give_way=5.0, t=t0 + 0.001 * k)
 
@@ -40,10 +25,10 @@ def test_outward_moves_at_outward_speed_inward_at_speed(stance):
     """The hip moving away from the stance foot at 0.3 m/s: the offset heads outward at outward_speed (1 m/s: 10 mm
     in 10 updates of 1 ms, where speed alone gives 5 mm); the push reversed, it comes back at speed (0.5 m/s)."""
     side = -1.0 if stance == 0 else 1.0  # the swing foot's outward direction
-    st, a = _law(outward_speed=1.0)
+    st, a = law(gain=1.0, outward_speed=1.0)
     _updates(st, a, stance, 0.3 * side, 0.3, 3.0, 11)  # (the first update of a step does not move)
     assert st.offset[1] == pytest.approx(0.010 * side, abs=1e-12)
-    plain, b = _law()
+    plain, b = law(gain=1.0)
     _updates(plain, b, stance, 0.3 * side, 0.3, 3.0, 11)
     assert plain.offset[1] == pytest.approx(0.005 * side, abs=1e-12)
     _updates(st, a, stance, -0.6 * side, 0.3, 3.011, 10)  # towards the stance foot now: back at 0.5 m/s
@@ -53,7 +38,7 @@ def test_outward_moves_at_outward_speed_inward_at_speed(stance):
 def test_past_freeze_it_only_grows_outward_until_outward_freeze():
     """freeze 0.75, outward_freeze 0.9 (the right foot swinging): at 0.8 of the step the offset still grows outward,
     an inward ask holds it, and from 0.9 on it is held; without outward_freeze it is held from 0.75."""
-    st, a = _law(outward_speed=1.0, outward_freeze=0.9)
+    st, a = law(gain=1.0, outward_speed=1.0, outward_freeze=0.9)
     _updates(st, a, 0, -0.3, 0.5, 3.0, 11)
     held = st.offset[1]
     assert held == pytest.approx(-0.010, abs=1e-12)
@@ -64,7 +49,7 @@ def test_past_freeze_it_only_grows_outward_until_outward_freeze():
     assert st.offset[1] == grown
     _updates(st, a, 0, -0.6, 0.9, 3.031, 10)  # from outward_freeze on: held
     assert st.offset[1] == grown
-    plain, b = _law(outward_speed=1.0)
+    plain, b = law(gain=1.0, outward_speed=1.0)
     _updates(plain, b, 0, -0.3, 0.5, 3.0, 11)
     _updates(plain, b, 0, -0.3, 0.8, 3.011, 10)
     assert plain.offset[1] == pytest.approx(-0.010, abs=1e-12)

@@ -6,35 +6,20 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from lateral_law import OMEGA, law, rows
 
 from contourwalk.app.runner import build_simulation
 from contourwalk.app.scenario import SCENARIO_DIR, load_scenario
 from contourwalk.config.errors import ConfigError
-from contourwalk.config.names import N_OUTPUTS, Output
-from contourwalk.control.stepping import X_H2SW, Y_H2SW, CapturePointStepping, LateralCapture
-
-OMEGA = 3.8  # 1/s
-
-
-def _law(**kw) -> tuple[CapturePointStepping, np.ndarray]:
-    st = CapturePointStepping(omega=OMEGA, lateral=LateralCapture(**kw))
-    a = np.zeros((2, Y_H2SW + 2, 6))
-    st.new_step(a)
-    return st, a
-
-
-def _rows(e: float, edot: float) -> tuple[np.ndarray, np.ndarray]:
-    y, yd = np.zeros(N_OUTPUTS), np.zeros(N_OUTPUTS)
-    y[Output.Y_H], yd[Output.Y_H] = e, edot
-    return y, yd
+from contourwalk.control.stepping import X_H2SW, Y_H2SW
 
 
 def test_it_acts_only_where_the_qp_gives_way_and_moves_at_a_bounded_speed():
     """ė_y = -0.3 m/s (the hip moving out to the right, the right foot swinging): nothing while the QP keeps the
     contour row (give_way 0); once it gives way the offset heads for -(0.3/ω - 0.01) = -6.9 cm at <= 0.5 m/s,
     and it is held there (the sagittal offset untouched: e_ξ along is 0)."""
-    st, a = _law(gain=1.0)
-    y, yd = _rows(0.0, -0.3)
+    st, a = law(gain=1.0)
+    y, yd = rows(0.0, -0.3)
     for k in range(5):
         st.update(a, 0, y, yd, 0.2, give_way=0.0, t=3.0 + 0.001 * k)
     assert not np.any(a) and st.steps == 0
@@ -56,13 +41,13 @@ def test_inward_is_bounded_and_the_catch_up_rate_is_the_reference():
     """A push towards the stance foot (the right foot swinging, ė_y > 0) moves the landing inward by at most
     ``inward``; and while the contour row closes e_y = 5 cm at its rate c = 0.1 m/s (ė* = -0.1 m/s) the hip's
     ė_y = -0.1 m/s asks for no offset."""
-    st, a = _law(speed=10.0, inward=0.03)
-    y, yd = _rows(0.0, 0.6)
+    st, a = law(speed=10.0, inward=0.03)
+    y, yd = rows(0.0, 0.6)
     for k in range(50):
         st.update(a, 0, y, yd, 0.3, give_way=5.0, t=3.0 + 0.001 * k)
     assert st.offset[1] == pytest.approx(0.03)
-    st, a = _law(speed=10.0, rate=0.1)
-    y, yd = _rows(0.05, -0.1)
+    st, a = law(speed=10.0, rate=0.1)
+    y, yd = rows(0.05, -0.1)
     for k in range(50):
         st.update(a, 0, y, yd, 0.3, give_way=5.0, t=3.0 + 0.001 * k)
     assert not np.any(a) and st.steps == 0
@@ -72,16 +57,16 @@ def test_a_landing_is_never_narrower_than_the_gaits_width():
     """width: the hip 5 cm towards the left stance foot (at y = 0.11 m; the gait's width 0.22 m): the hip-relative
     landing of the right foot would be 0.17 m from it, so it moves 4.5 cm outward (to 0.215 m: the width less
     narrow), with or without the capture step acting; on the gait (e_y = 0) nothing moves."""
-    st, a = _law(width=0.22, narrow=0.005, step_time=0.3)
-    y, yd = _rows(0.05, 0.0)
+    st, a = law(width=0.22, narrow=0.005, step_time=0.3)
+    y, yd = rows(0.05, 0.0)
     st.update(a, 0, y, yd, 0.5, give_way=0.0, t=3.0, y_st=0.11)
     assert st.offset[1] == pytest.approx(-0.045) and a[0, Y_H2SW, -1] == pytest.approx(-0.045)
-    y, yd = _rows(0.0, 0.02)  # moving towards the stance foot at 2 cm/s: 3 mm by the touchdown, within narrow
+    y, yd = rows(0.0, 0.02)  # moving towards the stance foot at 2 cm/s: 3 mm by the touchdown, within narrow
     a = np.zeros_like(a)  # (a new step's pattern is the gait's)
     st.new_step(a)
     st.update(a, 0, y, yd, 0.5, give_way=0.0, t=3.3, y_st=0.11)
     assert not np.any(a)
-    st.update(a, 1, *_rows(-0.05, 0.0), 0.5, give_way=0.0, t=3.31, y_st=-0.11)  # mirrored: the left foot out
+    st.update(a, 1, *rows(-0.05, 0.0), 0.5, give_way=0.0, t=3.31, y_st=-0.11)  # mirrored: the left foot out
     assert st.offset[1] == pytest.approx(0.045)
 
 
