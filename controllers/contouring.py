@@ -223,9 +223,11 @@ class ContouringController(Controller):
         """The compiled parts (the contact QP's and, while both feet stand, double support's with them,
         contourwalk.control.double_support), unless something in Python computes: a subclass's own
         ``command``, ``compute`` or ``phase_fraction``, stepping (contourwalk.control.stepping), the recovery
-        step (contourwalk.control.recovery) or the soles' floor (contourwalk.control.feet_apart)."""
+        step (contourwalk.control.recovery), the soles' floor (contourwalk.control.feet_apart) or the pushed edge's
+        CoP bound (contourwalk.control.edge, in the contact QP's Python form)."""
         if (self._own_command or self._own_compute or self._own_phase or self.stepping is not None
-                or self.recovery is not None or self.feet_apart is not None):
+                or self.recovery is not None or self.feet_apart is not None
+                or (self.wrench_constraint is not None and self.wrench_constraint.edge is not None)):
             return None
         wc, ds = self.wrench_constraint, self.double_support
         return kernel.Compiled(self.robot, self.pattern, self.terms, self.work, self.s_d,

@@ -206,6 +206,16 @@ def start_recovery(scn: Scenario, ctrl) -> None:
                                      **{k: v for k, v in rc.model_dump().items() if k in names}))
 
 
+def start_edge(scn: Scenario, ctrl) -> None:
+    """controller.edge: the contact QP's CoP bound on the pushed edge after a sideways push (contourwalk.control.edge)."""
+    from contourwalk.control.edge import EdgeBound
+
+    wc, law = getattr(ctrl, "wrench_constraint", None), scn.file.controller.edge_law()
+    if wc is None or not hasattr(ctrl, "work"):
+        raise ConfigError(scn.source, "controller.edge", "edge needs the contouring controller with its contact QP")
+    wc.edge = EdgeBound(wc, ctrl.work.disturbance, margin=law.margin, hold=law.hold, roll=law.roll)
+
+
 def start_feet_apart(scn: Scenario, plant: Biped, ctrl) -> None:
     """controller.feet_apart: the soles' floor (contourwalk.control.feet_apart) given to the contouring controller, at
     f = 2 (inset + width/2) + gap, the sole-point distance across at which the soles' inner edges are ``gap`` apart."""

@@ -22,6 +22,7 @@ from contourwalk.app.assemble import (
     scenario_warning,
     standing_start,
     standing_summary,
+    start_edge,
     start_feet_apart,
     start_recovery,
     start_speed_gait,
@@ -182,6 +183,8 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         start_speed_gait(scn, ctrl)
     if scn.file.controller.feet_apart_law():  # the swing sole off the stance sole (contourwalk.control.feet_apart)
         start_feet_apart(scn, plant, ctrl)
+    if scn.file.controller.edge_law():  # the pushed edge's CoP bound (contourwalk.control.edge)
+        start_edge(scn, ctrl)
     if scn.file.controller.observer() is not None and not hasattr(ctrl, "work"):  # (contourwalk.control.disturbance)
         raise ConfigError(scn.source, "controller.disturbance_observer", "the observer needs the contouring controller")
     lift_off = None

@@ -18,6 +18,7 @@ import numpy as np
 from pydantic import BaseModel, Field, create_model, field_validator, model_validator
 
 from contourwalk.config.disturbance_schema import MAX_PUSH, DisturbancesSection, NoiseSection, PushSection
+from contourwalk.config.edge_schema import EdgeSection
 from contourwalk.config.errors import ConfigError
 from contourwalk.config.gains import gain_vectors, hurwitz_margin, parse_gains
 from contourwalk.config.loop_schema import FaultsSection, GuardSection
@@ -243,6 +244,9 @@ class ControllerSection(Section):
     ankle_slew: bool | AnkleSlewSection = Field(
         False, description="in single support the stance ankles' torques change at a bounded rate (a push's onset "
                            "would step them and tip the foot): true, false or its settings (docs/ground.md)")
+    edge: bool | EdgeSection = Field(
+        False, description="after a sideways push the contact QP's CoP bound on the stance sole's pushed edge moves "
+                           "to edge.margin: true, false or its settings (docs/ground.md)")
 
     @field_validator("type", mode="after")
     @classmethod
@@ -292,6 +296,10 @@ class ControllerSection(Section):
     def slew(self) -> AnkleSlewSection | None:
         """``ankle_slew``'s settings (true: the defaults), None when off."""
         return AnkleSlewSection() if self.ankle_slew is True else (self.ankle_slew or None)
+
+    def edge_law(self) -> EdgeSection | None:
+        """``edge``'s settings (true: the defaults), None when off."""
+        return EdgeSection() if self.edge is True else (self.edge or None)
 
     def observer(self) -> DisturbanceObserverSection | None:
         """``disturbance_observer``'s settings (true: the defaults), None when off."""
@@ -418,6 +426,13 @@ class ScenarioFile(Section):
         if self.controller.slew() is not None and self.controller.observer() is None:
             fail("the limit holds from a push's onset, which the disturbance observer feels: it needs "
                  "controller.disturbance_observer", "controller.ankle_slew")
+        return self
+
+    @model_validator(mode="after")
+    def _edge(self):
+        if self.controller.edge_law() is not None and (self.controller.observer() is None or self.contact_qp() is None):
+            fail("the bound moves after a push the disturbance observer feels, in the contact QP: it needs "
+                 "controller.disturbance_observer and controller.wrench_constraint", "controller.edge")
         return self
 
     @model_validator(mode="after")

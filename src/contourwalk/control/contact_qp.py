@@ -52,6 +52,7 @@ class WrenchConstraint:
     normal_min: float = 20.0
     weights: tuple[float, ...] = DEFAULT_WEIGHTS
     slack_weight: float = 1e8
+    edge: object = None  # contourwalk.control.edge.EdgeBound (controller.edge): the pushed edge's CoP bound, or None
     _G: dict = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
@@ -117,6 +118,8 @@ class WrenchConstraint:
         """The feasible v closest to ``v_pd`` (weighted), or None when ``v_pd`` itself is feasible."""
         st = self._stats
         st[wrench_qp.CALLS] += 1
+        if self.edge is not None:  # (the pushed edge's CoP bound after a sideways push: contourwalk.control.edge)
+            self.edge.update(float(data.time), stance, data)
         G, h = self.rows(data, stance)
         viol = G @ wrench - h
         st[wrench_qp.VIOLATION] = max(0.0, viol.max())
