@@ -18,6 +18,7 @@ set:
   controller.feet_apart: true             # the swing sole's reference never within 4 mm of the stance sole (docs/ground.md)
   controller.ankle_slew: true             # the stance ankles' torques move <= 5 N·m per ms after a push's onset (docs/ground.md)
   controller.speed_gait: true             # a touchdown with the hip > 0.1 m/s ahead of ṡ_d steps with the family's member for its speed (docs/ground.md)
+  controller.edge: true                   # after a sideways push the stance sole's CoP may reach the pushed edge while the foot lies flat (docs/ground.md)
 sample: grid
 parameters:
   controller.stepping: {values: [false, {lateral: true}]}  # the 8 cm law along, the lateral capture step sideways

@@ -143,3 +143,12 @@ def test_left_15_at_3_0_towards_the_stance_foot_is_recovered():
     from contourwalk.analysis.footprints import feet_gap
 
     assert feet_gap(sim.plant, {"q": log.qpos[:n], "time": log.t[:n]})["feet_gap_min"] >= 0.0
+
+
+def test_the_shipped_push_sweep_runs_with_it():
+    """scenarios/sweep_ground_push.yaml turns the bound on for both halves (stepping off and the capture step)."""
+    from contourwalk.app.sweep import load_sweep
+
+    sweep = load_sweep("sweep_ground_push")
+    assert sweep.file.set["controller.edge"] is True
+    assert sweep.file.success.feet_gap == 0.0
