@@ -100,6 +100,7 @@ class ContouringController(Controller):
         self.recovery = None  # contourwalk.control.recovery.RecoveryStep, or None
         self.feet_apart = None  # contourwalk.control.feet_apart.FeetApart, or None
         self.speed_gait = None  # m/s: a step whose hip runs this much ahead of ṡ_d takes its speed's member (None: off)
+        self.quick = None  # contourwalk.control.quick_step.QuickStep, or None
         self._t = 0.0  # the last compute's time (s)
         self._give_way = 0.0  # |v − v_PD| of the last contact QP on the contour row y_h (m/s²)
 
@@ -123,6 +124,11 @@ class ContouringController(Controller):
         """With a gait family: after a touchdown with the hip faster than ṡ_d by more than ``threshold`` (m/s), the
         step takes the family's member for the hip's speed, from its θ0 (docs/ground.md, "A step for the hip's speed")."""
         self.speed_gait = threshold
+
+    def start_quick_step(self, quick) -> None:
+        """With a gait family: a step whose capture point leaves the stance sole goes on as a shorter member's
+        (contourwalk.control.quick_step; docs/ground.md, "A quick step")."""
+        self.quick = quick
 
     def set_catch_up(self, position: float, contour: float, ahead: float | None = None) -> None:
         """The largest rates (m/s) at which the position row x_h - s_d and the contour row y_h - σ(θ) are asked to
@@ -178,6 +184,26 @@ class ContouringController(Controller):
             self.set_gait(self.gait)
         if recovered:  # after a recovery step's landing (moved and re-timed) the phase restarts at θ0
             self._new_step(stance, x_h - self.gait.theta0, y_st, t)
+        if self.quick is not None and self.quick.new_step() and self.quick.restart and not recovered:
+            self._new_step(stance, x_h - self.gait.theta0, y_st, t)  # (after the quick member's landing)
+
+    def _quicken(self, t: float) -> None:
+        """The step in progress goes on as the quick step's member at the same fraction of its phase, the hip where
+        it is (contourwalk.control.quick_step); the stepping offsets of the step are kept."""
+        step, st = self.work.step[0], self.stepping
+        g = self.family.at(self.quick.speed)
+        if g.step_length >= self.gait.step_length:
+            return
+        f, x_h = self._theta_fraction(), float(step.theta + step.x_st)
+        keep = None if st is None else (st.offset.copy(), st._moved, st._acting, st._t)
+        self.set_gait(g)
+        theta = g.theta0 + f * g.step_length
+        self._new_step(self.stance, x_h - theta, self.y_st, t)
+        step.theta, self.quick.active = theta, True
+        if keep is not None:
+            st.offset[:], st._moved, st._acting, st._t = keep
+            if st._moved:
+                st.apply(self.pattern.a, int(step.stance))
 
     def _new_step(self, stance: str, x_st: float, y_st: float, t: float) -> None:
         Controller.set_stance(self, stance, x_st, y_st, t)
@@ -223,10 +249,11 @@ class ContouringController(Controller):
         """The compiled parts (the contact QP's and, while both feet stand, double support's with them,
         contourwalk.control.double_support), unless something in Python computes: a subclass's own
         ``command``, ``compute`` or ``phase_fraction``, stepping (contourwalk.control.stepping), the recovery
-        step (contourwalk.control.recovery), the soles' floor (contourwalk.control.feet_apart) or the pushed edge's
-        CoP bound (contourwalk.control.edge, in the contact QP's Python form)."""
+        step (contourwalk.control.recovery), the soles' floor (contourwalk.control.feet_apart), the pushed edge's
+        CoP bound (contourwalk.control.edge, in the contact QP's Python form) or the quick step
+        (contourwalk.control.quick_step)."""
         if (self._own_command or self._own_compute or self._own_phase or self.stepping is not None
-                or self.recovery is not None or self.feet_apart is not None
+                or self.recovery is not None or self.feet_apart is not None or self.quick is not None
                 or (self.wrench_constraint is not None and self.wrench_constraint.edge is not None)):
             return None
         wc, ds = self.wrench_constraint, self.double_support
@@ -242,6 +269,9 @@ class ContouringController(Controller):
         dat, wk = self._data(data), self.work
         if self.double_support is not None:  # both feet on the ground (contourwalk.control.double_support)
             return self.double_support.compute(t, data, dat, wk)
+        if (self.quick is not None and self.family is not None and (self.recovery is None or not self.recovery.active)
+                and self.quick.wanted(self.biped.model, data, int(wk.step[0].stance), self._theta_fraction(), t)):
+            self._quicken(t)  # (contourwalk.control.quick_step)
         if self.stepping is not None:  # the landing target from the last update's outputs (and contact QP)
             self.stepping.update(self.pattern.a, int(wk.step[0].stance), wk.y, wk.ydot, self.phase_fraction(),
                                  self._give_way, t, self.y_st)

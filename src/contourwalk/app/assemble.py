@@ -194,6 +194,17 @@ def start_speed_gait(scn: Scenario, ctrl) -> None:
     ctrl.start_speed_gait(scn.file.controller.speed_gait_law().threshold)
 
 
+def start_quick_step(scn: Scenario, ctrl) -> None:
+    """controller.quick_step: a step whose capture point leaves the stance sole goes on as a shorter family member's."""
+    from contourwalk.control.quick_step import QuickStep
+
+    if not hasattr(ctrl, "start_quick_step"):
+        raise ConfigError(scn.source, "controller.quick_step", "quick_step needs the contouring controller")
+    if getattr(ctrl, "family", None) is None:
+        raise ConfigError(scn.source, "controller.quick_step", "quick_step needs a gait family (gait: ground, ...)")
+    ctrl.start_quick_step(QuickStep(omega=capture_omega(ctrl), **scn.file.controller.quick_step_law().model_dump()))
+
+
 def start_recovery(scn: Scenario, ctrl) -> None:
     """controller.recovery: the recovery step given to the contouring controller."""
     from contourwalk.control.recovery import RecoveryStep

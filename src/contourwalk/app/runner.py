@@ -25,6 +25,7 @@ from contourwalk.app.assemble import (
     start_edge,
     start_feet_apart,
     start_recovery,
+    start_quick_step,
     start_speed_gait,
     start_stepping,
 )
@@ -181,6 +182,8 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         start_stepping(scn, ctrl)
     if scn.file.controller.speed_gait_law():  # a fast hip's step for its speed (ContouringController.set_stance)
         start_speed_gait(scn, ctrl)
+    if scn.file.controller.quick_step_law():  # a quick step while ξ is off the stance sole (control.quick_step)
+        start_quick_step(scn, ctrl)
     if scn.file.controller.feet_apart_law():  # the swing sole off the stance sole (contourwalk.control.feet_apart)
         start_feet_apart(scn, plant, ctrl)
     if scn.file.controller.edge_law():  # the pushed edge's CoP bound (contourwalk.control.edge)

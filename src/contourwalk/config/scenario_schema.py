@@ -36,6 +36,7 @@ from contourwalk.config.motion_schema import (
     SdSection,
 )
 from contourwalk.config.names import ERROR_KEYS, OUTPUT_NAMES, OUTPUT_UNITS
+from contourwalk.config.quick_schema import QuickStepSection
 from contourwalk.config.validation import MAX_DURATION, PlainName, Section, fail, field_at
 
 __all__ = ["CONTOUR_FORMS", "CONTROLLER_TYPES", "MAX_DURATION", "MAX_PUSH", "MIN_RADIUS", "SD_FORMS", "ConstantSd",
@@ -231,6 +232,10 @@ class ControllerSection(Section):
     speed_gait: bool | SpeedGaitSection = Field(False, description="after a touchdown with the hip well ahead of ṡ_d, "
                                                                    "the gait family's member for the hip's speed: "
                                                                    "true, false or its settings (docs/ground.md)")
+    quick_step: bool | QuickStepSection = Field(False, description="while the capture point is beyond the stance "
+                                                                   "sole's edge, the step goes on as a shorter "
+                                                                   "family member's: true, false or its settings "
+                                                                   "(docs/ground.md)")
     catch_up: bool | CatchUpSection = Field(False, description="the position (and contour) row closes a large error "
                                                                "at a bounded rate: true, false or its settings (the "
                                                                "contouring controller; docs/ground.md)")
@@ -284,6 +289,10 @@ class ControllerSection(Section):
     def speed_gait_law(self) -> SpeedGaitSection | None:
         """``speed_gait``'s settings (true: the defaults), None when off."""
         return SpeedGaitSection() if self.speed_gait is True else (self.speed_gait or None)
+
+    def quick_step_law(self) -> QuickStepSection | None:
+        """``quick_step``'s settings (true: the defaults), None when off."""
+        return QuickStepSection() if self.quick_step is True else (self.quick_step or None)
 
     def catch_up_law(self) -> CatchUpSection | None:
         """``catch_up``'s settings (true: the defaults), None when off."""

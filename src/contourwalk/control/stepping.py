@@ -92,6 +92,10 @@ class CapturePointStepping:
         self._acting = False
         self._t = None
 
+    def apply(self, a: np.ndarray, stance: int) -> None:
+        """This step's offset Δ on stance ``stance``'s swing rows of a (a new pattern mid-step: the same landing moves)."""
+        a[stance, [X_H2SW, Y_H2SW], -2:] = self._base[stance] + self.offset[:, None]
+
     def error(self, y: np.ndarray, ydot: np.ndarray) -> np.ndarray:
         """e_ξ (m): the capture point's error from the outputs' position and contour rows."""
         return capture_error(y, ydot, self.omega)
