@@ -18,7 +18,7 @@ from contourwalk.control.stepping import X_H2SW, Y_H2SW
 SHIPPED = {"controller__disturbance_observer": True, "controller__touchdown_ramp": True, "controller__recovery": True,
            "controller__feet_apart": True, "controller__ankle_slew": True, "controller__speed_gait": True,
            "controller__catch_up": {"position": 0.1, "contour": 0.1, "ahead": 0.05},
-           "controller__stepping": {"lateral": True}}  # sweep_ground_push.yaml's set: and its capture-step half
+           "controller__stepping": {"lateral": True}}  # sweep_ground_push.yaml's set: before controller.edge, capture-step half
 OMEGA = 3.77  # 1/s: √(g/z_h) at the gait's hip height
 
 
