@@ -101,6 +101,8 @@ class ContouringController(Controller):
         self.feet_apart = None  # contourwalk.control.feet_apart.FeetApart, or None
         self.speed_gait = None  # m/s: a step whose hip runs this much ahead of ṡ_d takes its speed's member (None: off)
         self.quick = None  # contourwalk.control.quick_step.QuickStep, or None
+        self.settled_return = None  # contourwalk.control.settled_return.SettledReturn, or None
+        self.hip_strategy = None  # contourwalk.control.hip_strategy.HipStrategy, or None
         self._t = 0.0  # the last compute's time (s)
         self._give_way = 0.0  # |v − v_PD| of the last contact QP on the contour row y_h (m/s²)
 
@@ -129,6 +131,15 @@ class ContouringController(Controller):
         """With a gait family: a step whose capture point leaves the stance sole goes on as a shorter member's
         (contourwalk.control.quick_step; docs/ground.md, "A quick step")."""
         self.quick = quick
+    def start_settled_return(self, schedule) -> None:
+        """The contour row's catch-up rate raised once the hip follows its return (contourwalk.control.settled_return)."""
+        self.settled_return = schedule
+        schedule.bind(self.terms, self.stepping.lateral if self.stepping is not None else None)
+
+    def start_hip_strategy(self, strategy) -> None:
+        """θ_rh's and z_h's QP weights lowered after a sideways push (contourwalk.control.hip_strategy)."""
+        self.hip_strategy = strategy
+        strategy.bind(self.terms, self.wrench_constraint.W)
 
     def set_catch_up(self, position: float, contour: float, ahead: float | None = None) -> None:
         """The largest rates (m/s) at which the position row x_h - s_d and the contour row y_h - σ(θ) are asked to
@@ -254,6 +265,7 @@ class ContouringController(Controller):
         (contourwalk.control.quick_step)."""
         if (self._own_command or self._own_compute or self._own_phase or self.stepping is not None
                 or self.recovery is not None or self.feet_apart is not None or self.quick is not None
+                or self.settled_return is not None or self.hip_strategy is not None
                 or (self.wrench_constraint is not None and self.wrench_constraint.edge is not None)):
             return None
         wc, ds = self.wrench_constraint, self.double_support
@@ -272,6 +284,10 @@ class ContouringController(Controller):
         if (self.quick is not None and self.family is not None and (self.recovery is None or not self.recovery.active)
                 and self.quick.wanted(self.biped.model, data, int(wk.step[0].stance), self._theta_fraction(), t)):
             self._quicken(t)  # (contourwalk.control.quick_step)
+        if self.settled_return is not None:  # the contour row's rate (contourwalk.control.settled_return)
+            self.settled_return.update(t, wk.y, wk.ydot, wk.disturbance[:3], self._give_way)
+            if self.stepping is None:  # (else stepping's update below reads and clears it)
+                self._give_way = 0.0
         if self.stepping is not None:  # the landing target from the last update's outputs (and contact QP)
             self.stepping.update(self.pattern.a, int(wk.step[0].stance), wk.y, wk.ydot, self.phase_fraction(),
                                  self._give_way, t, self.y_st)
@@ -292,6 +308,8 @@ class ContouringController(Controller):
             ok = kernel.solve_for_entry(dat, self.robot, wk)
         if not ok:
             raise np.linalg.LinAlgError("singular decoupling matrix [J_st; J_y]")
+        if self.hip_strategy is not None:  # θ_rh's and z_h's weights in the QP (contourwalk.control.hip_strategy)
+            self.hip_strategy.update(t, wk.y, wk.ydot, wk.disturbance[:3])
         if self.wrench_constraint is not None:
             self.v_pd[:] = wk.v
             v_c = self.wrench_constraint.project(data, self.stance, wk.v, wk.wrench, wk.A, wk.A[:6])

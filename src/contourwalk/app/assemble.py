@@ -204,6 +204,22 @@ def start_quick_step(scn: Scenario, ctrl) -> None:
         raise ConfigError(scn.source, "controller.quick_step", "quick_step needs a gait family (gait: ground, ...)")
     ctrl.start_quick_step(QuickStep(omega=capture_omega(ctrl), **scn.file.controller.quick_step_law().model_dump()))
 
+def start_settled_return(scn: Scenario, ctrl) -> None:
+    """controller.settled_return: the contour row's catch-up rate raised once the hip follows its return
+    (contourwalk.control.settled_return), given to the contouring controller (after catch_up and stepping)."""
+    from contourwalk.config.names import Output
+    from contourwalk.control.settled_return import SettledReturn
+
+    key = "controller.settled_return"
+    if not hasattr(ctrl, "start_settled_return"):
+        raise ConfigError(scn.source, key, "settled_return needs the contouring controller")
+    if float(ctrl.terms.catch_up[Output.Y_H]) <= 0.0:
+        raise ConfigError(scn.source, key, "settled_return needs controller.catch_up.contour > 0 (the rate it raises)")
+    sr = scn.file.controller.settled_return_law()
+    if sr.rate <= float(ctrl.terms.catch_up[Output.Y_H]):
+        raise ConfigError(scn.source, key, f"settled_return.rate ({sr.rate:g} m/s) must exceed catch_up.contour")
+    ctrl.start_settled_return(SettledReturn(omega=capture_omega(ctrl), **sr.model_dump()))
+
 
 def start_recovery(scn: Scenario, ctrl) -> None:
     """controller.recovery: the recovery step given to the contouring controller."""
@@ -241,6 +257,21 @@ def start_feet_apart(scn: Scenario, plant: Biped, ctrl) -> None:
     p = ctrl.biped.params
     ctrl.start_feet_apart(FeetApart(floor=2.0 * (p.foot_inset + 0.5 * p.foot_width) + fa.gap, band=fa.band,
                                     feet=(ctrl.biped.foot["L"], ctrl.biped.foot["R"])))
+
+
+def start_hip_strategy(scn: Scenario, ctrl) -> None:
+    """controller.hip_strategy: θ_rh's and z_h's weights in the contact QP lowered after a sideways push
+    (contourwalk.control.hip_strategy), given to the contouring controller."""
+    from contourwalk.control.hip_strategy import HipStrategy
+
+    hs = scn.file.controller.hip_strategy_law()
+    if not hasattr(ctrl, "start_hip_strategy") or getattr(ctrl, "wrench_constraint", None) is None:
+        raise ConfigError(scn.source, "controller.hip_strategy", "hip_strategy needs the contouring controller "
+                                                                 "with its contact QP (controller.wrench_constraint)")
+    if scn.file.controller.observer() is None:
+        raise ConfigError(scn.source, "controller.hip_strategy", "hip_strategy needs controller.disturbance_observer "
+                                                                 "(it acts after a sideways push the observer feels)")
+    ctrl.start_hip_strategy(HipStrategy(omega=capture_omega(ctrl), **hs.model_dump()))
 
 
 def standing_summary(sim: Simulation) -> dict:

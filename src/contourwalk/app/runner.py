@@ -24,8 +24,10 @@ from contourwalk.app.assemble import (
     standing_summary,
     start_edge,
     start_feet_apart,
-    start_recovery,
+    start_hip_strategy,
     start_quick_step,
+    start_recovery,
+    start_settled_return,
     start_speed_gait,
     start_stepping,
 )
@@ -180,6 +182,8 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         ctrl.set_catch_up(catch_up.position, catch_up.contour, catch_up.ahead)
     if scn.file.controller.stepping_law():  # stepping to recover (contourwalk.control.stepping; after catch_up)
         start_stepping(scn, ctrl)
+    if scn.file.controller.settled_return_law():  # the contour row's rate once settled (control.settled_return)
+        start_settled_return(scn, ctrl)
     if scn.file.controller.speed_gait_law():  # a fast hip's step for its speed (ContouringController.set_stance)
         start_speed_gait(scn, ctrl)
     if scn.file.controller.quick_step_law():  # a quick step while ξ is off the stance sole (control.quick_step)
@@ -188,6 +192,8 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         start_feet_apart(scn, plant, ctrl)
     if scn.file.controller.edge_law():  # the pushed edge's CoP bound (contourwalk.control.edge)
         start_edge(scn, ctrl)
+    if scn.file.controller.hip_strategy_law():  # θ_rh's, z_h's QP weights after a sideways push (control.hip_strategy)
+        start_hip_strategy(scn, ctrl)
     if scn.file.controller.observer() is not None and not hasattr(ctrl, "work"):  # (contourwalk.control.disturbance)
         raise ConfigError(scn.source, "controller.disturbance_observer", "the observer needs the contouring controller")
     lift_off = None
@@ -249,9 +255,9 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     recovery = getattr(ctrl, "recovery", None)
     if recovery is not None:  # how many recovery swings, and fades after them
         summary["recovery_steps"], summary["recovery_fades"] = recovery.steps, recovery.fades
-    feet_apart = getattr(ctrl, "feet_apart", None)
-    if feet_apart is not None:  # how often the soles' floor acted
-        summary.update(feet_apart.summary())
+    for part in ("feet_apart", "settled_return", "hip_strategy"):  # how often each acted
+        if getattr(ctrl, part, None) is not None:
+            summary.update(getattr(ctrl, part).summary())
     if sim.observer.enabled[0]:  # the disturbance observer: the largest force it saw and its impulse
         summary["disturbance_force_max"] = float(sim.observer.totals[0])
         summary["disturbance_impulse"] = [float(x) for x in sim.observer.totals[1:]]

@@ -37,11 +37,12 @@ from contourwalk.config.motion_schema import (
 )
 from contourwalk.config.names import ERROR_KEYS, OUTPUT_NAMES, OUTPUT_UNITS
 from contourwalk.config.quick_schema import QuickStepSection
+from contourwalk.config.return_schema import HipStrategySection, SettledReturnSection
 from contourwalk.config.validation import MAX_DURATION, PlainName, Section, fail, field_at
 
 __all__ = ["CONTOUR_FORMS", "CONTROLLER_TYPES", "MAX_DURATION", "MAX_PUSH", "MIN_RADIUS", "SD_FORMS", "ConstantSd",
            "ContourSection", "ControllerSection", "DisturbancesSection", "ErrorsSection", "FaultsSection", "GuardSection",
-           "InitialSection",
+           "HipStrategySection", "InitialSection",
            "NoiseSection", "PaperSd", "PeriodicSd", "PiecewiseSd", "PushSection", "RecoverySection", "ScenarioFile",
            "SdSection", "StandingSection", "SteppingSection", "VideoSection", "WrenchConstraintSection", "check_duration",
            "key_unit"]
@@ -236,6 +237,8 @@ class ControllerSection(Section):
                                                                    "sole's edge, the step goes on as a shorter "
                                                                    "family member's: true, false or its settings "
                                                                    "(docs/ground.md)")
+    settled_return: bool | SettledReturnSection = Field(False, description="the contour row's catch-up rate raised "
+                                                        "once the hip follows its return: true, false or its settings")
     catch_up: bool | CatchUpSection = Field(False, description="the position (and contour) row closes a large error "
                                                                "at a bounded rate: true, false or its settings (the "
                                                                "contouring controller; docs/ground.md)")
@@ -252,6 +255,8 @@ class ControllerSection(Section):
     edge: bool | EdgeSection = Field(
         False, description="after a sideways push the contact QP's CoP bound on the stance sole's pushed edge moves "
                            "to edge.margin: true, false or its settings (docs/ground.md)")
+    hip_strategy: bool | HipStrategySection = Field(False, description="after a sideways push the contact QP gives way "
+                                                    "on the hip's roll and height first: true, false or its settings")
 
     @field_validator("type", mode="after")
     @classmethod
@@ -293,6 +298,14 @@ class ControllerSection(Section):
     def quick_step_law(self) -> QuickStepSection | None:
         """``quick_step``'s settings (true: the defaults), None when off."""
         return QuickStepSection() if self.quick_step is True else (self.quick_step or None)
+
+    def settled_return_law(self) -> SettledReturnSection | None:
+        """``settled_return``'s settings (true: the defaults), None when off."""
+        return SettledReturnSection() if self.settled_return is True else (self.settled_return or None)
+
+    def hip_strategy_law(self) -> HipStrategySection | None:
+        """``hip_strategy``'s settings (true: the defaults), None when off."""
+        return HipStrategySection() if self.hip_strategy is True else (self.hip_strategy or None)
 
     def catch_up_law(self) -> CatchUpSection | None:
         """``catch_up``'s settings (true: the defaults), None when off."""
