@@ -131,6 +131,7 @@ class ContouringController(Controller):
         """With a gait family: a step whose capture point leaves the stance sole goes on as a shorter member's
         (contourwalk.control.quick_step; docs/ground.md, "A quick step")."""
         self.quick = quick
+
     def start_settled_return(self, schedule) -> None:
         """The contour row's catch-up rate raised once the hip follows its return (contourwalk.control.settled_return)."""
         self.settled_return = schedule
