@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from push_set import SET_WITH_CAPTURE_STEP
 
 from contourwalk.app.runner import build_simulation
 from contourwalk.app.scenario import SCENARIO_DIR, load_scenario
@@ -16,10 +17,7 @@ from contourwalk.control.edge import COP_Y_MAX, COP_Y_MIN, EdgeBound
 from contourwalk.model import foot
 from contourwalk.model.biped import Biped
 
-# the shipped push sweep's set: (scenarios/sweep_ground_push.yaml; the capture step)
-SET = {"controller__disturbance_observer": True, "controller__catch_up": {"position": 0.1, "contour": 0.1, "ahead": 0.05},
-       "controller__touchdown_ramp": True, "controller__recovery": True, "controller__feet_apart": True,
-       "controller__ankle_slew": True, "controller__speed_gait": True, "controller__stepping": {"lateral": True}}
+SET = SET_WITH_CAPTURE_STEP  # the push sweep's set: without controller.edge, the capture step (tests/push_set.py)
 
 
 class _Data:

@@ -8,6 +8,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
+from push_set import SET_WITH_CAPTURE_STEP
 
 from contourwalk.app.runner import build_simulation
 from contourwalk.app.scenario import SCENARIO_DIR, load_scenario
@@ -15,10 +16,7 @@ from contourwalk.config.errors import ConfigError
 from contourwalk.control.quick_step import QuickStep
 from contourwalk.control.stepping import X_H2SW, Y_H2SW
 
-SHIPPED = {"controller__disturbance_observer": True, "controller__touchdown_ramp": True, "controller__recovery": True,
-           "controller__feet_apart": True, "controller__ankle_slew": True, "controller__speed_gait": True,
-           "controller__catch_up": {"position": 0.1, "contour": 0.1, "ahead": 0.05},
-           "controller__stepping": {"lateral": True}}  # sweep_ground_push.yaml's set: before controller.edge, capture-step half
+SHIPPED = SET_WITH_CAPTURE_STEP  # sweep_ground_push.yaml's set: before controller.edge, capture-step half
 OMEGA = 3.77  # 1/s: √(g/z_h) at the gait's hip height
 
 
@@ -122,10 +120,10 @@ def test_a_push_towards_the_stance_foot_shortens_the_swing_in_progress():
     ~3.19 s instead of 3.249 s; the right stance that follows starts at its own member's θ0."""
     push = {"magnitude": 150.0, "direction_deg": 90.0, "start": 3.0, "duration": 0.1}
     plain = _sim(3.3, push, **SHIPPED).run()
-    first = [i.t for i in plain.impacts if i.t > 3.0][0]
+    first = next(i.t for i in plain.impacts if i.t > 3.0)
     assert first == pytest.approx(3.249, abs=0.005)
     sim = _sim(3.3, push, **SHIPPED, controller__quick_step=True).run()
     t, stance, fraction, beyond, side = sim.ctrl.quick.log[0]
     assert stance == 0 and side == 1.0 and 0.4 < fraction < 0.6 and 3.05 < t < 3.15 and beyond > 0.0
-    quick = [i.t for i in sim.impacts if i.t > 3.0][0]
+    quick = next(i.t for i in sim.impacts if i.t > 3.0)
     assert quick < first - 0.04

@@ -9,6 +9,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from push_set import SET_WITH_CAPTURE_STEP
 
 from contourwalk.app.runner import build_simulation
 from contourwalk.app.scenario import SCENARIO_DIR, load_scenario
@@ -21,11 +22,8 @@ Y = Output.Y_H
 
 def _scenario(schedule, duration, push=None, **over):
     """ground_push with the shipped push sweep's set: and the lateral capture step."""
-    keys = {"controller__disturbance_observer": True, "controller__catch_up": {"position": 0.1, "contour": 0.1,
-                                                                             "ahead": 0.05},
-            "controller__touchdown_ramp": True, "controller__recovery": True, "controller__feet_apart": True,
-            "controller__ankle_slew": True, "controller__speed_gait": True, "controller__stepping": {"lateral": True},
-            "controller__settled_return": schedule, **({"disturbances": {"push": push}} if push else {}), **over}
+    keys = {**SET_WITH_CAPTURE_STEP, "controller__settled_return": schedule,  # tests/push_set.py
+            **({"disturbances": {"push": push}} if push else {}), **over}
     return load_scenario(SCENARIO_DIR / "ground_push.yaml", duration=duration, **keys)
 
 
