@@ -186,18 +186,18 @@ class ContouringController(Controller):
         if self.stepping is not None:
             x_st -= float(self.stepping.offset[0])
         self._new_step(stance, x_st, y_st, t)
+        fast = False
         if self.family is not None:
             v = self.touchdown_speed(t, self.gait.step_length)
             fast = self.speed_gait is not None and not recovered and v_h - v > self.speed_gait
             self.set_gait(self.family.at(v_h if fast else v))
-            if fast:  # the hip's speed's member from its start: the phase restarts at its θ0, the hip where it is
-                self._new_step(stance, x_h - self.gait.theta0, y_st, t)
         elif self.stepping is not None:  # the gait's own landing target again
             self.set_gait(self.gait)
-        if recovered:  # after a recovery step's landing (moved and re-timed) the phase restarts at θ0
+        quick = self.quick is not None and self.quick.new_step() and self.quick.restart
+        # the phase restarts at the (new) gait's θ0 with the hip where it is: after the hip's speed's member was
+        # taken, after a recovery step's landing (moved and re-timed), after a quick member's landing
+        if fast or recovered or quick:
             self._new_step(stance, x_h - self.gait.theta0, y_st, t)
-        if self.quick is not None and self.quick.new_step() and self.quick.restart and not recovered:
-            self._new_step(stance, x_h - self.gait.theta0, y_st, t)  # (after the quick member's landing)
 
     def _quicken(self, t: float) -> None:
         """The step in progress goes on as the quick step's member at the same fraction of its phase, the hip where

@@ -204,6 +204,7 @@ def start_quick_step(scn: Scenario, ctrl) -> None:
         raise ConfigError(scn.source, "controller.quick_step", "quick_step needs a gait family (gait: ground, ...)")
     ctrl.start_quick_step(QuickStep(omega=capture_omega(ctrl), **scn.file.controller.quick_step_law().model_dump()))
 
+
 def start_settled_return(scn: Scenario, ctrl) -> None:
     """controller.settled_return: the contour row's catch-up rate raised once the hip follows its return
     (contourwalk.control.settled_return), given to the contouring controller (after catch_up and stepping)."""

@@ -38,7 +38,7 @@ from contourwalk.config.motion_schema import (
 from contourwalk.config.names import ERROR_KEYS, OUTPUT_NAMES, OUTPUT_UNITS
 from contourwalk.config.quick_schema import QuickStepSection
 from contourwalk.config.return_schema import HipStrategySection, SettledReturnSection
-from contourwalk.config.validation import MAX_DURATION, PlainName, Section, fail, field_at
+from contourwalk.config.validation import MAX_DURATION, PlainName, Section, fail, field_at, settings_of
 
 __all__ = ["CONTOUR_FORMS", "CONTROLLER_TYPES", "MAX_DURATION", "MAX_PUSH", "MIN_RADIUS", "SD_FORMS", "ConstantSd",
            "ContourSection", "ControllerSection", "DisturbancesSection", "ErrorsSection", "FaultsSection", "GuardSection",
@@ -102,7 +102,7 @@ class SteppingSection(Section):
 
     def lateral_law(self) -> LateralStepSection | None:
         """``lateral``'s settings (true: the defaults), None when off."""
-        return LateralStepSection() if self.lateral is True else (self.lateral or None)
+        return settings_of(self.lateral, LateralStepSection)
 
 
 class FeetApartSection(Section):
@@ -281,52 +281,51 @@ class ControllerSection(Section):
 
     def stepping_law(self) -> SteppingSection | None:
         """``stepping``'s settings (true: the defaults), None when off."""
-        return SteppingSection() if self.stepping is True else (self.stepping or None)
+        return settings_of(self.stepping, SteppingSection)
 
     def recovery_law(self) -> RecoverySection | None:
         """``recovery``'s settings (true: the defaults), None when off."""
-        return RecoverySection() if self.recovery is True else (self.recovery or None)
+        return settings_of(self.recovery, RecoverySection)
 
     def feet_apart_law(self) -> FeetApartSection | None:
         """``feet_apart``'s settings (true: the defaults), None when off."""
-        return FeetApartSection() if self.feet_apart is True else (self.feet_apart or None)
+        return settings_of(self.feet_apart, FeetApartSection)
 
     def speed_gait_law(self) -> SpeedGaitSection | None:
         """``speed_gait``'s settings (true: the defaults), None when off."""
-        return SpeedGaitSection() if self.speed_gait is True else (self.speed_gait or None)
+        return settings_of(self.speed_gait, SpeedGaitSection)
 
     def quick_step_law(self) -> QuickStepSection | None:
         """``quick_step``'s settings (true: the defaults), None when off."""
-        return QuickStepSection() if self.quick_step is True else (self.quick_step or None)
+        return settings_of(self.quick_step, QuickStepSection)
 
     def settled_return_law(self) -> SettledReturnSection | None:
         """``settled_return``'s settings (true: the defaults), None when off."""
-        return SettledReturnSection() if self.settled_return is True else (self.settled_return or None)
+        return settings_of(self.settled_return, SettledReturnSection)
 
     def hip_strategy_law(self) -> HipStrategySection | None:
         """``hip_strategy``'s settings (true: the defaults), None when off."""
-        return HipStrategySection() if self.hip_strategy is True else (self.hip_strategy or None)
+        return settings_of(self.hip_strategy, HipStrategySection)
 
     def catch_up_law(self) -> CatchUpSection | None:
         """``catch_up``'s settings (true: the defaults), None when off."""
-        return CatchUpSection() if self.catch_up is True else (self.catch_up or None)
+        return settings_of(self.catch_up, CatchUpSection)
 
     def ramp(self) -> TouchdownRampSection | None:
         """``touchdown_ramp``'s settings (true: the defaults), None when off."""
-        return TouchdownRampSection() if self.touchdown_ramp is True else (self.touchdown_ramp or None)
+        return settings_of(self.touchdown_ramp, TouchdownRampSection)
 
     def slew(self) -> AnkleSlewSection | None:
         """``ankle_slew``'s settings (true: the defaults), None when off."""
-        return AnkleSlewSection() if self.ankle_slew is True else (self.ankle_slew or None)
+        return settings_of(self.ankle_slew, AnkleSlewSection)
 
     def edge_law(self) -> EdgeSection | None:
         """``edge``'s settings (true: the defaults), None when off."""
-        return EdgeSection() if self.edge is True else (self.edge or None)
+        return settings_of(self.edge, EdgeSection)
 
     def observer(self) -> DisturbanceObserverSection | None:
         """``disturbance_observer``'s settings (true: the defaults), None when off."""
-        d = self.disturbance_observer
-        return DisturbanceObserverSection() if d is True else (d or None)
+        return settings_of(self.disturbance_observer, DisturbanceObserverSection)
 
     @model_validator(mode="after")
     def _hurwitz(self):
@@ -421,7 +420,7 @@ class ScenarioFile(Section):
         wc = self.controller.wrench_constraint
         if wc is None:
             wc = self.support == "contact"
-        return WrenchConstraintSection() if wc is True else (wc or None)
+        return settings_of(wc, WrenchConstraintSection)
 
     def noise_seed(self) -> int:
         """The sensor noise's seed: ``disturbances.noise.seed``, else ``seed``."""

@@ -38,6 +38,12 @@ class Section(BaseModel):
         return data
 
 
+def settings_of(value, section: type[Section]):
+    """The settings of a ``bool | section`` key: true gives ``section``'s defaults, false (or null) None, else the
+    settings as written."""
+    return section() if value is True else (value or None)
+
+
 def _plain_name(v):
     if v is not None and (not v or any(c in v for c in "/\\") or v.startswith(".")):
         fail(f"expected a plain name usable as a folder name, got {v!r}")

@@ -51,7 +51,7 @@ class EdgeBound:
         self.margin_now = wc.cop_margin  # m: the pushed edge's bound at the last update
         self.side = 0.0  # +1: the +y edge loosened, -1: the -y edge, 0: none
         self.until = -np.inf  # s: it holds until then
-        self.active_time = 0.0  # s: how long it held (control updates x their spacing: the summary's)
+        self.active_time = 0.0  # s: how long it held (the control updates' spacing, summed)
         self._t = None
         self.rows_set = None  # the stance whose row is loosened now, or None
 

@@ -127,7 +127,7 @@ class CapturePointStepping:
         if not np.any(d) and not self._moved:
             return False
         self.offset[:] = d
-        a[stance, [X_H2SW, Y_H2SW], -2:] = self._base[stance] + d[:, None]
+        self.apply(a, stance)
         if np.any(d) and not self._moved:
             self.steps += 1
         self._moved = self._moved or bool(np.any(d))
