@@ -103,6 +103,7 @@ class ContouringController(Controller):
         self.quick = None  # contourwalk.control.quick_step.QuickStep, or None
         self.settled_return = None  # contourwalk.control.settled_return.SettledReturn, or None
         self.hip_strategy = None  # contourwalk.control.hip_strategy.HipStrategy, or None
+        self.rebase = None  # contourwalk.control.rebase.Rebase, or None
         self._t = 0.0  # the last compute's time (s)
         self._give_way = 0.0  # |v − v_PD| of the last contact QP on the contour row y_h (m/s²)
 
@@ -141,6 +142,10 @@ class ContouringController(Controller):
         """θ_rh's and z_h's QP weights lowered after a sideways push (contourwalk.control.hip_strategy)."""
         self.hip_strategy = strategy
         strategy.bind(self.terms, self.wrench_constraint.W)
+
+    def start_rebase(self, rebase) -> None:
+        """The new lateral swing row re-based after a wide step's touchdown (contourwalk.control.rebase)."""
+        self.rebase = rebase
 
     def set_catch_up(self, position: float, contour: float, ahead: float | None = None) -> None:
         """The largest rates (m/s) at which the position row x_h - s_d and the contour row y_h - σ(θ) are asked to
@@ -293,6 +298,8 @@ class ContouringController(Controller):
             self.stepping.update(self.pattern.a, int(wk.step[0].stance), wk.y, wk.ydot, self.phase_fraction(),
                                  self._give_way, t, self.y_st)
             self._give_way = 0.0
+        if self.rebase is not None:  # after a wide step's touchdown, the new swing row (contourwalk.control.rebase)
+            self.rebase.update(self, dat, data, t)
         self._t = t
         rec = self.recovery  # the swing rows on the recovery trajectory (or its fade), in Python
         rec_rows = rec is not None and rec.engaged(t, wk, self.gait, self.s_d, self._theta_fraction())

@@ -234,6 +234,20 @@ def start_recovery(scn: Scenario, ctrl) -> None:
                                      **{k: v for k, v in rc.model_dump().items() if k in names}))
 
 
+def start_rebase(scn: Scenario, ctrl) -> None:
+    """controller.rebase: the new lateral swing row re-based after a wide step (contourwalk.control.rebase)."""
+    from contourwalk.config.rebase_schema import RebaseSection
+    from contourwalk.config.validation import settings_of
+    from contourwalk.control.rebase import Rebase
+
+    law = settings_of(scn.file.controller.rebase, RebaseSection)
+    if not hasattr(ctrl, "start_rebase"):
+        raise ConfigError(scn.source, "controller.rebase", "rebase needs the contouring controller")
+    if law.sideways and scn.file.controller.observer() is None:  # (its sideways gate would never open)
+        raise ConfigError(scn.source, "controller.rebase", "rebase.sideways needs controller.disturbance_observer")
+    ctrl.start_rebase(Rebase(omega=capture_omega(ctrl), disturbance=ctrl.work.disturbance, **law.model_dump()))
+
+
 def start_edge(scn: Scenario, ctrl) -> None:
     """controller.edge: the contact QP's CoP bound on the pushed edge after a sideways push (contourwalk.control.edge)."""
     from contourwalk.control.edge import EdgeBound

@@ -26,6 +26,7 @@ from contourwalk.app.assemble import (
     start_feet_apart,
     start_hip_strategy,
     start_quick_step,
+    start_rebase,
     start_recovery,
     start_settled_return,
     start_speed_gait,
@@ -192,6 +193,8 @@ def build_simulation(scn: Scenario, duration: float | None = None, controller=No
         start_feet_apart(scn, plant, ctrl)
     if scn.file.controller.edge_law():  # the pushed edge's CoP bound (contourwalk.control.edge)
         start_edge(scn, ctrl)
+    if scn.file.controller.rebase:  # a wide step's new swing row re-based (contourwalk.control.rebase)
+        start_rebase(scn, ctrl)
     if scn.file.controller.hip_strategy_law():  # θ_rh's, z_h's QP weights after a sideways push (control.hip_strategy)
         start_hip_strategy(scn, ctrl)
     if scn.file.controller.observer() is not None and not hasattr(ctrl, "work"):  # (contourwalk.control.disturbance)
@@ -255,7 +258,7 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     recovery = getattr(ctrl, "recovery", None)
     if recovery is not None:  # how many recovery swings, and fades after them
         summary["recovery_steps"], summary["recovery_fades"] = recovery.steps, recovery.fades
-    for part in ("feet_apart", "settled_return", "hip_strategy"):  # how often each acted
+    for part in ("feet_apart", "settled_return", "hip_strategy", "rebase"):  # how often each acted
         if getattr(ctrl, part, None) is not None:
             summary.update(getattr(ctrl, part).summary())
     if sim.observer.enabled[0]:  # the disturbance observer: the largest force it saw and its impulse

@@ -37,6 +37,7 @@ from contourwalk.config.motion_schema import (
 )
 from contourwalk.config.names import ERROR_KEYS, OUTPUT_NAMES, OUTPUT_UNITS
 from contourwalk.config.quick_schema import QuickStepSection
+from contourwalk.config.rebase_schema import RebaseSection
 from contourwalk.config.return_schema import HipStrategySection, SettledReturnSection
 from contourwalk.config.validation import MAX_DURATION, PlainName, Section, fail, field_at, settings_of
 
@@ -257,6 +258,7 @@ class ControllerSection(Section):
                            "to edge.margin: true, false or its settings (docs/ground.md)")
     hip_strategy: bool | HipStrategySection = Field(False, description="after a sideways push the contact QP gives way "
                                                     "on the hip's roll and height first: true, false or its settings")
+    rebase: bool | RebaseSection = Field(False, description="a wide step's new swing row re-based (docs/ground.md)")
 
     @field_validator("type", mode="after")
     @classmethod
