@@ -271,6 +271,7 @@ def start_feet_apart(scn: Scenario, plant: Biped, ctrl) -> None:
                                                                "across the stance foot, whose frame the line's)")
     p = ctrl.biped.params
     ctrl.start_feet_apart(FeetApart(floor=2.0 * (p.foot_inset + 0.5 * p.foot_width) + fa.gap, band=fa.band,
+                                    smooth=fa.smooth, wide=fa.wide, engage=fa.engage, hold=fa.hold,
                                     feet=(ctrl.biped.foot["L"], ctrl.biped.foot["R"])))
 
 

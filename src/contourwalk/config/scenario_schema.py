@@ -20,6 +20,7 @@ from pydantic import BaseModel, Field, create_model, field_validator, model_vali
 from contourwalk.config.disturbance_schema import MAX_PUSH, DisturbancesSection, NoiseSection, PushSection
 from contourwalk.config.edge_schema import EdgeSection
 from contourwalk.config.errors import ConfigError
+from contourwalk.config.feet_schema import FeetApartSection
 from contourwalk.config.gains import gain_vectors, hurwitz_margin, parse_gains
 from contourwalk.config.loop_schema import FaultsSection, GuardSection
 from contourwalk.config.model_params import ModelParams
@@ -104,16 +105,6 @@ class SteppingSection(Section):
     def lateral_law(self) -> LateralStepSection | None:
         """``lateral``'s settings (true: the defaults), None when off."""
         return settings_of(self.lateral, LateralStepSection)
-
-
-class FeetApartSection(Section):
-    """The swing sole kept off the stance sole (contourwalk.control.feet_apart): the lateral swing row's reference
-    never closer to the stance foot than where the soles' inner edges are ``gap`` apart, in the world."""
-
-    gap: float = Field(0.004, ge=0.0, le=0.05, description="m: the least distance between the soles' inner edges "
-                                                          "that the swing foot's reference keeps")
-    band: float = Field(0.004, gt=0.0, le=0.05, description="m: the floor's smoothing; beyond gap + band from the "
-                                                           "stance sole the reference is the pattern's")
 
 
 class SpeedGaitSection(Section):

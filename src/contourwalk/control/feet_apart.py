@@ -41,7 +41,7 @@ from dataclasses import dataclass
 from contourwalk.config.names import Output
 from contourwalk.model.kinematics import SOLE
 
-ROW, ROW_X = Output.Y_H2SW.value, Output.X_H2SW.value
+ROW, ROW_X, CONTOUR = Output.Y_H2SW.value, Output.X_H2SW.value, Output.Y_H.value
 
 
 def soft_floor(x: float, b: float) -> tuple[float, float, float]:
@@ -53,18 +53,39 @@ def soft_floor(x: float, b: float) -> tuple[float, float, float]:
     return (x + b) ** 2 / (4.0 * b), (x + b) / (2.0 * b), 1.0 / (2.0 * b)
 
 
+def smooth_floor(x: float, b: float) -> tuple[float, float, float]:
+    """h(x), h′(x), h″(x) of the C² floor (m, −, 1/m): h′ the smoothstep 3u² − 2u³ of u = (x + b)/(2b), so
+    h = 2b (u³ − u⁴/2) on (−b, b) (x above, 0 below: h(b) = b as ∫₀¹ h′ du = 1/2), h″ = 3u(1 − u)/b zero at both
+    edges (continuous, peak 0.75/b against the C¹ floor's constant 0.5/b) and h‴ = 3(1 − 2u)/(2b²) bounded."""
+    if x >= b:
+        return x, 1.0, 0.0
+    if x <= -b:
+        return 0.0, 0.0, 0.0
+    u = (x + b) / (2.0 * b)
+    return 2.0 * b * u ** 3 * (1.0 - 0.5 * u), u * u * (3.0 - 2.0 * u), 3.0 * u * (1.0 - u) / b
+
+
 @dataclass
 class FeetApart:
     """The floor's settings (m) and counts.  floor: f, the least sole-point distance across the stance foot; band: b;
-    feet: the foot bodies' ids (L, R) in the controller's model (their yaw)."""
+    smooth: h the C² smooth_floor, not the C¹ soft_floor; feet: the foot bodies' ids (L, R) in the controller's model
+    (their yaw)."""
 
     floor: float
     band: float = 0.004
+    smooth: bool = False  # the C² floor (smooth_floor) instead of the C¹ one (soft_floor)
+    wide: float | None = None  # m: the band of a step that starts off the line (|e_y| > engage) or pushed, or None
+    engage: float = 0.02  # m: |y_h − σ| at a step's first update beyond which its band is ``wide``
+    hold: int = 15  # steps: and this many steps after the observer last felt a sideways force (|F_y| > |F_x|)
     feet: tuple[int, int] = (-1, -1)
     updates: int = 0  # control updates at which the floor changed the row
     steps: int = 0  # steps in which it did
     closest: float = float("inf")  # m: the smallest distance across of the pattern's reference where it acted
     _step: tuple | None = None  # the stance sole point of the last step counted
+    _stance: int = -1  # the stance of the last update (a new step: its band chosen)
+    b: float = 0.0  # m: this step's band (``band``, or ``wide``)
+    wide_steps: int = 0  # steps whose band was ``wide``
+    _since: int = 1 << 30  # steps begun since the observer last felt a sideways force
 
     def _frame(self, wk, data) -> tuple[int, float, float, float]:
         """(stance, s, sin ψ, cos ψ) at the outputs in wk; ψ the stance foot's yaw (data.xmat)."""
@@ -73,6 +94,24 @@ class FeetApart:
         c, sn = float(R[0]), float(R[3])
         norm = (c * c + sn * sn) ** 0.5
         return st, (-1.0 if st == 0 else 1.0), sn / norm, c / norm
+
+    def _band(self, wk) -> float:
+        """This step's band b (m), chosen at its first update: ``wide`` where the step starts off the line (|e_y| >
+        ``engage``) or within ``hold`` steps of a sideways force felt by the observer, else ``band`` (so with no
+        push, or one along the line that leaves |e_y| ≤ ``engage``, the floor is the one without ``wide``)."""
+        if self.wide is None:
+            return self.band
+        st, fx, fy = int(wk.step[0].stance), float(wk.disturbance[0]), float(wk.disturbance[1])
+        new = st != self._stance
+        self._since += new
+        if fy != 0.0 and abs(fy) > abs(fx):
+            self._since = 0
+        if new:
+            self._stance = st
+            away = abs(float(wk.y[CONTOUR])) > self.engage or self._since <= self.hold
+            self.b = self.wide if away else self.band
+            self.wide_steps += self.b != self.band
+        return self.b
 
     def margin(self, wk, data) -> float:
         """x (m): how far the swing rows' reference (the outputs in wk) is beyond the floor, across the stance foot."""
@@ -83,17 +122,17 @@ class FeetApart:
 
     def engaged(self, wk, data) -> bool:
         """Whether the floor changes the row at the outputs in wk (the reference within f + b of the stance foot)."""
-        return self.margin(wk, data) < self.band
+        return self.margin(wk, data) < self._band(wk)
 
     def rows(self, wk, data) -> bool:
         """The lateral swing row of the outputs in wk (value, Jacobian row, drift, rate) with the floor; whether it
         changed it."""
-        x = self.margin(wk, data)
-        if x >= self.band:
+        x, b = self.margin(wk, data), self._band(wk)
+        if x >= b:
             return False
         st, s, sn, c = self._frame(wk, data)
         so, kin = SOLE[1 - st], wk.kinematics
-        h, dh, ddh = soft_floor(x, self.band)
+        h, dh, ddh = (smooth_floor if self.smooth else soft_floor)(x, b)
         A, y, ydot, drift = wk.A, wk.y, wk.ydot, wk.drift
         tan = sn / c
         jx, jy = kin.jacobian[so, 0], kin.jacobian[so, 1]
@@ -118,4 +157,5 @@ class FeetApart:
     def summary(self) -> dict:
         """summary.json's keys: how often the floor acted and how close the pattern's reference came (m)."""
         return {"feet_apart_updates": self.updates, "feet_apart_steps": self.steps,
-                "feet_apart_closest": None if self.updates == 0 else float(self.closest)}
+                "feet_apart_closest": None if self.updates == 0 else float(self.closest),
+                **({} if self.wide is None else {"feet_apart_wide_steps": self.wide_steps})}
