@@ -199,10 +199,17 @@ class ContouringController(Controller):
         elif self.stepping is not None:  # the gait's own landing target again
             self.set_gait(self.gait)
         quick = self.quick is not None and self.quick.new_step() and self.quick.restart
+        if self._two_step() is not None:  # (contourwalk.control.two_step: each step checked afresh)
+            self._two_step().new_step()
         # the phase restarts at the (new) gait's θ0 with the hip where it is: after the hip's speed's member was
         # taken, after a recovery step's landing (moved and re-timed), after a quick member's landing
         if fast or recovered or quick:
             self._new_step(stance, x_h - self.gait.theta0, y_st, t)
+
+    def _two_step(self):
+        """The lateral capture step's two-step plan (contourwalk.control.two_step.TwoStep), or None."""
+        st = self.stepping
+        return None if st is None or st.lateral is None else st.lateral.two_step
 
     def _quicken(self, t: float) -> None:
         """The step in progress goes on as the quick step's member at the same fraction of its phase, the hip where
@@ -294,6 +301,10 @@ class ContouringController(Controller):
             self.settled_return.update(t, wk.y, wk.ydot, wk.disturbance[:3], self._give_way)
             if self.stepping is None:  # (else stepping's update below reads and clears it)
                 self._give_way = 0.0
+        plan = self._two_step()
+        if plan is not None:  # the landing after a floor step, two steps ahead (contourwalk.control.two_step)
+            plan.update(self.biped.model, data, int(wk.step[0].stance), self.phase_fraction(), t,
+                        float(wk.y[Output.Y_H] + wk.ydot[Output.Y_H] / plan.omega))
         if self.stepping is not None:  # the landing target from the last update's outputs (and contact QP)
             self.stepping.update(self.pattern.a, int(wk.step[0].stance), wk.y, wk.ydot, self.phase_fraction(),
                                  self._give_way, t, self.y_st)

@@ -171,7 +171,10 @@ def capture_omega(ctrl) -> float:
 
 def start_stepping(scn: Scenario, ctrl) -> None:
     """controller.stepping: the capture-point stepping law given to the contouring controller."""
+    from contourwalk.config.quick_schema import TwoStepSection
+    from contourwalk.config.validation import settings_of
     from contourwalk.control.stepping import CapturePointStepping, LateralCapture
+    from contourwalk.control.two_step import TwoStep
 
     if not hasattr(ctrl, "start_stepping"):
         raise ConfigError(scn.source, "controller.stepping", "stepping needs the contouring controller")
@@ -181,6 +184,14 @@ def start_stepping(scn: Scenario, ctrl) -> None:
         **ls.model_dump(exclude={"width"}), width=2.0 * abs(g.y_land) if ls.width else 0.0,
         rate=float(ctrl.terms.catch_up[y]), kp_kd=float(ctrl.terms.kp[y] / ctrl.terms.kd[y]),
         step_time=g.step_length / max(float(ctrl.s_d(0.0)[1]), 0.1))
+    two = settings_of(scn.file.controller.two_step, TwoStepSection)
+    if lateral is not None and two is not None:  # the landing after a floor step (contourwalk.control.two_step)
+        if lateral.width <= 0.0:
+            raise ConfigError(scn.source, "controller.two_step", "two_step needs stepping.lateral.width (its floor)")
+        half, inset = 0.5 * scn.file.model.foot_width, scn.file.model.foot_inset
+        lateral.two_step = TwoStep(omega=capture_omega(ctrl), step_time=lateral.step_time, y_std=abs(g.y_std),
+                                   inset=inset, gap=lateral.width - lateral.narrow - 2.0 * inset - half,
+                                   **two.model_dump())
     ctrl.start_stepping(CapturePointStepping(omega=capture_omega(ctrl), gain=st.gain, deadband=st.deadband,
                                              max_step=(st.max_step, st.max_step), freeze=st.freeze, lateral=lateral))
 

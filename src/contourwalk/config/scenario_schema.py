@@ -37,7 +37,7 @@ from contourwalk.config.motion_schema import (
     SdSection,
 )
 from contourwalk.config.names import ERROR_KEYS, OUTPUT_NAMES, OUTPUT_UNITS
-from contourwalk.config.quick_schema import QuickStepSection
+from contourwalk.config.quick_schema import QuickStepSection, TwoStepSection
 from contourwalk.config.rebase_schema import RebaseSection
 from contourwalk.config.return_schema import HipStrategySection, SettledReturnSection
 from contourwalk.config.validation import MAX_DURATION, PlainName, Section, fail, field_at, settings_of
@@ -229,6 +229,7 @@ class ControllerSection(Section):
                                                                    "sole's edge, the step goes on as a shorter "
                                                                    "family member's: true, false or its settings "
                                                                    "(docs/ground.md)")
+    two_step: bool | TwoStepSection = Field(False, description="the landing after a floor step, planned two steps ahead")
     settled_return: bool | SettledReturnSection = Field(False, description="the contour row's catch-up rate raised "
                                                         "once the hip follows its return: true, false or its settings")
     catch_up: bool | CatchUpSection = Field(False, description="the position (and contour) row closes a large error "

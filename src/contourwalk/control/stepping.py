@@ -33,7 +33,8 @@ growing outward by the capture step alone until ``outward_freeze`` (both off by 
 leaves the swing foot 50-100 ms to move out, docs/ground.md).  And (``width``) never narrower than the gait's step width less ``narrow``
 from the stance foot: the hip-relative landing is narrower than the gait's wherever the hip has come closer to the
 stance foot than on the gait (returning to the line), and the soles, 9.5 mm apart on the gait, pass through each
-other (the model's feet do not collide).  Measured: docs/ground.md "Stepping to recover".
+other (the model's feet do not collide).  Measured: docs/ground.md "Stepping to recover".  After a floor step the
+lateral offset may be the two-step plan's instead (``two_step``, contourwalk.control.two_step; off by default).
 
 The deadband's default, 8 cm, is what the ankle recovers alone (measured with the disturbance observer: runs
 without stepping came back from |e_ξ| of 82-92 mm along and 82-100 mm sideways); with 5 mm the law moved
@@ -108,7 +109,9 @@ class CapturePointStepping:
         if self._base is None or fraction < 0.0:
             return self._moved
         late = fraction >= self.freeze  # past freeze: held, but for the lateral offset's outward growth to outward_freeze
-        if late and (self.lateral is None or fraction >= self._outward_freeze()):
+        ts = self.lateral.two_step if self.lateral is not None else None  # (contourwalk.control.two_step)
+        planned = ts is not None and ts.armed and fraction < ts.freeze  # the landing after a floor step: planned
+        if late and not planned and (self.lateral is None or fraction >= self._outward_freeze()):
             return self._moved
         e = self.error(y, ydot)
         d = self.gain * np.sign(e) * np.maximum(np.abs(e) - self.deadband, 0.0)
@@ -118,7 +121,12 @@ class CapturePointStepping:
         side = -1.0 if stance == 0 else 1.0  # the swing foot's outward direction (the right foot swings: -y)
         if self.lateral is not None:
             d[1], inward = self._lateral(y, ydot, give_way, t, side), self.lateral.inward
-        if late:  # between freeze and outward_freeze: the along offset held, the lateral one grows only outward,
+        if planned:  # two steps ahead (the capture step's offset where further out), until the plan's freeze
+            d[0] = self.offset[0] if late else d[0]
+            d[1] = ts.combine(side * max(side * d[1], -inward), side, t)
+            if self.lateral.width > 0.0 and y_st is not None:
+                d[1] = self._no_narrower(d[1], stance, y, ydot, fraction, y_st)
+        elif late:  # between freeze and outward_freeze: the along offset held, the lateral one grows only outward,
             d[0], d[1] = self.offset[0], side * max(side * d[1], side * self.offset[1])  # by the capture step alone
         else:
             d[1] = side * max(side * d[1], -inward)
@@ -192,3 +200,4 @@ class LateralCapture:
     outward_freeze: float | None = None  # the phase fraction to which it may still grow outward (None: freeze)
     rate: float = 0.0
     kp_kd: float = 841.0 / 58.0
+    two_step: object | None = None  # contourwalk.control.two_step.TwoStep: the landing after a floor step (None: off)
