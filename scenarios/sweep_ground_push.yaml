@@ -15,10 +15,13 @@ set:
   controller.catch_up: {position: 0.1, contour: 0.1, ahead: 0.05}  # x_h - s_d and y_h - sigma closed at <= 0.1 m/s, x_h - s_d at 0.05 while ahead (docs/ground.md)
   controller.touchdown_ramp: true         # the ankles' torques follow the landing foot's built load (docs/ground.md)
   controller.recovery: true               # a recovery step (the swing on a clock) after a backward push (docs/ground.md)
-  controller.feet_apart: true             # the swing sole's reference never within 4 mm of the stance sole (docs/ground.md)
+  controller.feet_apart: {smooth: true, wide: 0.01, engage: 1.0}  # the swing sole's reference never within 4 mm of the stance sole, met smoothly, over 10 mm after a sideways push (docs/ground.md)
   controller.ankle_slew: true             # the stance ankles' torques move <= 5 N·m per ms after a push's onset (docs/ground.md)
   controller.speed_gait: true             # a touchdown with the hip > 0.1 m/s ahead of ṡ_d steps with the family's member for its speed (docs/ground.md)
   controller.edge: true                   # after a sideways push the stance sole's CoP may reach the pushed edge while the foot lies flat (docs/ground.md)
+  controller.rebase: true                 # after a wide step's touchdown the lateral swing row starts where the foot is (docs/ground.md)
+  controller.two_step: true               # after a floor step the landing on the push's side planned two steps ahead (docs/ground.md)
+  controller.settled_return: {give_way: 10, capture: 0.05}  # the contour row's return at 0.2 m/s once settled (docs/ground.md)
 sample: grid
 parameters:
   controller.stepping: {values: [false, {lateral: true}]}  # the 8 cm law along, the lateral capture step sideways

@@ -148,9 +148,10 @@ def test_bad_settings_name_the_key():
 
 
 def test_the_shipped_push_sweep_keeps_the_soles_apart():
-    """scenarios/sweep_ground_push.yaml turns the floor on for both halves (stepping off and the capture step)."""
+    """scenarios/sweep_ground_push.yaml turns the floor on for both halves (stepping off and the capture step), met
+    smoothly and over the wide band only after a sideways push (engage 1.0: not on a forward push's sideways wobble)."""
     from contourwalk.app.sweep import load_sweep
 
     sweep = load_sweep("sweep_ground_push")
-    assert sweep.file.set["controller.feet_apart"] is True
+    assert sweep.file.set["controller.feet_apart"] == {"smooth": True, "wide": 0.01, "engage": 1.0}
     assert sweep.file.success.feet_gap == 0.0

@@ -289,3 +289,15 @@ def test_shipped_sweeps_answer_by_name(capsys):
     assert ("no shipped sweep of that name (shipped: ground (sweep_ground.yaml), ground_push "
             "(sweep_ground_push.yaml), push (sweep_push.yaml))") in \
         capsys.readouterr().err
+
+
+def test_the_push_sweep_turns_on_the_right_push_levers():
+    """scenarios/sweep_ground_push.yaml's set: has the re-based swing row, the two-step landing and the settled return
+    with its gates (docs/ground.md, "Push recovery: where it stands"), for both halves (not swept parameters)."""
+    from contourwalk.app.sweep import load_sweep
+
+    sweep = load_sweep("sweep_ground_push")
+    assert sweep.file.set["controller.rebase"] is True
+    assert sweep.file.set["controller.two_step"] is True
+    assert sweep.file.set["controller.settled_return"] == {"give_way": 10, "capture": 0.05}
+    assert "controller.rebase" not in sweep.file.parameters and "controller.two_step" not in sweep.file.parameters
