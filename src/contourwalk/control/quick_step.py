@@ -27,9 +27,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import mujoco
-
-SIDE_SIGN = (1.0, -1.0)  # the stance foot's outward direction in y: the left foot's is +y
+from contourwalk.control.soles import SIDE_SIGN, Soles
 
 
 @dataclass
@@ -49,7 +47,7 @@ class QuickStep:
     active: bool = False  # this step was re-based
     log: list = field(default_factory=list)  # (t, stance, fraction, beyond (m), side: +1 outward / -1 inward)
     _done: bool = False
-    _geoms: tuple | None = None
+    _soles: Soles = field(default_factory=Soles)
 
     def new_step(self) -> bool:
         """A touchdown; whether the step that ended was a quick one."""
@@ -59,12 +57,9 @@ class QuickStep:
     def beyond(self, model, data, stance: int) -> tuple[float, float]:
         """(m, side): how far the capture point ξ_y lies beyond the stance sole's outer (side +1) or inner (−1) edge
         (negative: within), from the hip's position and velocity (the free joint's y, ẏ) and the sole box."""
-        if self._geoms is None:
-            ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"foot_{s}") for s in "LR"]
-            self._geoms = (ids, [float(model.geom_size[g][1]) for g in ids])
-        g, half = self._geoms[0][stance], self._geoms[1][stance]
+        c, half = self._soles.sole(model, data, stance)
         xi = float(data.qpos[1] + data.qvel[1] / self.omega)
-        d = SIDE_SIGN[stance] * (xi - float(data.geom_xpos[g][1]))  # + outward of the sole's centre
+        d = SIDE_SIGN[stance] * (xi - c)  # + outward of the sole's centre
         return (d - half - self.margin, 1.0) if d >= 0.0 else (-d - half - self.inner, -1.0)
 
     def wanted(self, model, data, stance: int, fraction: float, t: float) -> bool:

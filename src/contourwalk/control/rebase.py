@@ -46,15 +46,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import mujoco
 import numpy as np
 
 from contourwalk.config.names import PATTERN_ROWS, Output
 from contourwalk.control import kernel
 from contourwalk.control.bezier import bezier
+from contourwalk.control.soles import SIDE_SIGN, Soles
 
 ROW = 1 + PATTERN_ROWS.index(Output.Y_H2SW)  # the lateral swing row of Pattern.a (row 0: the sway)
-SIDE_SIGN = (1.0, -1.0)  # a stance foot's outward direction in y (the left foot's is +y)
 
 
 def shapes(M: int) -> np.ndarray:
@@ -100,7 +99,7 @@ class Rebase:
     _landing: float = 0.0  # m: the stepping law's Δ_y at the last update (the landing's, at a touchdown)
     _side: float = 0.0  # +1 / −1: the sideways push felt (+y / −y), 0: none
     _until: float = -np.inf  # s: felt until then
-    _geoms: tuple | None = None
+    _soles: Soles = field(default_factory=Soles)
     _out: list = field(default_factory=lambda: [0.0, 0.0])  # m: each foot's last landing's outward Δ_y
 
     def _felt(self, t: float) -> float:
@@ -114,12 +113,9 @@ class Rebase:
     def beyond(self, model, data, stance: int) -> float:
         """How far (m) the hip's capture point ξ_y = y_h + ẏ_h/ω lies beyond the outer edge of stance ``stance``'s sole
         (negative: within it), from the free joint's y, ẏ and the sole box."""
-        if self._geoms is None:
-            ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"foot_{s}") for s in "LR"]
-            self._geoms = (ids, [float(model.geom_size[g][1]) for g in ids])
-        g, half = self._geoms[0][stance], self._geoms[1][stance]
+        c, half = self._soles.sole(model, data, stance)
         xi = float(data.qpos[1] + data.qvel[1] / self.omega)
-        return SIDE_SIGN[stance] * (xi - float(data.geom_xpos[g][1])) - half
+        return SIDE_SIGN[stance] * (xi - c) - half
 
     def update(self, ctrl, dat, data, t: float) -> bool:
         """At each control update of ctrl (the contouring controller, after its stepping law's update; ``data`` its

@@ -44,7 +44,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-SIDE_SIGN = (1.0, -1.0)  # the stance foot's outward direction in y (stance 0 = left: +y)
+from contourwalk.control.soles import SIDE_SIGN, Soles
 
 
 def lip_rate(y: float, v: float, c: float, reach: float, omega: float, tau: float) -> float:
@@ -83,18 +83,14 @@ class TwoStep:
     _fresh: bool = False  # no update yet since the touchdown (its phase is the last step's)
     _last: float | None = None  # the offset taken at the last update (m), None before the first
     _tl: float = 0.0  # its time (s)
-    _geoms: tuple | None = None
+    _soles: Soles = field(default_factory=Soles)
 
     def new_step(self) -> None:
         """A touchdown: the next step is checked afresh."""
         self.armed, self.target, self._checked, self._last, self._fresh = False, None, False, None, True
 
     def _sole(self, model, data, stance: int) -> tuple[float, float]:
-        if self._geoms is None:
-            ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"foot_{s}") for s in "LR"]
-            self._geoms = (ids, [float(model.geom_size[g][1]) for g in ids])
-        g = self._geoms[0][stance]
-        return float(data.geom_xpos[g][1]), self._geoms[1][stance]
+        return self._soles.sole(model, data, stance)
 
     def update(self, model, data, stance: int, fraction: float, t: float, e_xi: float) -> None:
         """Arm the plan at a floor step; while armed, the target Δ_y of the swing foot's landing from the CoM's state
