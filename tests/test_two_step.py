@@ -151,3 +151,21 @@ def test_after_a_right_push_the_landing_after_the_floor_step_goes_wide():
     a, b = (next(o for o in out if o[1] > 3.6) for out in (plain, planned))
     assert a[0] == b[0] == "R" and abs(a[1] - b[1]) < 0.02
     assert b[2] < a[2] - 0.01 and b[2] == pytest.approx(-0.15, abs=0.005), (a, b)
+
+
+def test_summary_counts_the_re_bases_and_the_planned_landings():
+    """summary.json (README): after right 15 N·s at 3.24 s with the sweep's right-push levers, `rebase_fires` >= 1
+    with `rebase_error_max` > 0.1 m (the wide step's swing row) and `two_step_steps` >= 1 (the floor step at ~3.52 s);
+    unpushed, both are 0."""
+    from contourwalk.app.runner import run_scenario
+
+    levers = {"controller__rebase": True, "controller__two_step": True,
+              "controller__feet_apart": {"smooth": True, "wide": 0.01, "engage": 1.0}}
+    push = {"magnitude": 150.0, "direction_deg": 270.0, "start": 3.24, "duration": 0.1}
+    scn = load_scenario(SCENARIO_DIR / "ground_push.yaml", duration=3.85, **(SHIPPED | levers),
+                        disturbances={"push": push})
+    s = run_scenario(scn, video=False, figures=False, log=False, write=False, progress=False).summary
+    assert s["rebase_fires"] >= 1 and s["rebase_error_max"] > 0.1 and s["two_step_steps"] >= 1, s
+    calm = load_scenario(SCENARIO_DIR / "ground_push.yaml", duration=1.0, **(SHIPPED | levers))
+    s = run_scenario(calm, video=False, figures=False, log=False, write=False, progress=False).summary
+    assert s["rebase_fires"] == 0 and s["rebase_error_max"] is None and s["two_step_steps"] == 0, s

@@ -261,6 +261,9 @@ def run_scenario(scn: Scenario, out_dir: Path | None = None, video: Path | None 
     for part in ("feet_apart", "settled_return", "hip_strategy", "rebase"):  # how often each acted
         if getattr(ctrl, part, None) is not None:
             summary.update(getattr(ctrl, part).summary())
+    lateral = getattr(getattr(ctrl, "stepping", None), "lateral", None)
+    if lateral is not None and lateral.two_step is not None:  # landings planned two steps ahead (control.two_step)
+        summary.update(lateral.two_step.summary())
     if sim.observer.enabled[0]:  # the disturbance observer: the largest force it saw and its impulse
         summary["disturbance_force_max"] = float(sim.observer.totals[0])
         summary["disturbance_impulse"] = [float(x) for x in sim.observer.totals[1:]]

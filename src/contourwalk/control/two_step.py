@@ -118,6 +118,10 @@ class TwoStep:
         d = (self.gap + self.margin) * np.exp(-self.omega * self.step_time)
         self.target = float(vt + y - float(data.qpos[1]) + s * (d + self.inset - self.y_std))  # (+ CoM − hip)
 
+    def summary(self) -> dict:
+        """summary.json's key: how many steps' landings were planned two steps ahead."""
+        return {"two_step_steps": len(self.log)}
+
     def combine(self, dy: float, side: float, t: float) -> float:
         """The lateral offset (m): the capture step's ``dy`` or, where further out (``side``), the target, at most
         ``max_step`` outward, changing at most ``speed`` after its first value."""
