@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from contourwalk.control.soles import push_side
 from contourwalk.model import foot
 
 # the rows of the lateral CoP bounds in foot.wrench_rows' G (after F_z, the 8-face pyramid, |T_z|, x <= x_max,
@@ -57,10 +58,7 @@ class EdgeBound:
 
     def felt(self) -> float:
         """+1 / -1: the observer feels a force mostly across the line (|F_y| > |F_x|) to +y / -y; 0: none such."""
-        fx, fy = float(self.disturbance[0]), float(self.disturbance[1])
-        if fy != 0.0 and abs(fy) > abs(fx):
-            return 1.0 if fy > 0.0 else -1.0
-        return 0.0
+        return push_side(self.disturbance)
 
     def update(self, t: float, stance: str, data=None) -> bool:
         """The bounds for the control update at time ``t`` (s) with ``stance`` standing: the pushed edge's at

@@ -39,6 +39,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from contourwalk.config.names import Output
+from contourwalk.control.soles import push_side
 from contourwalk.model.kinematics import SOLE
 
 ROW, ROW_X, CONTOUR = Output.Y_H2SW.value, Output.X_H2SW.value, Output.Y_H.value
@@ -101,10 +102,10 @@ class FeetApart:
         push, or one along the line that leaves |e_y| ≤ ``engage``, the floor is the one without ``wide``)."""
         if self.wide is None:
             return self.band
-        st, fx, fy = int(wk.step[0].stance), float(wk.disturbance[0]), float(wk.disturbance[1])
+        st = int(wk.step[0].stance)
         new = st != self._stance
         self._since += new
-        if fy != 0.0 and abs(fy) > abs(fx):
+        if push_side(wk.disturbance) != 0.0:
             self._since = 0
         if new:
             self._stance = st

@@ -41,6 +41,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from contourwalk.config.names import Output
+from contourwalk.control.soles import push_side
 from contourwalk.control.stepping import rate_target
 
 ROWS = (Output.THETA_RH.value, Output.Z_H.value)
@@ -79,7 +80,7 @@ class HipStrategy:
     def update(self, t: float, y: np.ndarray, ydot: np.ndarray, force: np.ndarray) -> bool:
         """At the control update at t (s) with the outputs y, ẏ and the observer's estimated external force
         ``force`` (world, N; zero within its deadband): set the two rows' weights; whether they are lowered."""
-        if abs(float(force[1])) > abs(float(force[0])):  # (a push across the line)
+        if push_side(force) != 0.0:  # (a push across the line)
             self.sideways_until = t + self.hold
         if t < self.sideways_until and self.excess(y, ydot) > self.trigger:
             if t >= self.until:

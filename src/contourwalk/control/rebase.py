@@ -51,7 +51,7 @@ import numpy as np
 from contourwalk.config.names import PATTERN_ROWS, Output
 from contourwalk.control import kernel
 from contourwalk.control.bezier import bezier
-from contourwalk.control.soles import SIDE_SIGN, Soles
+from contourwalk.control.soles import SIDE_SIGN, Soles, push_side
 
 ROW = 1 + PATTERN_ROWS.index(Output.Y_H2SW)  # the lateral swing row of Pattern.a (row 0: the sway)
 
@@ -104,10 +104,9 @@ class Rebase:
 
     def _felt(self, t: float) -> float:
         """The observer's sideways gate at t (edge's: |F_y| > |F_x|, held ``hold``): the push's side or 0."""
-        if self.disturbance is not None:
-            fx, fy = float(self.disturbance[0]), float(self.disturbance[1])
-            if fy != 0.0 and abs(fy) > abs(fx):
-                self._side, self._until = (1.0 if fy > 0.0 else -1.0), t + self.hold
+        side = 0.0 if self.disturbance is None else push_side(self.disturbance)
+        if side != 0.0:
+            self._side, self._until = side, t + self.hold
         return self._side if t < self._until else 0.0
 
     def beyond(self, model, data, stance: int) -> float:
